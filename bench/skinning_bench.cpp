@@ -5,20 +5,20 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <condition_variable>
-#include <functional>
-#include <mutex>
 #include <random>
 #include <thread>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "frame_pool.h"
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
 
 namespace {
+
+using sweepskin::bench::FramePool;
 
 struct Crowd {
     std::vector<glm::mat4> joints;
@@ -32,8 +32,9 @@ Crowd make_crowd(size_t vertices) {
     std::uniform_real_distribution<float> u(-1, 1);
     Crowd c;
     for (int j = 0; j < 64; ++j)
-        c.joints.push_back(glm::rotate(glm::translate(glm::mat4(1), glm::vec3(u(rng), u(rng), u(rng))), u(rng),
-                                       glm::normalize(glm::vec3(u(rng), u(rng), 1.0f))));
+        c.joints.push_back(
+            glm::rotate(glm::translate(glm::mat4(1), glm::vec3(u(rng), u(rng), u(rng))), u(rng),
+                        glm::normalize(glm::vec3(u(rng), u(rng), 1.0f))));
     for (size_t v = 0; v < vertices; ++v) {
         c.positions.push_back({u(rng), u(rng), u(rng)});
         c.normals.push_back(glm::normalize(glm::vec3(u(rng), u(rng), 1.0f)));
@@ -73,65 +74,6 @@ void BM_LinearBlendSkinning(benchmark::State& state) {
         double(state.iterations()) * double(job.vertex_count), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LinearBlendSkinning)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-
-// A persistent fork-join pool, as a game's job system would keep: the workers start once, outside
-// the timed loop, and each frame wakes them, runs task(0) on the caller and waits for the rest.
-class FramePool {
-  public:
-    explicit FramePool(unsigned threads) : threads_(threads) {
-        for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { work(i); });
-    }
-    ~FramePool() {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
-            ++frame_;
-        }
-        wake_.notify_all();
-        for (std::thread& t : workers_) t.join();
-    }
-
-    // Runs task(i) for every i < threads and returns when all have finished.
-    void run(const std::function<void(unsigned)>& task) {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            task_ = &task;
-            pending_ = threads_ - 1;
-            ++frame_;
-        }
-        wake_.notify_all();
-        task(0);
-        std::unique_lock<std::mutex> lock(mutex_);
-        done_.wait(lock, [this] { return pending_ == 0; });
-    }
-
-  private:
-    void work(unsigned index) {
-        uint64_t seen = 0;
-        for (;;) {
-            const std::function<void(unsigned)>* task;
-            {
-                std::unique_lock<std::mutex> lock(mutex_);
-                wake_.wait(lock, [&] { return frame_ != seen; });
-                seen = frame_;
-                if (stop_) return;
-                task = task_;
-            }
-            (*task)(index);
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (--pending_ == 0) done_.notify_one();
-        }
-    }
-
-    const unsigned threads_;
-    std::vector<std::thread> workers_;
-    std::mutex mutex_;
-    std::condition_variable wake_, done_;
-    const std::function<void(unsigned)>* task_ = nullptr;
-    unsigned pending_ = 0;
-    uint64_t frame_ = 0;
-    bool stop_ = false;
-};
 
 // The crowd split into hardware_concurrency() vertex ranges, each its own job with offset streams
 // and weight spans (skinning.h). Wall-clock time: the rate is what a frame gets from all cores.
@@ -191,17 +133,18 @@ void BM_MannequinyWalkFrame(benchmark::State& state) {
         vertices = 0;
         for (size_t i = 0; i < scene.instances.size(); ++i)
             for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
-                const size_t n = scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
-                sweepskin::deform_primitive(scene, pose, i, p, {scratch_p.data(), n}, {scratch_n.data(), n},
-                                            {&out_p[0].x}, {&out_n[0].x});
+                const size_t n =
+                    scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
+                sweepskin::deform_primitive(scene, pose, i, p, {scratch_p.data(), n},
+                                            {scratch_n.data(), n}, {&out_p[0].x}, {&out_n[0].x});
                 vertices += n;
             }
         t += 1.0f / 60.0f;
         if (t > walk.start + walk.duration) t = walk.start;
         benchmark::ClobberMemory();
     }
-    state.counters["vertices/s"] =
-        benchmark::Counter(double(state.iterations()) * double(vertices), benchmark::Counter::kIsRate);
+    state.counters["vertices/s"] = benchmark::Counter(double(state.iterations()) * double(vertices),
+                                                      benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_MannequinyWalkFrame)->Unit(benchmark::kMicrosecond);
 

@@ -11,6 +11,7 @@ add_library(sweepskin_runtime STATIC
   src/scene.cpp
   src/skeleton.cpp
   src/skinning.cpp
+  src/section_blend.cpp
   src/spline.cpp
   src/sweep_deformer.cpp
   src/tessellate.cpp

@@ -3,6 +3,9 @@
 
 #include "sweepskin/lattice_evaluator.h"
 
+#include "section_blend.h"
+#include "vertex_stream.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,16 +23,14 @@ float smoothstep01(float x) {
     return x * x * (3.0f - 2.0f * x);
 }
 
+float* element(VertexOutput out, size_t i) {
+    return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
+}
+
 // Distance of p from the hinge line of the bend fan.
 float hinge_distance(const LimbPose& pose, const glm::vec3& p) {
     const glm::vec3 q = p - pose.hinge;
     return glm::length(q - glm::dot(q, pose.bend_axis) * pose.bend_axis);
-}
-
-// Posed units per rest unit across the plane at p: the bone's stretch, or in the fan the turn of
-// the planes times the distance from the hinge line.
-float stretch_across(const SectionFrame& f, const LimbPose& pose, const glm::vec3& p) {
-    return f.turn_rate > 0.0f ? std::max(f.turn_rate * hinge_distance(pose, p), 1e-4f) : f.along;
 }
 
 // A smooth bump over the bend fan (0 at its ends, 1 in its middle): where volume is restored.
@@ -40,60 +41,87 @@ float fan_bump(const Limb& limb, const LimbPose& pose, float s) {
     return b * b;
 }
 
-// The limb's rest cross-sections as its vertices sample them: per table entry, the centroid (in
-// the plane frame) and the area of the region they enclose (pi times their mean squared distance
-// from the centroid: exact for a ring of vertices on an ellipse).
-std::vector<glm::vec3> rest_sections(const std::vector<SweepRig::Vertex>& vertices) {
+// A limb vertex's rest plane, as the baker bound it: plane coordinates in the exact rest section.
+struct PlanePoint {
+    uint32_t entry;  // the table entry nearest its plane
+    float x, y;
+};
+
+// Rest arc length of table entry k.
+float section_s(const Limb& limb, uint32_t k) {
+    return limb.s_begin + (limb.s_end - limb.s_begin) * float(k) / float(kSectionsPerLimb - 1);
+}
+
+// Where the "muscle" control acts: 0 at the joints, 1 in the middle of each bone.
+float muscle_shape(const Limb& limb, float s) {
+    const float along = s <= limb.rest_length[0] ? s / limb.rest_length[0]
+                                                 : (s - limb.rest_length[0]) / limb.rest_length[1];
+    return along > 0.0f && along < 1.0f ? std::sin(kPi * along) : 0.0f;
+}
+
+// The limb's rest sections: the ellipse's center and the muscle weight at each table entry, and
+// the cross-section its vertices sample there (the centroid in the plane frame and the area of
+// the region they enclose: pi times their mean squared distance from the centroid, exact for a
+// ring of vertices on an ellipse).
+std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
+                                                 const std::vector<PlanePoint>& points) {
     std::vector<glm::dvec4> sums(kSectionsPerLimb, glm::dvec4(0.0));  // x, y, x^2 + y^2, count
-    for (const SweepRig::Vertex& v : vertices) {
-        const uint32_t k =
-            std::min(v.section + (v.section_weight > 0.5f ? 1u : 0u), kSectionsPerLimb - 1);
-        sums[k] += glm::dvec4(v.plane_x, v.plane_y,
-                              double(v.plane_x) * v.plane_x + double(v.plane_y) * v.plane_y, 1.0);
-    }
-    std::vector<glm::vec3> out(kSectionsPerLimb, glm::vec3(0.0f));
+    for (const PlanePoint& p : points)
+        sums[p.entry] += glm::dvec4(p.x, p.y, double(p.x) * p.x + double(p.y) * p.y, 1.0);
+    std::vector<glm::vec3> sampled(kSectionsPerLimb, glm::vec3(0.0f));
     std::vector<uint32_t> filled;
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
         if (sums[k].w < 3.0) continue;
         const glm::dvec2 c(sums[k].x / sums[k].w, sums[k].y / sums[k].w);
-        out[k] = glm::vec3(
+        sampled[k] = glm::vec3(
             c.x, c.y, 3.14159265358979 * std::max(sums[k].z / sums[k].w - glm::dot(c, c), 0.0));
         filled.push_back(k);
     }
-    // Entries between samples take the nearest filled ones' values, linearly.
-    for (uint32_t k = 0; k < kSectionsPerLimb && !filled.empty(); ++k) {
+    std::vector<SweepRig::RestSection> out(kSectionsPerLimb);
+    for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
+        // Entries between samples take the nearest filled ones' values, linearly.
         const auto next = std::lower_bound(filled.begin(), filled.end(), k);
-        if (next != filled.end() && *next == k) continue;
-        if (next == filled.begin())
-            out[k] = out[filled.front()];
+        glm::vec3 c = sampled[k];
+        if (filled.empty() || (next != filled.end() && *next == k))
+            ;
+        else if (next == filled.begin())
+            c = sampled[filled.front()];
         else if (next == filled.end())
-            out[k] = out[filled.back()];
+            c = sampled[filled.back()];
         else {
             const uint32_t a = *(next - 1), b = *next;
-            out[k] = glm::mix(out[a], out[b], float(k - a) / float(b - a));
+            c = glm::mix(sampled[a], sampled[b], float(k - a) / float(b - a));
         }
+        const float s = section_s(limb, k);
+        out[k] = {limb.profile.center_x(s),
+                  limb.profile.center_y(s),
+                  muscle_shape(limb, s),
+                  c.x,
+                  c.y,
+                  c.z};
     }
     return out;
 }
 
 // A cross-section of area A sweeps A times the speed of its centroid (Pappus): across a straight
 // part A * along, in the fan A * rho * turn_rate with rho the centroid's distance from the hinge.
-float swept_area(const Limb& limb, const LimbPose& pose, const glm::vec3& section, float s) {
+float swept_area(const Limb& limb, const LimbPose& pose, const SweepRig::RestSection& section,
+                 float s) {
     const SectionFrame f = section_at(limb, pose, s);
-    if (f.turn_rate <= 0.0f) return section.z * f.along;
-    return section.z * hinge_distance(pose, f.origin + section.x * f.x + section.y * f.y) *
+    if (f.turn_rate <= 0.0f) return section.area * f.along;
+    return section.area *
+           hinge_distance(pose, f.origin + section.centroid_x * f.x + section.centroid_y * f.y) *
            f.turn_rate;
 }
 
 // The gain g with which stretching the fan's sections along the plane's x axis by
 // 1 + g * fan_bump(s) gives the fan the volume the same stretch of limb has at the bind pose.
 float volume_gain(const Limb& limb, const LimbPose& pose, const LimbPose& bind,
-                  const glm::vec3* sections) {
+                  const SweepRig::RestSection* sections) {
     if (pose.fan_half_length <= 0.0f) return 0.0f;
     double at_bind = 0, posed = 0, posed_bump = 0;
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
-        const float s =
-            limb.s_begin + (limb.s_end - limb.s_begin) * float(k) / float(kSectionsPerLimb - 1);
+        const float s = section_s(limb, k);
         const float bump = fan_bump(limb, pose, s);
         if (bump <= 0.0f && fan_position(limb, pose, s) < 0.0f) continue;
         const double swept = swept_area(limb, pose, sections[k], s);
@@ -103,31 +131,88 @@ float volume_gain(const Limb& limb, const LimbPose& pose, const LimbPose& bind,
     return posed_bump > 0.0 ? float((at_bind - posed) / posed_bump) : 0.0f;
 }
 
-float section_s(const Limb& limb, uint32_t k) {
-    return limb.s_begin + (limb.s_end - limb.s_begin) * float(k) / float(kSectionsPerLimb - 1);
+// One limb's table under `pose`: each posed section with the controls (scaling about the
+// ellipse's center) and the volume bulge (stretching the bend region along x about the rest
+// centroid) folded in, and the stretch across the planes as a linear function of the plane
+// coordinates.
+void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
+                   float bulge, const SweepRig::RestSection* rest, SectionTransform* out) {
+    for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
+        const float s = section_s(limb, k);
+        const SectionFrame f = section_at(limb, pose, s);
+        const SweepRig::RestSection& r = rest[k];
+        const float scale = controls.scale * (1.0f + controls.muscle * r.muscle);
+        const float kx = scale * controls.scale_x, ky = scale * controls.scale_y;
+        const float b = bulge != 0.0f ? 1.0f + bulge * fan_bump(limb, pose, s) : 1.0f;
+        // x' = g + b (c + kx (x - c) - g) with g the rest centroid's x; y' = c + ky (y - c).
+        const float shift_x = r.centroid_x * (1.0f - b) + b * r.center_x * (1.0f - kx);
+        SectionTransform& t = out[k];
+        t.x = (kx * b) * f.x;
+        t.y = ky * f.y;
+        t.normal = f.normal;
+        t.origin = f.origin + shift_x * f.x + (r.center_y * (1.0f - ky)) * f.y;
+        t.unused = 0.0f;
+        if (f.turn_rate > 0.0f) {
+            // The distance from the hinge line is linear across the plane: along the unit m in
+            // the plane perpendicular to the hinge, from the hinge toward the skeleton.
+            const glm::vec3 h = f.origin - pose.hinge;
+            const glm::vec3 m = glm::normalize(h - glm::dot(h, pose.bend_axis) * pose.bend_axis);
+            t.stretch0 = f.turn_rate * glm::dot(t.origin - pose.hinge, m);
+            t.stretch_x = f.turn_rate * glm::dot(t.x, m);
+            t.stretch_y = f.turn_rate * glm::dot(t.y, m);
+        } else {
+            t.stretch0 = f.along, t.stretch_x = t.stretch_y = 0.0f;
+        }
+    }
 }
 
-// The plane of a bound vertex: interpolated between the two table entries around it where
-// planes move smoothly (straight parts, where only the twist turns them), computed exactly where
-// the pair of entries straddles or enters the bend fan.
-SectionFrame plane_of(const Limb& limb, const LimbPose& pose, const SweepState& state,
-                      const SweepRig::Vertex& v) {
-    if (v.section >= state.fan_first[v.limb] && v.section < state.fan_last[v.limb])
-        return section_at(limb, pose, v.s);
-    const SectionFrame* table = &state.sections[v.limb * kSectionsPerLimb + v.section];
-    const SectionFrame &a = table[0], &b = table[1];
-    const float w = v.section_weight;
-    SectionFrame f;
-    f.origin = a.origin + w * (b.origin - a.origin);
-    f.x = a.x + w * (b.x - a.x);
-    f.y = a.y + w * (b.y - a.y);
-    f.normal = a.normal + w * (b.normal - a.normal);
-    f.along = a.along + w * (b.along - a.along);
-    return f;
+// The table entry at or below rest arc length s, and the weight of the next one.
+std::pair<uint32_t, float> table_position(const Limb& limb, float s) {
+    const float at = std::clamp((s - limb.s_begin) / (limb.s_end - limb.s_begin), 0.0f, 1.0f) *
+                     float(kSectionsPerLimb - 1);
+    const uint32_t k = std::min(uint32_t(at), kSectionsPerLimb - 2);
+    return {k, at - float(k)};
 }
 
-float* element(VertexOutput out, size_t i) {
-    return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
+// p in the frame of `t` (an interpolated rest section): (x, y) in the plane and the distance
+// along the normal, before the stretch across the planes.
+glm::vec3 frame_coordinates(const SectionTransform& t, const glm::vec3& p) {
+    return glm::inverse(glm::mat3(t.x, t.y, t.normal)) * (p - t.origin);
+}
+
+// Sets v.q so that the interpolated rest table `rest` (all limbs) takes v to `p`.
+void place(const SectionTransform* rest, const glm::vec3& p, SweepRig::BoundVertex& v) {
+    const SectionTransform t = detail::interpolate_section(rest, v);
+    const glm::vec3 c = frame_coordinates(t, p);
+    const float stretch = std::max(t.stretch0 + t.stretch_x * c.x + t.stretch_y * c.y, 1e-4f);
+    v.q[0] = c.x, v.q[1] = c.y, v.q[2] = c.z / stretch;
+}
+
+// The vertex's rest normal n in the interpolated rest frame (x, y, stretch * normal), whose
+// cofactor takes it back to n.
+void place_normal(const SectionTransform* rest, const glm::vec3& n, SweepRig::BoundVertex& v) {
+    const SectionTransform t = detail::interpolate_section(rest, v);
+    const float stretch = std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], 1e-4f);
+    v.normal[0] = glm::dot(t.x, n), v.normal[1] = glm::dot(t.y, n);
+    v.normal[2] = stretch * glm::dot(t.normal, n);
+}
+
+// The rest table of every limb, without controls.
+std::vector<SectionTransform> rest_table(const SweepAsset& asset, const SweepRig& rig) {
+    std::vector<SectionTransform> table(asset.limbs.size() * kSectionsPerLimb);
+    for (size_t l = 0; l < asset.limbs.size(); ++l)
+        fill_sections(asset.limbs[l], rig.rest_limbs[l], LimbControls(), 0.0f,
+                      &rig.sections[l * kSectionsPerLimb], &table[l * kSectionsPerLimb]);
+    return table;
+}
+
+// A bound vertex's displaced rest point in its exact rest plane (the baker's binding).
+glm::vec2 plane_point(const Limb& limb, const LimbVertex& lv, float displacement) {
+    const float phi = kTwoPi * lv.u;
+    const float radius =
+        ellipse_radius(limb.profile.semi_x(lv.s), limb.profile.semi_y(lv.s), phi) + displacement;
+    return glm::vec2(limb.profile.center_x(lv.s) + radius * std::cos(phi),
+                     limb.profile.center_y(lv.s) + radius * std::sin(phi));
 }
 
 }  // namespace
@@ -139,14 +224,15 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     set_bind_pose(scene, pose);
     rig.bind_models = pose.models;
 
-    // The bind-pose normals of every vertex, and where each global vertex index lands.
+    // The bind-pose positions and normals of every vertex, and where each global index lands.
     struct Location {
         uint32_t primitive, local;
     };
     std::vector<Location> where;
     std::vector<glm::vec3> rest_positions, rest_normals, scratch_p, scratch_n;
+    std::vector<uint32_t> primitive_sizes;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
-        rig.first_primitive.push_back(uint32_t(rig.primitives.size()));
+        rig.first_primitive.push_back(uint32_t(primitive_sizes.size()));
         const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
             const size_t n = mesh.primitives[p].positions.size(), first = rest_positions.size();
@@ -155,67 +241,104 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             deform_primitive(scene, pose, i, p, scratch_p, scratch_n, {&rest_positions[first].x},
                              {&rest_normals[first].x});
             for (size_t v = 0; v < n; ++v)
-                where.push_back({uint32_t(rig.primitives.size()), uint32_t(v)});
-            rig.primitives.emplace_back();
+                where.push_back({uint32_t(primitive_sizes.size()), uint32_t(v)});
+            primitive_sizes.push_back(uint32_t(n));
+        }
+    }
+    // The rest sections, from the vertices in their exact rest planes (the baker's binding).
+    for (const Limb& limb : asset.limbs) {
+        glm::mat4 bind[3];
+        for (int j = 0; j < 3; ++j) bind[j] = rig.bind_models[limb.joints[j]];
+        const LimbPose rest_limb = pose_limb(limb, bind, bind);
+        rig.rest_limbs.push_back(rest_limb);
+        std::vector<PlanePoint> points;
+        for (const LimbVertex& lv : limb.vertices) {
+            const SectionFrame f = section_at(limb, rest_limb, lv.s);
+            const glm::vec3 q = rest_positions[lv.vertex] - f.origin;
+            const auto [entry, weight] = table_position(limb, lv.s);
+            points.push_back({std::min(entry + (weight > 0.5f ? 1u : 0u), kSectionsPerLimb - 1),
+                              glm::dot(q, f.x), glm::dot(q, f.y)});
+        }
+        const std::vector<SweepRig::RestSection> sections = rest_sections(limb, points);
+        rig.sections.insert(rig.sections.end(), sections.begin(), sections.end());
+    }
+    const std::vector<SectionTransform> rest = rest_table(asset, rig);
+
+    // Every binding of every limb to the interpolated rest table; then each vertex keeps its
+    // deepest one.
+    struct Candidate {
+        SweepRig::SeamVertex vertex;
+        uint32_t limb, index;  // in asset.limbs[limb].vertices
+    };
+    std::vector<Candidate> candidates;
+    std::vector<int64_t> chosen(rest_positions.size(), -1);
+    for (uint32_t l = 0; l < asset.limbs.size(); ++l) {
+        const Limb& limb = asset.limbs[l];
+        const float band = kSeamBand * (limb.rest_length[0] + limb.rest_length[1]);
+        for (uint32_t i = 0; i < limb.vertices.size(); ++i) {
+            const LimbVertex& lv = limb.vertices[i];
+            const auto [entry, weight] = table_position(limb, lv.s);
+            Candidate c;
+            SweepRig::BoundVertex& v = c.vertex.bound;
+            v.section = l * kSectionsPerLimb + entry, v.weight = weight;
+            place(rest.data(), rest_positions[lv.vertex], v);
+            place_normal(rest.data(), rest_normals[lv.vertex], v);
+            const SectionFrame f = section_at(limb, rig.rest_limbs[l], lv.s);
+            const glm::vec3 center = frame_coordinates(
+                detail::interpolate_section(rest.data(), v),
+                f.origin + limb.profile.center_x(lv.s) * f.x + limb.profile.center_y(lv.s) * f.y);
+            c.vertex.center_x = center.x, c.vertex.center_y = center.y;
+            c.vertex.local = where[lv.vertex].local;
+            c.vertex.seam = smoothstep01((lv.s - limb.s_begin) / band);
+            c.limb = l, c.index = i;
+            int64_t& best = chosen[lv.vertex];
+            if (best < 0 || candidates[size_t(best)].vertex.seam < c.vertex.seam)
+                best = int64_t(candidates.size());
+            candidates.push_back(c);
         }
     }
 
+    // In vertex order, so that a job over a vertex range finds its vertices by bisection.
+    rig.primitives.resize(primitive_sizes.size());
+    std::vector<uint32_t> order;
+    for (size_t g = 0; g < chosen.size(); ++g)
+        if (chosen[g] >= 0) order.push_back(uint32_t(chosen[g]));
     rig.slots.resize(asset.limbs.size());
-    for (uint32_t l = 0; l < asset.limbs.size(); ++l) {
-        const Limb& limb = asset.limbs[l];
-        glm::mat4 bind[3];
-        for (int j = 0; j < 3; ++j) bind[j] = rig.bind_models[limb.joints[j]];
-        const LimbPose rest = pose_limb(limb, bind, bind);
-        rig.rest_limbs.push_back(rest);
-        const float length = limb.rest_length[0] + limb.rest_length[1];
-        const float band = kSeamBand * length;
-        std::vector<SweepRig::Vertex> limb_vertices;
-        for (const LimbVertex& lv : limb.vertices) {
-            const DisplacementLayer& layer = limb.layers[lv.layer];
-            const SectionFrame f = section_at(limb, rest, lv.s);
-            const glm::vec3 n0 = rest_normals[lv.vertex];
-            SweepRig::Vertex v;
-            v.limb = l;
-            v.local = where[lv.vertex].local;
-            v.s = lv.s;
-            const float at =
-                std::clamp((lv.s - limb.s_begin) / (limb.s_end - limb.s_begin), 0.0f, 1.0f) *
-                float(kSectionsPerLimb - 1);
-            v.section = std::min(uint32_t(at), kSectionsPerLimb - 2);
-            v.section_weight = at - float(v.section);
-            v.cos_phi = std::cos(kTwoPi * lv.u), v.sin_phi = std::sin(kTwoPi * lv.u);
-            v.displacement = evaluate(layer.lattice, lv.u, lv.v) + lv.residual;
-            v.semi_x = limb.profile.semi_x(lv.s), v.semi_y = limb.profile.semi_y(lv.s);
-            v.center_x = limb.profile.center_x(lv.s), v.center_y = limb.profile.center_y(lv.s);
-            const glm::vec3 q = rest_positions[lv.vertex] - f.origin;
-            v.plane_x = glm::dot(q, f.x), v.plane_y = glm::dot(q, f.y);
-            const float along_bone = lv.s <= limb.rest_length[0]
-                                         ? lv.s / limb.rest_length[0]
-                                         : (lv.s - limb.rest_length[0]) / limb.rest_length[1];
-            v.shape = along_bone > 0.0f && along_bone < 1.0f ? std::sin(kPi * along_bone) : 0.0f;
-            v.seam = smoothstep01((lv.s - limb.s_begin) / band);
-            const float stretch = stretch_across(f, rest, rest_positions[lv.vertex]);
-            v.normal_in_frame =
-                glm::vec3(glm::dot(f.x, n0), glm::dot(f.y, n0), stretch * glm::dot(f.normal, n0));
-            rig.primitives[where[lv.vertex].primitive].push_back(v);
-            limb_vertices.push_back(v);
-        }
-        const std::vector<glm::vec3> sections = rest_sections(limb_vertices);
-        rig.sections.insert(rig.sections.end(), sections.begin(), sections.end());
-    }
-    // In vertex order, so a job over a vertex range finds its limb vertices by bisection.
-    for (std::vector<SweepRig::Vertex>& list : rig.primitives)
-        std::sort(
-            list.begin(), list.end(),
-            [](const SweepRig::Vertex& a, const SweepRig::Vertex& b) { return a.local < b.local; });
     for (uint32_t l = 0; l < asset.limbs.size(); ++l)
-        for (const LimbVertex& lv : asset.limbs[l].vertices) {
-            const std::vector<SweepRig::Vertex>& list = rig.primitives[where[lv.vertex].primitive];
-            const auto it = std::lower_bound(
-                list.begin(), list.end(), where[lv.vertex].local,
-                [](const SweepRig::Vertex& v, uint32_t local) { return v.local < local; });
-            rig.slots[l].push_back({where[lv.vertex].primitive, uint32_t(it - list.begin())});
+        rig.slots[l].assign(asset.limbs[l].vertices.size(),
+                            {SweepRig::kUnboundSlot, SweepRig::kUnboundSlot});
+    std::vector<std::vector<bool>> bound(primitive_sizes.size());
+    for (size_t p = 0; p < primitive_sizes.size(); ++p) bound[p].assign(primitive_sizes[p], false);
+    for (uint32_t index : order) {
+        const Candidate& c = candidates[index];
+        const uint32_t global = asset.limbs[c.limb].vertices[c.index].vertex;
+        const uint32_t p = where[global].primitive;
+        SweepRig::Binding& b = rig.primitives[p];
+        if (c.vertex.seam >= 1.0f) {
+            rig.slots[c.limb][c.index] = {p, uint32_t(b.swept.size())};
+            b.swept.push_back(c.vertex.bound);
+            b.swept_local.push_back(c.vertex.local);
+            bound[p][c.vertex.local] = true;
+        } else {
+            rig.slots[c.limb][c.index] = {p, uint32_t(b.seams.size()) | SweepRig::kSeamSlot};
+            b.seams.push_back(c.vertex);
         }
+    }
+    // Skinning runs in blocks of four vertices: a block with any vertex to skin is skinned whole
+    // (the sweep then overwrites its swept vertices), which is cheaper than a partial block.
+    for (size_t p = 0; p < primitive_sizes.size(); ++p) {
+        std::vector<VertexRange>& runs = rig.primitives[p].skinned;
+        for (uint32_t block = 0; block < primitive_sizes[p]; block += 4) {
+            const uint32_t end = std::min(block + 4, primitive_sizes[p]);
+            if (std::all_of(bound[p].begin() + block, bound[p].begin() + end,
+                            [](bool swept) { return swept; }))
+                continue;
+            if (!runs.empty() && runs.back().end == block)
+                runs.back().end = end;
+            else
+                runs.push_back({block, end});
+        }
+    }
     return rig;
 }
 
@@ -226,15 +349,19 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
         return false;
     }
     const Limb& limb = asset.limbs[limb_index];
+    const LimbPose& rest_limb = rig.rest_limbs[limb_index];
+    const std::vector<SectionTransform> rest = rest_table(asset, rig);
     for (uint32_t layer_index = 0; layer_index < limb.layers.size(); ++layer_index) {
         const DisplacementLayer& layer = limb.layers[layer_index];
         std::vector<size_t> members;
         LatticePoints points;
         for (size_t i = 0; i < limb.vertices.size(); ++i)
-            if (limb.vertices[i].layer == layer_index) {
+            if (limb.vertices[i].layer == layer_index &&
+                rig.slots[limb_index][i].primitive != SweepRig::kUnboundSlot) {
                 members.push_back(i);
                 points.u.push_back(limb.vertices[i].u), points.v.push_back(limb.vertices[i].v);
             }
+        if (members.empty()) continue;
         const Lattice scaled = scale_detail(layer.levels, level_weights);
         const auto evaluator =
             LatticeEvaluator::create(scaled.columns, scaled.cells, points, error);
@@ -244,15 +371,15 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
             return false;
         }
         for (size_t k = 0; k < members.size(); ++k) {
-            const auto [primitive, index] = rig.slots[limb_index][members[k]];
-            SweepRig::Vertex& v = rig.primitives[primitive][index];
-            v.displacement = values[k] + limb.vertices[members[k]].residual;
-            const float bc = v.semi_y * v.cos_phi, as = v.semi_x * v.sin_phi;
-            const float radius =
-                v.semi_x * v.semi_y / std::max(std::sqrt(bc * bc + as * as), 1e-20f) +
-                v.displacement;
-            v.plane_x = v.center_x + radius * v.cos_phi,
-            v.plane_y = v.center_y + radius * v.sin_phi;
+            const LimbVertex& lv = limb.vertices[members[k]];
+            const SweepRig::Slot slot = rig.slots[limb_index][members[k]];
+            SweepRig::Binding& b = rig.primitives[slot.primitive];
+            SweepRig::BoundVertex& v = slot.index & SweepRig::kSeamSlot
+                                           ? b.seams[slot.index & ~SweepRig::kSeamSlot].bound
+                                           : b.swept[slot.index];
+            const SectionFrame f = section_at(limb, rest_limb, lv.s);
+            const glm::vec2 at = plane_point(limb, lv, values[k] + lv.residual);
+            place(rest.data(), f.origin + at.x * f.x + at.y * f.y, v);
         }
     }
     return true;
@@ -262,8 +389,6 @@ SweepState make_sweep_state(const SweepAsset& asset) {
     SweepState state;
     state.limbs.resize(asset.limbs.size());
     state.sections.resize(asset.limbs.size() * kSectionsPerLimb);
-    state.fan_first.resize(asset.limbs.size());
-    state.fan_last.resize(asset.limbs.size());
     state.controls.resize(asset.limbs.size());
     state.bulge.assign(asset.limbs.size(), 0.0f);
     return state;
@@ -277,113 +402,40 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         for (int j = 0; j < 3; ++j)
             models[j] = pose.models[limb.joints[j]], bind[j] = rig.bind_models[limb.joints[j]];
         state.limbs[l] = pose_limb(limb, models, bind);
-        state.bulge[l] = state.keep_volume ? volume_gain(limb, state.limbs[l], rig.rest_limbs[l],
-                                                         &rig.sections[l * kSectionsPerLimb])
-                                           : 0.0f;
-        const LimbPose& lp = state.limbs[l];
-        const float fan_begin =
-            limb.rest_length[0] - lp.fan_half_length * limb.rest_length[0] / lp.length[0];
-        const float fan_end =
-            limb.rest_length[0] + lp.fan_half_length * limb.rest_length[1] / lp.length[1];
-        state.fan_first[l] = kSectionsPerLimb, state.fan_last[l] = 0;
-        for (uint32_t k = 0; k + 1 < kSectionsPerLimb; ++k)
-            if (section_s(limb, k + 1) >= fan_begin && section_s(limb, k) <= fan_end)
-                state.fan_first[l] = std::min(state.fan_first[l], k), state.fan_last[l] = k + 1;
-        SectionFrame* table = &state.sections[l * kSectionsPerLimb];
-        for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
-            table[k] = section_at(limb, state.limbs[l], section_s(limb, k));
+        const SweepRig::RestSection* rest = &rig.sections[l * kSectionsPerLimb];
+        state.bulge[l] =
+            state.keep_volume ? volume_gain(limb, state.limbs[l], rig.rest_limbs[l], rest) : 0.0f;
+        fill_sections(limb, state.limbs[l], state.controls[l], state.bulge[l], rest,
+                      &state.sections[l * kSectionsPerLimb]);
     }
 }
 
 namespace {
 
-// Interpolates from `from` to `to` (vectors relative to a section's center) in the section's
-// cylindrical coordinates: along the normal and the radius linearly, the angle about the normal
-// along the turn closest to `reference` radians.
-glm::vec3 blend_around(const glm::vec3& from, const glm::vec3& to, const SectionFrame& f, float w,
-                       float reference) {
-    const float a0 = glm::dot(from, f.normal), a1 = glm::dot(to, f.normal);
-    const float x0 = glm::dot(from, f.x), y0 = glm::dot(from, f.y), x1 = glm::dot(to, f.x),
-                y1 = glm::dot(to, f.y);
-    const float r0 = std::hypot(x0, y0), r1 = std::hypot(x1, y1);
-    const float phi0 = std::atan2(y0, x0);
-    float turn = std::atan2(y1, x1) - phi0;
-    turn -= kTwoPi * std::round((turn - reference) / kTwoPi);
-    const float phi = phi0 + w * turn, r = r0 + w * (r1 - r0);
-    return (a0 + w * (a1 - a0)) * f.normal + r * (std::cos(phi) * f.x + std::sin(phi) * f.y);
-}
-
-// Moves the bound vertices [begin, end) of one primitive onto the posed sweep, blending into
-// the skinning already in the outputs across the seam bands.
-void sweep_vertices(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,
-                    const SweepRig::Vertex* begin, const SweepRig::Vertex* end,
-                    VertexOutput out_positions, VertexOutput out_normals) {
-    for (const SweepRig::Vertex* it = begin; it != end; ++it) {
-        const SweepRig::Vertex& v = *it;
-        const Limb& limb = asset.limbs[v.limb];
-        const LimbPose& lp = state.limbs[v.limb];
-        const LimbControls& c = state.controls[v.limb];
-        const SectionFrame f = plane_of(limb, lp, state, v);
-        const float k = c.scale * (1.0f + c.muscle * v.shape);
-        const float kx = k * c.scale_x, ky = k * c.scale_y;
-        float px = v.plane_x, py = v.plane_y;
-        if (kx != 1.0f || ky != 1.0f) {  // the scaled ellipse's radius on this vertex's ray
-            const float a = v.semi_x * kx, b = v.semi_y * ky;
-            const float bc = b * v.cos_phi, as = a * v.sin_phi;
-            const float denom = std::sqrt(bc * bc + as * as);
-            const float radius = (denom > 0.0f ? a * b / denom : 0.0f) + v.displacement;
-            px = v.center_x + radius * v.cos_phi, py = v.center_y + radius * v.sin_phi;
-        }
-        // The volume option stretches the bend region's sections along x about their centroid.
-        float bulge = 1.0f;
-        if (state.bulge[v.limb] != 0.0f) {
-            bulge = 1.0f + state.bulge[v.limb] * fan_bump(limb, lp, v.s);
-            const float cx = rig.sections[v.limb * kSectionsPerLimb + v.section].x;
-            px = cx + (px - cx) * bulge;
-        }
-        glm::vec3 p = f.origin + px * f.x + py * f.y;
-        // Normals: the inverse transpose of the deformation gradient, which keeps the plane's
-        // in-plane axes (scaled by the controls) and stretches across the plane.
-        const float across = stretch_across(f, lp, p);
-        glm::vec3 n = (v.normal_in_frame.x / (kx * bulge)) * f.x +
-                      (v.normal_in_frame.y / ky) * f.y + (v.normal_in_frame.z / across) * f.normal;
-        float* po = element(out_positions, v.local);
-        float* no = out_normals.data ? element(out_normals, v.local) : nullptr;
-        if (v.seam < 1.0f) {  // in a seam band: blend toward the skinning already written
-            // Around the section's center, turning the skinned point toward the swept one by the
-            // twist between them, so a twisted wrist does not pull the surface through the axis.
-            const glm::vec3 center = f.origin + v.center_x * f.x + v.center_y * f.y;
-            const float reference = v.s > limb.rest_length[0] ? lp.twist : 0.0f;
-            p = center + blend_around(glm::vec3(po[0], po[1], po[2]) - center, p - center, f,
-                                      v.seam, reference);
-            if (no)
-                n = blend_around(glm::vec3(no[0], no[1], no[2]),
-                                 n / std::max(glm::length(n), 1e-20f), f, v.seam, reference);
-        }
-        po[0] = p.x, po[1] = p.y, po[2] = p.z;
-        if (no) {
-            n /= std::max(glm::length(n), 1e-20f);
-            no[0] = n.x, no[1] = n.y, no[2] = n.z;
-        }
-    }
+// The entries of a sorted list whose index lies in [first, last), as [begin, end) offsets.
+template <typename T, typename Local>
+std::pair<size_t, size_t> entries_in(const std::vector<T>& list, Local local, size_t first,
+                                     size_t last) {
+    const auto less = [&](const T& v, size_t i) { return local(v) < i; };
+    return {size_t(std::lower_bound(list.begin(), list.end(), first, less) - list.begin()),
+            size_t(std::lower_bound(list.begin(), list.end(), last, less) - list.begin())};
 }
 
 }  // namespace
 
 bool deform_primitive_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                             const SweepState& state, size_t instance, size_t primitive,
-                            Span<glm::vec3> scratch_positions, Span<glm::vec3> scratch_normals,
                             VertexOutput out_positions, VertexOutput out_normals) {
-    if (instance >= rig.first_primitive.size() || state.limbs.size() != asset.limbs.size())
-        return false;
-    if (!deform_primitive(asset.scene, pose, instance, primitive, scratch_positions,
-                          scratch_normals, out_positions, out_normals))
-        return false;
-    const std::vector<SweepRig::Vertex>& list =
-        rig.primitives[rig.first_primitive[instance] + primitive];
-    sweep_vertices(asset, rig, state, list.data(), list.data() + list.size(), out_positions,
-                   out_normals);
-    return true;
+    SweepJob job;
+    job.asset = &asset, job.rig = &rig, job.pose = &pose, job.state = &state;
+    job.instance = instance, job.primitive = primitive;
+    if (instance < asset.scene.instances.size()) {
+        const MeshInstance& inst = asset.scene.instances[instance];
+        if (primitive < asset.scene.meshes[inst.mesh].primitives.size())
+            job.count = asset.scene.meshes[inst.mesh].primitives[primitive].positions.size();
+    }
+    job.out_positions = out_positions, job.out_normals = out_normals;
+    return job.run();
 }
 
 bool SweepJob::validate() const {
@@ -391,9 +443,12 @@ bool SweepJob::validate() const {
     const Scene& scene = asset->scene;
     if (instance >= scene.instances.size() || instance >= rig->first_primitive.size()) return false;
     const MeshInstance& inst = scene.instances[instance];
-    if (primitive >= scene.meshes[inst.mesh].primitives.size()) return false;
+    if (primitive >= scene.meshes[inst.mesh].primitives.size() ||
+        rig->first_primitive[instance] + primitive >= rig->primitives.size())
+        return false;
     const size_t n = scene.meshes[inst.mesh].primitives[primitive].positions.size();
     return first <= n && count <= n - first && state->limbs.size() == asset->limbs.size() &&
+           state->sections.size() == asset->limbs.size() * kSectionsPerLimb &&
            pose->models.size() == scene.skeleton.size() &&
            size_t(inst.weights_offset) + inst.weights_count <= pose->weights.size();
 }
@@ -403,31 +458,35 @@ bool SweepJob::run() const {
     const Scene& scene = asset->scene;
     const MeshInstance& inst = scene.instances[instance];
     const Primitive& prim = scene.meshes[inst.mesh].primitives[primitive];
-    auto out_at = [](VertexOutput o, size_t i) { return element(o, i); };
+    const SweepRig::Binding& binding = rig->primitives[rig->first_primitive[instance] + primitive];
+    const detail::Window skinned = {binding.skinned, first, count};
 
-    // Morph targets for this range only, into the outputs, which the skinning then reads in place.
+    // Morph targets for the skinned vertices of this range, into the outputs, which the skinning
+    // then reads in place. The sweep does not morph.
     const float* weights = pose->weights.data() + inst.weights_offset;
     bool morphed = false;
     for (uint32_t t = 0; t < inst.weights_count && t < prim.targets.size(); ++t)
         morphed |= weights[t] != 0.0f;
-    if (morphed) {
-        for (size_t v = first; v < first + count; ++v) {
-            glm::vec3 p = prim.positions[v], n = prim.normals[v];
-            for (uint32_t t = 0; t < prim.targets.size(); ++t) {
-                if (weights[t] == 0.0f) continue;
-                if (!prim.targets[t].positions.empty())
-                    p += weights[t] * prim.targets[t].positions[v];
-                if (!prim.targets[t].normals.empty()) n += weights[t] * prim.targets[t].normals[v];
+    if (morphed)
+        skinned.for_each([&](size_t begin, size_t end) {
+            for (size_t v = first + begin; v < first + end; ++v) {
+                glm::vec3 p = prim.positions[v], n = prim.normals[v];
+                for (uint32_t t = 0; t < prim.targets.size(); ++t) {
+                    if (weights[t] == 0.0f) continue;
+                    if (!prim.targets[t].positions.empty())
+                        p += weights[t] * prim.targets[t].positions[v];
+                    if (!prim.targets[t].normals.empty())
+                        n += weights[t] * prim.targets[t].normals[v];
+                }
+                float* po = element(out_positions, v);
+                po[0] = p.x, po[1] = p.y, po[2] = p.z;
+                if (out_normals.data) {
+                    n /= std::max(glm::length(n), 1e-20f);
+                    float* no = element(out_normals, v);
+                    no[0] = n.x, no[1] = n.y, no[2] = n.z;
+                }
             }
-            float* po = out_at(out_positions, v);
-            po[0] = p.x, po[1] = p.y, po[2] = p.z;
-            if (out_normals.data) {
-                n /= std::max(glm::length(n), 1e-20f);
-                float* no = out_at(out_normals, v);
-                no[0] = n.x, no[1] = n.y, no[2] = n.z;
-            }
-        }
-    }
+        });
     SkinningJob skin;
     if (inst.skin >= 0) {
         skin.joint_matrices =
@@ -443,8 +502,8 @@ bool SweepJob::run() const {
         skin.influences = 0;
     }
     skin.vertex_count = count;
-    skin.out_positions = {out_at(out_positions, first), out_positions.stride};
-    skin.out_normals = {out_normals.data ? out_at(out_normals, first) : nullptr,
+    skin.out_positions = {element(out_positions, first), out_positions.stride};
+    skin.out_normals = {out_normals.data ? element(out_normals, first) : nullptr,
                         out_normals.stride};
     if (morphed) {
         skin.in_positions = {skin.out_positions.data, out_positions.stride};
@@ -453,19 +512,18 @@ bool SweepJob::run() const {
         skin.in_positions = {&prim.positions[first].x, sizeof(glm::vec3)};
         skin.in_normals = {out_normals.data ? &prim.normals[first].x : nullptr, sizeof(glm::vec3)};
     }
-    if (count > 0 && !skin.run()) return false;
+    if (count > 0 && !detail::skin_window(skin, skinned)) return false;
 
-    const std::vector<SweepRig::Vertex>& list =
-        rig->primitives[rig->first_primitive[instance] + primitive];
-    auto local_less = [](const SweepRig::Vertex& v, size_t local) { return v.local < local; };
-    // Indices, not dereferenced iterators: the range may hold no limb vertex at all.
-    const SweepRig::Vertex* begin =
-        list.data() +
-        (std::lower_bound(list.begin(), list.end(), first, local_less) - list.begin());
-    const SweepRig::Vertex* end =
-        list.data() +
-        (std::lower_bound(list.begin(), list.end(), first + count, local_less) - list.begin());
-    sweep_vertices(*asset, *rig, *state, begin, end, out_positions, out_normals);
+    const SectionTransform* table = state->sections.data();
+    const auto [swept_begin, swept_end] = entries_in(
+        binding.swept_local, [](uint32_t local) { return local; }, first, first + count);
+    detail::blend_sections(table, binding.swept.data() + swept_begin,
+                           binding.swept_local.data() + swept_begin, swept_end - swept_begin,
+                           out_positions, out_normals);
+    const auto [seam_begin, seam_end] = entries_in(
+        binding.seams, [](const SweepRig::SeamVertex& v) { return v.local; }, first, first + count);
+    detail::blend_seams(table, binding.seams.data() + seam_begin, seam_end - seam_begin,
+                        out_positions, out_normals);
     return true;
 }
 

@@ -2,7 +2,9 @@
 // jobs share.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -31,5 +33,27 @@ inline glm::vec3 cofactor_normal(const glm::mat3& m, const glm::vec3& n) {
     const glm::vec3 r = c0 * n.x + c1 * n.y + c2 * n.z;
     return glm::dot(m[0], c0) < 0.0f ? -r : r;
 }
+
+// The sorted, disjoint `ranges` of a primitive as seen by a job over its vertices
+// [offset, offset + count): for_each(f) calls f(begin, end) for the parts inside, relative to
+// offset, in order.
+struct Window {
+    Span<const VertexRange> ranges;
+    size_t offset = 0, count = 0;
+
+    template <typename F>
+    void for_each(F&& f) const {
+        for (const VertexRange& r : ranges) {
+            const size_t begin = std::max<size_t>(r.begin, offset),
+                         end = std::min<size_t>(r.end, offset + count);
+            if (begin < end) f(begin - offset, end - offset);
+        }
+    }
+};
+
+// SkinningJob::run for the vertices of `window` only (job.vertex_count == window.count): the
+// joint palette is built once for all its parts. False, writing nothing, if the job does not
+// validate.
+bool skin_window(const SkinningJob& job, const Window& window);
 
 }  // namespace sweepskin::detail

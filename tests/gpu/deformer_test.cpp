@@ -43,7 +43,7 @@ Frame cpu_frame(const Scene& scene, const ScenePose& pose, const SweepAsset* ass
             sp.resize(n), sn.resize(n);
             const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
             EXPECT_TRUE(
-                state ? deform_primitive_sweep(*asset, *rig, pose, *state, i, p, sp, sn, op, on)
+                state ? deform_primitive_sweep(*asset, *rig, pose, *state, i, p, op, on)
                       : deform_primitive(scene, pose, i, p, sp, sn, op, on));
             first += n;
         }

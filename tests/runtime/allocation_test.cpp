@@ -107,7 +107,7 @@ TEST(Allocation, SweepFrameDoesNotAllocate) {
     state.keep_volume = true;
     ScenePose pose = make_pose(asset.scene);
     const size_t n = asset.scene.meshes[0].primitives[0].positions.size();
-    std::vector<glm::vec3> scratch_p(n), scratch_n(n), out_p(n), out_n(n);
+    std::vector<glm::vec3> out_p(n), out_n(n);
     const int32_t elbow = asset.scene.skeleton.find("lowerarm.l");
     set_bind_pose(asset.scene, pose);
     const std::vector<Transform> bind_locals = pose.locals;
@@ -118,8 +118,8 @@ TEST(Allocation, SweepFrameDoesNotAllocate) {
             glm::angleAxis(0.15f * float(frame), glm::vec3(0, 0, 1)) * pose.locals[elbow].rotation;
         update_matrices(asset.scene, pose);
         update_sweep(asset, rig, pose, state);
-        ASSERT_TRUE(deform_primitive_sweep(asset, rig, pose, state, 0, 0, scratch_p, scratch_n,
-                                           {&out_p[0].x}, {&out_n[0].x}));
+        ASSERT_TRUE(
+            deform_primitive_sweep(asset, rig, pose, state, 0, 0, {&out_p[0].x}, {&out_n[0].x}));
     }
     EXPECT_EQ(g_allocations.load(), before);
     EXPECT_GT(state.bulge[0], 0.0f);  // the elbow was bent and the volume option did work

@@ -43,7 +43,7 @@ Frame deform(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose
             sp.resize(n), sn.resize(n);
             const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
             EXPECT_TRUE(state
-                            ? deform_primitive_sweep(asset, rig, pose, *state, i, p, sp, sn, op, on)
+                            ? deform_primitive_sweep(asset, rig, pose, *state, i, p, op, on)
                             : deform_primitive(asset.scene, pose, i, p, sp, sn, op, on));
             first += n;
         }
@@ -178,7 +178,7 @@ TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
     }
 }
 
-TEST(SweepDeformer, ScaleControlsMoveTheSurfaceAlongTheRays) {
+TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
@@ -187,8 +187,9 @@ TEST(SweepDeformer, ScaleControlsMoveTheSurfaceAlongTheRays) {
     const std::vector<size_t> ids = mid_forearm(deform(asset, rig, p.pose, &p.state), arm);
     const std::vector<float> r0 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     p.state.controls[0].scale = 1.2f;
+    update_sweep(asset, rig, p.pose, p.state);  // which reads the controls
     const std::vector<float> r1 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
-    // The bump is a displacement, so the surface grows by 20 % of the ellipse, not of the bump.
+    // Each section grows by 20 % about its ellipse's center, near the bone on this forearm.
     for (size_t i = 0; i < r0.size(); ++i) {
         EXPECT_GT(r1[i], 1.15f * r0[i]);
         EXPECT_LT(r1[i], 1.25f * r0[i]);
@@ -196,6 +197,7 @@ TEST(SweepDeformer, ScaleControlsMoveTheSurfaceAlongTheRays) {
     // The other limbs are untouched.
     p.state.controls[0].scale = 1.0f;
     p.state.controls[1].scale = 0.8f;
+    update_sweep(asset, rig, p.pose, p.state);
     const std::vector<float> r2 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     EXPECT_EQ(r2, r0);
 }

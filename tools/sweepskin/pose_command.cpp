@@ -166,7 +166,7 @@ void run_pose(const PoseOptions& o) {
         update_sweep(asset, rig, pose, state);
         posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3> sp,
                                            Span<glm::vec3> sn, VertexOutput op, VertexOutput on) {
-            return deform_primitive_sweep(asset, rig, pose, state, i, p, sp, sn, op, on);
+            return deform_primitive_sweep(asset, rig, pose, state, i, p, op, on);
         });
     } else {
         const Skinning skinning = o.mode == "dqs" ? Skinning::dual_quaternion : Skinning::linear;

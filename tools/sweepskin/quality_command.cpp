@@ -67,7 +67,7 @@ const Deformer kDeformers[] = {
     {"sweep",
      [](const Frame& f, size_t i, size_t p, Span<glm::vec3> sp, Span<glm::vec3> sn, VertexOutput op,
         VertexOutput on) {
-         return deform_primitive_sweep(f.asset, f.rig, f.pose, f.state, i, p, sp, sn, op, on);
+         return deform_primitive_sweep(f.asset, f.rig, f.pose, f.state, i, p, op, on);
      }},
     kLinearBlend,
     {"dqs",

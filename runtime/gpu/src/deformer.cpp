@@ -55,9 +55,6 @@ void finish_dispatch() {
 void copy3(float out[3], const glm::vec3& v) {
     out[0] = v.x, out[1] = v.y, out[2] = v.z;
 }
-void copy4(float out[4], const glm::vec3& v, float w) {
-    copy3(out, v), out[3] = w;
-}
 
 std::string where(size_t instance, size_t primitive) {
     return "primitive " + std::to_string(primitive) + " of instance " + std::to_string(instance);
@@ -81,7 +78,6 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
         weight_count_ = other.weight_count_, limb_count_ = other.limb_count_;
         first_primitive_ = std::move(other.first_primitive_);
         primitive_first_ = std::move(other.primitive_first_);
-        rest_lengths_ = std::move(other.rest_lengths_);
     }
     return *this;
 }
@@ -208,15 +204,10 @@ bool Deformer::create_skinning(const Scene& scene, std::string* error) {
 }
 
 bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::string* error) {
-    sweep_program_ = compile_compute(
-        "sweep.comp", shaders::kSweepKernel,
-        "#define SECTIONS_PER_LIMB " + std::to_string(kSectionsPerLimb) + "u\n", error);
+    sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel, "", error);
     if (!sweep_program_) return false;
     limb_count_ = asset.limbs.size();
-    for (const Limb& limb : asset.limbs)
-        rest_lengths_.insert(rest_lengths_.end(), limb.rest_length, limb.rest_length + 2);
-    allocate(buffers_[kLimbs], limb_count_ * sizeof(layout::LimbFrame), GL_STREAM_DRAW);
-    allocate(buffers_[kSections], limb_count_ * kSectionsPerLimb * sizeof(layout::Section),
+    allocate(buffers_[kSections], limb_count_ * kSectionsPerLimb * sizeof(SectionTransform),
              GL_STREAM_DRAW);
     return update_rig(rig, error);
 }
@@ -227,32 +218,30 @@ bool Deformer::update_rig(const SweepRig& rig, std::string* error) {
         rig.sections.size() != limb_count_ * kSectionsPerLimb)
         return fail(error, "The sweep rig was not made for this asset (its sizes differ).");
     std::vector<layout::SweepVertex> vertices;
+    bool in_range = true;
     for (size_t k = 0; k < rig.primitives.size(); ++k) {
         const size_t end =
             k + 1 < primitive_first_.size() ? primitive_first_[k + 1] : vertex_count_;
-        for (const SweepRig::Vertex& v : rig.primitives[k]) {
-            if (v.limb >= limb_count_ || primitive_first_[k] + v.local >= end ||
-                v.section + 1 >= kSectionsPerLimb)
-                return fail(
-                    error, "The sweep rig was not made for this asset (a vertex is out of range).");
+        const auto add = [&](const SweepRig::BoundVertex& v, uint32_t local, float seam,
+                             float center_x, float center_y) {
+            in_range &= primitive_first_[k] + local < end &&
+                        v.section % kSectionsPerLimb + 1 < kSectionsPerLimb &&
+                        v.section < limb_count_ * kSectionsPerLimb;
             layout::SweepVertex g = {};
-            g.limb = v.limb, g.index = primitive_first_[k] + v.local, g.section = v.section;
-            g.section_weight = v.section_weight, g.s = v.s;
-            g.cos_phi = v.cos_phi, g.sin_phi = v.sin_phi, g.displacement = v.displacement;
-            g.semi_x = v.semi_x, g.semi_y = v.semi_y, g.center_x = v.center_x,
-            g.center_y = v.center_y;
-            g.plane_x = v.plane_x, g.plane_y = v.plane_y, g.shape = v.shape, g.seam = v.seam;
-            copy3(g.normal_in_frame, v.normal_in_frame);
-            g.section_x = rig.sections[v.limb * kSectionsPerLimb + v.section].x;
+            std::copy(v.q, v.q + 3, g.q), g.weight = v.weight;
+            std::copy(v.normal, v.normal + 3, g.normal), g.section = v.section;
+            g.index = primitive_first_[k] + local;
+            g.seam = seam, g.center_x = center_x, g.center_y = center_y;
             vertices.push_back(g);
-        }
+        };
+        const SweepRig::Binding& b = rig.primitives[k];
+        for (size_t i = 0; i < b.swept.size() && i < b.swept_local.size(); ++i)
+            add(b.swept[i], b.swept_local[i], 1.0f, 0.0f, 0.0f);
+        for (const SweepRig::SeamVertex& s : b.seams)
+            add(s.bound, s.local, s.seam, s.center_x, s.center_y);
     }
-    // The entries of a vertex bound to more than one limb side by side, in the order the CPU
-    // applies them (sweep.comp applies each run in one invocation).
-    std::stable_sort(vertices.begin(), vertices.end(),
-                     [](const layout::SweepVertex& a, const layout::SweepVertex& b) {
-                         return a.index < b.index;
-                     });
+    if (!in_range)
+        return fail(error, "The sweep rig was not made for this asset (a vertex is out of range).");
     sweep_vertex_count_ = vertices.size();
     upload(buffers_[kSweepVertices], vertices, GL_STATIC_DRAW);
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
@@ -290,58 +279,23 @@ bool Deformer::update(const ScenePose& pose) {
 
 bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode) {
     if (mode == Mode::lbs) return update(pose);
-    const size_t limbs = limb_count_;
-    if (!sweep_program_ || state.limbs.size() != limbs ||
-        state.sections.size() != limbs * kSectionsPerLimb || state.fan_first.size() != limbs ||
-        state.fan_last.size() != limbs || state.controls.size() != limbs ||
-        state.bulge.size() != limbs)
+    if (!sweep_program_ || state.limbs.size() != limb_count_ ||
+        state.sections.size() != limb_count_ * kSectionsPerLimb)
         return false;
     // The sweep reads the skinning at the seams: update()'s barrier orders the two kernels.
     if (!update(pose)) return false;
     if (sweep_vertex_count_ == 0) return true;
 
-    // Mapped with invalidation, so a frame still reading last frame's tables never stalls this.
-    constexpr GLbitfield kWrite = GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT;
-    glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kLimbs]);
-    auto* frames = static_cast<layout::LimbFrame*>(glMapBufferRange(
-        GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(limbs * sizeof(layout::LimbFrame)), kWrite));
-    if (!frames) return false;
-    for (size_t l = 0; l < limbs; ++l) {
-        const LimbPose& p = state.limbs[l];
-        const LimbControls& c = state.controls[l];
-        layout::LimbFrame& f = frames[l];
-        copy4(f.joint0, p.joint[0], p.length[0]);
-        copy4(f.joint1, p.joint[1], p.length[1]);
-        copy4(f.dir0, p.dir[0], rest_lengths_[2 * l]);
-        copy4(f.dir1, p.dir[1], rest_lengths_[2 * l + 1]);
-        copy4(f.frame_x0, p.frame_x[0], p.bend_angle);
-        copy4(f.frame_x1, p.frame_x[1], p.twist);
-        copy4(f.bend_axis, p.bend_axis, p.fan_half_length);
-        copy4(f.hinge, p.hinge, state.bulge[l]);
-        f.controls[0] = c.scale, f.controls[1] = c.scale_x, f.controls[2] = c.scale_y,
-        f.controls[3] = c.muscle;
-        f.fan[0] = state.fan_first[l], f.fan[1] = state.fan_last[l], f.fan[2] = f.fan[3] = 0;
-    }
-    glUnmapBuffer(GL_COPY_WRITE_BUFFER);
+    // Orphaned first, so that a frame still reading last frame's table never stalls this one.
+    const GLsizeiptr bytes = GLsizeiptr(state.sections.size() * sizeof(SectionTransform));
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kSections]);
-    auto* sections = static_cast<layout::Section*>(
-        glMapBufferRange(GL_COPY_WRITE_BUFFER, 0,
-                         GLsizeiptr(state.sections.size() * sizeof(layout::Section)), kWrite));
-    if (!sections) return false;
-    for (size_t k = 0; k < state.sections.size(); ++k) {
-        const SectionFrame& s = state.sections[k];
-        copy4(sections[k].origin, s.origin, s.along);
-        copy4(sections[k].x, s.x, s.turn_rate);
-        copy4(sections[k].y, s.y, 0.0f);
-        copy4(sections[k].normal, s.normal, 0.0f);
-    }
-    glUnmapBuffer(GL_COPY_WRITE_BUFFER);
+    glBufferData(GL_COPY_WRITE_BUFFER, bytes, nullptr, GL_STREAM_DRAW);
+    glBufferSubData(GL_COPY_WRITE_BUFFER, 0, bytes, state.sections.data());
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
     glUseProgram(sweep_program_);
-    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kLimbs], buffers_[kSections],
-                               buffers_[kOut]};
-    for (GLuint b = 0; b < 4; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
+    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kSections], buffers_[kOut]};
+    for (GLuint b = 0; b < 3; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
     glUniform1ui(0, GLuint(sweep_vertex_count_));
     dispatch(sweep_vertex_count_);
     finish_dispatch();

@@ -41,41 +41,17 @@ struct OutVertex {
     float position[3], normal[3];
 };
 
-// sweep.comp, binding 0: SweepRig::Vertex with its vertex's index in the output.
+// sweep.comp, binding 0: SweepRig::BoundVertex with its vertex's index in the output and, for a
+// SeamVertex, its seam weight and ellipse center (seam 1 for the others). Binding 1 holds the
+// frame's SectionTransform table as it is on the CPU (64 bytes an entry, std430 vec4 rows).
 struct SweepVertex {
-    uint32_t limb, index, section;
-    float section_weight;
-    float s, cos_phi, sin_phi, displacement;
-    float semi_x, semi_y, center_x, center_y;
-    float plane_x, plane_y, shape, seam;
-    float normal_in_frame[3];
-    float section_x;  // SweepRig::sections' centroid x of its table entry (the volume option)
-};
-
-// sweep.comp, binding 1: per limb and frame, LimbPose with what its kernel needs beside it.
-struct LimbFrame {
-    float joint0[4];     // w: posed length of the upper bone
-    float joint1[4];     // w: posed length of the lower bone
-    float dir0[4];       // w: rest length of the upper bone
-    float dir1[4];       // w: rest length of the lower bone
-    float frame_x0[4];   // w: bend angle
-    float frame_x1[4];   // w: twist
-    float bend_axis[4];  // w: fan half length
-    float hinge[4];      // w: SweepState::bulge
-    float controls[4];   // scale, scale_x, scale_y, muscle
-    uint32_t fan[4];     // fan_first, fan_last, unused, unused
-};
-
-// sweep.comp, binding 2: SectionFrame.
-struct Section {
-    float origin[4];  // w: along
-    float x[4];       // w: turn_rate
-    float y[4];
-    float normal[4];
+    float q[3], weight;
+    float normal[3];
+    uint32_t section, index;
+    float seam, center_x, center_y;
 };
 
 static_assert(sizeof(RestVertex) == 32 && sizeof(PrimitiveInfo) == 32 && sizeof(Influence) == 8 &&
-              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 80 &&
-              sizeof(LimbFrame) == 160 && sizeof(Section) == 64);
+              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 48);
 
 }  // namespace sweepskin::gpu::layout

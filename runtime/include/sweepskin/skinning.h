@@ -20,6 +20,11 @@ struct VertexOutput {
     size_t stride = 3 * sizeof(float);
 };
 
+// Vertices [begin, end) of a primitive.
+struct VertexRange {
+    uint32_t begin, end;
+};
+
 // out = sum_k w_k * M[j_k] * in for positions; normals use the blended matrix's cofactor (the
 // inverse transpose up to scale) and are renormalized, so non-uniform scale and mirroring keep
 // them perpendicular and outward. Validate once, then run per frame: run() never allocates or

@@ -17,48 +17,88 @@
 
 #include "sweepskin/asset.h"
 #include "sweepskin/scene.h"
+#include "sweepskin/skinning.h"
 
 namespace sweepskin {
 
-// Shape controls of one limb's moving ellipse (the paper's Figure 7).
+// Shape controls of one limb's moving ellipse (the paper's Figure 7). They scale each
+// cross-section about its ellipse's center, surface detail with it.
 struct LimbControls {
     float scale = 1.0f;                    // uniform: 1.2 is 20 % fatter, 0.8 thinner
     float scale_x = 1.0f, scale_y = 1.0f;  // per axis of the plane frame
     float muscle = 0.0f;  // extra scale in the middle of each bone, fading to none at the joints
 };
 
-// Cross-section planes are sampled this many times along each limb per frame and interpolated
-// per vertex (the paper samples the moving ellipse "more densely when the angle gets more
-// acute"; a fixed dense table is simpler and cheaper per vertex).
+// Cross-section planes are sampled this many times along each limb per frame, and every limb
+// vertex blends the two entries around its rest plane: the sweep is two-influence skinning over a
+// per-frame palette of posed sections, as fast as skinning. The samples are dense enough that
+// the blend's chords stay within 0.1 % of the limb's radius in a 150-degree bend fan (the paper
+// samples "more densely when the angle gets more acute"; a fixed dense table is simpler).
 constexpr uint32_t kSectionsPerLimb = 64;
 
-// What the runtime precomputes from an asset: per bound vertex its plane, ray and displacement
-// (the lattice evaluated once: the cached fast path) and its rest normal in the plane's frame.
+// A posed cross-section of the per-frame table, with the limb's controls and volume bulge in it,
+// as the vertex kernels read it (one 64-byte row; the GPU's std430 layout too). A vertex with
+// coordinates q in its rest plane lands at origin + q.x x + q.y y + q.z c normal, and its normal
+// goes through the cofactor of (x, y, c normal), where c = stretch0 + stretch_x q.x +
+// stretch_y q.y is the stretch across the planes: the bone's on straight parts, in the bend fan
+// the planes' turn times the distance from the hinge line.
+struct SectionTransform {
+    glm::vec3 x;
+    float stretch0;
+    glm::vec3 y;
+    float stretch_x;
+    glm::vec3 normal;
+    float stretch_y;
+    glm::vec3 origin;
+    float unused;
+};
+
+// What the runtime precomputes from an asset (the lattices evaluated once: the cached fast path).
 struct SweepRig {
-    struct Vertex {
-        uint32_t limb;         // index in asset.limbs
-        uint32_t local;        // index within its primitive
-        float s;               // rest arc length of its plane
-        uint32_t section;      // the table entry at or below s (see kSectionsPerLimb)
-        float section_weight;  // of the next entry
-        float cos_phi, sin_phi;
-        float displacement;    // lattice + residual
-        float semi_x, semi_y;  // the ellipse at s
+    // A limb vertex: its coordinates in the plane interpolated between table entries `section`
+    // and section + 1 at the bind pose (weight of the second: `weight`), so that the bind pose
+    // gives back the source mesh, and its rest normal in that frame. 32 bytes, as kernels load it.
+    struct BoundVertex {
+        float q[3];
+        float weight;
+        float normal[3];
+        uint32_t section;  // limb * kSectionsPerLimb + entry
+    };
+    // A limb vertex in the seam band at the torso cut, blended into the skinning about the
+    // ellipse's center (in the coordinates of q) by `seam`: 0 at the cut, 1 inside the limb.
+    struct SeamVertex {
+        BoundVertex bound;
+        uint32_t local;  // index in its primitive
+        float seam;
         float center_x, center_y;
-        float plane_x, plane_y;     // its rest position in the plane frame (unscaled ellipse)
-        float shape;                // 0..1: where the "muscle" control acts (mid-bone)
-        float seam;                 // 0 at the torso cut, 1 inside the limb: weight of the sweep
-        glm::vec3 normal_in_frame;  // rest normal in (x, y, stretch * normal) of its rest plane
+    };
+    // One (instance, primitive). A vertex bound to two limbs keeps the binding deeper inside its
+    // limb (the larger seam weight).
+    struct Binding {
+        std::vector<BoundVertex> swept;     // vertices on the sweep alone, by index
+        std::vector<uint32_t> swept_local;  // their indices in the primitive
+        std::vector<SeamVertex> seams;      // by index
+        std::vector<VertexRange> skinned;   // runs of vertices that skinning moves: not bound, or seams
     };
     std::vector<glm::mat4> bind_models;  // per skeleton node
     std::vector<LimbPose> rest_limbs;    // per limb, at the bind pose
-    // Per limb, kSectionsPerLimb entries: the rest cross-section its vertices sample (centroid x,
-    // y in the plane frame; area), which the volume option keeps.
-    std::vector<glm::vec3> sections;
-    std::vector<uint32_t> first_primitive;        // per instance: its first entry in `primitives`
-    std::vector<std::vector<Vertex>> primitives;  // bound vertices of each (instance, primitive)
-    // Per limb, per LimbVertex: where its Vertex is (primitive entry, index in it).
-    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> slots;
+    // Per limb, kSectionsPerLimb entries: what each frame's table needs of the rest sections (the
+    // ellipse's center and the muscle control's weight there) and the cross-section the limb's
+    // vertices sample (centroid in the plane frame, area), which the volume option keeps.
+    struct RestSection {
+        float center_x, center_y, muscle;
+        float centroid_x, centroid_y, area;
+    };
+    std::vector<RestSection> sections;
+    std::vector<uint32_t> first_primitive;  // per instance: its first entry in `primitives`
+    std::vector<Binding> primitives;        // per (instance, primitive)
+    // Per limb, per LimbVertex: its primitive entry and index in `swept` (or in `seams`, with
+    // kSeamSlot set); kUnboundSlot where the vertex is bound to another limb instead.
+    struct Slot {
+        uint32_t primitive, index;
+    };
+    static constexpr uint32_t kSeamSlot = 0x80000000u, kUnboundSlot = 0xFFFFFFFFu;
+    std::vector<std::vector<Slot>> slots;
 };
 
 SweepRig make_sweep_rig(const SweepAsset& asset);
@@ -72,11 +112,8 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
 
 struct SweepState {
     std::vector<LimbPose> limbs;
-    std::vector<SectionFrame> sections;  // kSectionsPerLimb per limb, s_begin..s_end
-    // Per limb: table entries k with fan_first <= k < fan_last have the bend fan between k and
-    // k + 1; vertices there get their plane exactly rather than interpolated.
-    std::vector<uint32_t> fan_first, fan_last;
-    std::vector<LimbControls> controls;  // one per limb; edit freely between frames
+    std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
+    std::vector<LimbControls> controls;  // one per limb, read by update_sweep
     bool keep_volume = false;            // bulge the bend region so each limb keeps its volume
     std::vector<float> bulge;            // per limb: the volume-keeping gain of this frame
 };
@@ -87,17 +124,18 @@ SweepState make_sweep_state(const SweepAsset& asset);
 void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                   SweepState& state);
 
-// World-space positions and normals of one primitive: linear blend skinning for all vertices,
-// then the sweep for its limb vertices. Buffers as for deform_primitive.
+// World-space positions and normals of one primitive into caller-owned streams with
+// primitive.positions.size() entries: the sweep for its limb vertices, linear blend skinning (with
+// morph targets) for the others, both across the seam bands. SweepJob over the whole primitive.
 bool deform_primitive_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                             const SweepState& state, size_t instance, size_t primitive,
-                            Span<glm::vec3> scratch_positions, Span<glm::vec3> scratch_normals,
                             VertexOutput out_positions, VertexOutput out_normals);
 
 // The same over a range of one primitive's vertices, as a job (ozz-animation style): split a
 // primitive across threads by giving each job its own [first, first + count). The output
-// streams cover the whole primitive; a job writes only its range. Morph targets are applied in
-// the outputs, so no scratch is needed.
+// streams cover the whole primitive; a job writes only its range, and ranges on threads give
+// exactly what one job over the primitive gives. Morph targets are applied in the outputs (to the
+// skinned vertices: the sweep does not morph), so no scratch is needed.
 struct SweepJob {
     const SweepAsset* asset = nullptr;
     const SweepRig* rig = nullptr;

@@ -5,8 +5,8 @@
 //
 // Static data (rest mesh, skin weights, morph targets, the sweep rig's per-vertex data) is
 // uploaded once by create(); update() uploads only what the pose changes — the skin and node
-// matrices and morph weights of the ScenePose, and for the sweep each limb's LimbPose, controls
-// and section table of the SweepState — then dispatches one kernel over all vertices (skinning)
+// matrices and morph weights of the ScenePose, and for the sweep the SweepState's section table
+// (controls and volume included) — then dispatches one kernel over all vertices (skinning)
 // and, in sweep mode, one over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
@@ -94,7 +94,6 @@ class Deformer {
         kWeights,
         kOut,
         kSweepVertices,
-        kLimbs,
         kSections,
         kBufferCount
     };
@@ -109,7 +108,6 @@ class Deformer {
     size_t skin_matrix_count_ = 0, model_count_ = 0, weight_count_ = 0, limb_count_ = 0;
     std::vector<uint32_t> first_primitive_;  // per instance, its first entry in primitive_first_
     std::vector<uint32_t> primitive_first_;  // per (instance, primitive): its first vertex
-    std::vector<float> rest_lengths_;        // Limb::rest_length, 2 per limb
 };
 
 }  // namespace sweepskin::gpu

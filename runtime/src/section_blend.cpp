@@ -1,0 +1,256 @@
+// The sweep's vertex kernels (Hyun et al. §4.6): each limb vertex moves with the two posed
+// cross-sections around its rest plane, as in skinning with two influences (the SoA layout of
+// skinning.cpp, simd.h), and its normal goes through the cofactor of the blended frame with the
+// stretch across the planes in its third column (DESIGN §5: normals of the deformed surface).
+// In the seam bands the result is blended into the skinning about the ellipse's center.
+#include "section_blend.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+
+#include "simd.h"
+#include "vertex_stream.h"
+
+namespace sweepskin::detail {
+namespace {
+
+constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
+
+static_assert(sizeof(SectionTransform) == 64 && sizeof(SweepRig::BoundVertex) == 32,
+              "the kernels read sections as four rows and vertices as two of four floats");
+
+}  // namespace
+
+SectionTransform interpolate_section(const SectionTransform* table,
+                                     const SweepRig::BoundVertex& v) {
+    const float* a = &table[v.section].x.x;
+    const float* b = a + 16;
+    float r[16];
+    for (int i = 0; i < 16; ++i) r[i] = a[i] + v.weight * (b[i] - a[i]);
+    SectionTransform t;
+    std::memcpy(&t, r, sizeof(t));
+    return t;
+}
+
+#if defined(__SSE2__)
+
+namespace {
+
+// Four vertices' interpolated sections and their posed positions and normals, one per lane.
+struct Lanes {
+    Soa3 x, y, normal, origin;
+    Soa3 p, n;
+};
+
+// Lanes for vertices[0..3]; a tail block repeats its last vertex in the spare lanes.
+inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* const vertex[4]) {
+    __m128 rows[4][4], vq[4], vn[4];
+    for (size_t i = 0; i < 4; ++i) {
+        const SweepRig::BoundVertex& v = *vertex[i];
+        const float* a = &table[v.section].x.x;
+        const __m128 w = _mm_set1_ps(v.weight);
+        for (int r = 0; r < 4; ++r) {
+            const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 16 + 4 * r);
+            rows[r][i] = madd(w, _mm_sub_ps(rb, ra), ra);
+        }
+        vq[i] = _mm_loadu_ps(v.q), vn[i] = _mm_loadu_ps(v.normal);
+    }
+    // Lanes: rows[0] -> x.xyz, stretch0; rows[1] -> y.xyz, stretch_x; rows[2] -> normal.xyz,
+    // stretch_y; rows[3] -> origin.xyz; vq -> q.xyz, weight; vn -> normal.xyz, section.
+    for (int r = 0; r < 4; ++r) _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
+    _MM_TRANSPOSE4_PS(vq[0], vq[1], vq[2], vq[3]);
+    _MM_TRANSPOSE4_PS(vn[0], vn[1], vn[2], vn[3]);
+    Lanes l;
+    l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
+    l.normal = {rows[2][0], rows[2][1], rows[2][2]};
+    l.origin = {rows[3][0], rows[3][1], rows[3][2]};
+    const Soa3 q = {vq[0], vq[1], vq[2]};
+    const __m128 stretch = _mm_max_ps(madd(rows[2][3], q.y, madd(rows[1][3], q.x, rows[0][3])),
+                                      _mm_set1_ps(kMinStretch));
+    const Soa3 across = {_mm_mul_ps(stretch, l.normal.x), _mm_mul_ps(stretch, l.normal.y),
+                         _mm_mul_ps(stretch, l.normal.z)};
+    l.p = {madd(q.z, across.x, madd(q.y, l.y.x, madd(q.x, l.x.x, l.origin.x))),
+           madd(q.z, across.y, madd(q.y, l.y.y, madd(q.x, l.x.y, l.origin.y))),
+           madd(q.z, across.z, madd(q.y, l.y.z, madd(q.x, l.x.z, l.origin.z)))};
+    l.n = cofactor_normal4(l.x, l.y, across, {vn[0], vn[1], vn[2]});
+    return l;
+}
+
+char* at(VertexOutput out, uint32_t i) {
+    return reinterpret_cast<char*>(out.data) + i * out.stride;
+}
+
+// Lanes 0..n-1 of `s` to elements local[0..n-1] of `out`: four consecutive elements as one
+// block (the common case: limb vertices come in runs), others one by one.
+inline void scatter(const Soa3& s, const uint32_t local[4], size_t n, VertexOutput out) {
+    if (n == 4 && local[1] == local[0] + 1 && local[2] == local[0] + 2 &&
+        local[3] == local[0] + 3) {
+        store4(at(out, local[0]), out.stride, s);
+        return;
+    }
+    __m128 v[4] = {s.x, s.y, s.z, _mm_setzero_ps()};
+    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
+    for (size_t i = 0; i < n; ++i) store3(at(out, local[i]), v[i]);
+}
+
+// Elements local[0..3] of `out` as lanes.
+inline Soa3 gather(const uint32_t local[4], VertexOutput out) {
+    __m128 v[4];
+    for (int i = 0; i < 4; ++i) v[i] = load3(at(out, local[i]));
+    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
+    return {v[0], v[1], v[2]};
+}
+
+inline __m128 dot(const Soa3& a, const Soa3& b) {
+    return madd(a.z, b.z, madd(a.y, b.y, _mm_mul_ps(a.x, b.x)));
+}
+inline Soa3 scaled(const Soa3& a, __m128 s) {
+    return {_mm_mul_ps(a.x, s), _mm_mul_ps(a.y, s), _mm_mul_ps(a.z, s)};
+}
+inline Soa3 plus(const Soa3& a, const Soa3& b) {
+    return {_mm_add_ps(a.x, b.x), _mm_add_ps(a.y, b.y), _mm_add_ps(a.z, b.z)};
+}
+inline Soa3 minus(const Soa3& a, const Soa3& b) {
+    return {_mm_sub_ps(a.x, b.x), _mm_sub_ps(a.y, b.y), _mm_sub_ps(a.z, b.z)};
+}
+inline __m128 lerp(__m128 a, __m128 b, __m128 w) {
+    return madd(w, _mm_sub_ps(b, a), a);
+}
+inline Soa3 lerp(const Soa3& a, const Soa3& b, __m128 w) {
+    return {lerp(a.x, b.x, w), lerp(a.y, b.y, w), lerp(a.z, b.z, w)};
+}
+// a / |a| where |a| > floor, else `otherwise`.
+inline Soa3 unit_or(const Soa3& a, float floor, const Soa3& otherwise) {
+    const __m128 len = _mm_sqrt_ps(dot(a, a));
+    const __m128 ok = _mm_cmpgt_ps(len, _mm_set1_ps(floor));
+    const Soa3 u = scaled(a, _mm_div_ps(_mm_set1_ps(1.0f), _mm_max_ps(len, _mm_set1_ps(floor))));
+    const auto pick = [ok](__m128 x, __m128 y) {
+        return _mm_or_ps(_mm_and_ps(ok, x), _mm_andnot_ps(ok, y));
+    };
+    return {pick(u.x, otherwise.x), pick(u.y, otherwise.y), pick(u.z, otherwise.z)};
+}
+
+}  // namespace
+
+SWEEPSKIN_KERNEL void blend_sections(const SectionTransform* table,
+                                     const SweepRig::BoundVertex* vertices, const uint32_t* locals,
+                                     size_t count, VertexOutput out_positions,
+                                     VertexOutput out_normals) {
+    for (size_t v = 0; v < count; v += 4) {
+        const size_t n = std::min<size_t>(4, count - v);
+        const SweepRig::BoundVertex* lane[4];
+        for (size_t i = 0; i < 4; ++i) lane[i] = &vertices[v + std::min(i, n - 1)];
+        const Lanes l = blend4(table, lane);
+        scatter(l.p, locals + v, n, out_positions);
+        if (out_normals.data) scatter(l.n, locals + v, n, out_normals);
+    }
+}
+
+SWEEPSKIN_KERNEL void blend_seams(const SectionTransform* table,
+                                  const SweepRig::SeamVertex* vertices, size_t count,
+                                  VertexOutput out_positions, VertexOutput out_normals) {
+    const Soa3 zero = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    for (size_t v = 0; v < count; v += 4) {
+        const size_t n = std::min<size_t>(4, count - v);
+        const SweepRig::BoundVertex* lane[4];
+        uint32_t local[4];
+        alignas(16) float seam[4], center_x[4], center_y[4];
+        for (size_t i = 0; i < 4; ++i) {
+            const SweepRig::SeamVertex& s = vertices[v + std::min(i, n - 1)];
+            lane[i] = &s.bound, local[i] = s.local;
+            seam[i] = s.seam, center_x[i] = s.center_x, center_y[i] = s.center_y;
+        }
+        const Lanes l = blend4(table, lane);
+        const __m128 w = _mm_load_ps(seam);
+        // About the ellipse's center: along its axis and radius linearly, around it by the
+        // shorter turn, so that the surface keeps its girth across the band.
+        const Soa3 center = plus(
+            l.origin, plus(scaled(l.x, _mm_load_ps(center_x)), scaled(l.y, _mm_load_ps(center_y))));
+        const Soa3 axis = unit_or(l.normal, 0.0f, zero);
+        const Soa3 from = minus(gather(local, out_positions), center), to = minus(l.p, center);
+        const __m128 a0 = dot(from, axis), a1 = dot(to, axis);
+        const Soa3 e0 = minus(from, scaled(axis, a0)), e1 = minus(to, scaled(axis, a1));
+        const __m128 r0 = _mm_sqrt_ps(dot(e0, e0)), r1 = _mm_sqrt_ps(dot(e1, e1));
+        const __m128 tiny = _mm_set1_ps(1e-20f), one = _mm_set1_ps(1.0f);
+        const Soa3 around = unit_or(lerp(scaled(e0, _mm_div_ps(one, _mm_max_ps(r0, tiny))),
+                                         scaled(e1, _mm_div_ps(one, _mm_max_ps(r1, tiny))), w),
+                                    1e-6f, zero);
+        const Soa3 p =
+            plus(center, plus(scaled(axis, lerp(a0, a1, w)), scaled(around, lerp(r0, r1, w))));
+        scatter(p, local, n, out_positions);
+        if (out_normals.data)
+            scatter(unit_or(lerp(gather(local, out_normals), l.n, w), 1e-20f, l.n), local, n,
+                    out_normals);
+    }
+}
+
+#else  // portable scalar fallback: the same arithmetic one vertex at a time
+
+namespace {
+
+float* at(VertexOutput out, uint32_t i) {
+    return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
+}
+
+glm::vec3 unit_or(const glm::vec3& a, float floor, const glm::vec3& otherwise) {
+    const float len = glm::length(a);
+    return len > floor ? a / len : otherwise;
+}
+
+// The posed position and normal of v on its interpolated section t.
+void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
+                   glm::vec3* n) {
+    const float stretch =
+        std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
+    const glm::vec3 across = stretch * t.normal;
+    *p = t.origin + v.q[0] * t.x + v.q[1] * t.y + v.q[2] * across;
+    const glm::vec3 rest(v.normal[0], v.normal[1], v.normal[2]);
+    *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), rest), 0.0f, rest);
+}
+
+}  // namespace
+
+void blend_sections(const SectionTransform* table, const SweepRig::BoundVertex* vertices,
+                    const uint32_t* locals, size_t count, VertexOutput out_positions,
+                    VertexOutput out_normals) {
+    for (size_t i = 0; i < count; ++i) {
+        glm::vec3 p, n;
+        blend_section(interpolate_section(table, vertices[i]), vertices[i], &p, &n);
+        std::memcpy(at(out_positions, locals[i]), &p.x, kFloat3);
+        if (out_normals.data) std::memcpy(at(out_normals, locals[i]), &n.x, kFloat3);
+    }
+}
+
+void blend_seams(const SectionTransform* table, const SweepRig::SeamVertex* vertices, size_t count,
+                 VertexOutput out_positions, VertexOutput out_normals) {
+    for (size_t i = 0; i < count; ++i) {
+        const SweepRig::SeamVertex& v = vertices[i];
+        const SectionTransform t = interpolate_section(table, v.bound);
+        glm::vec3 p, n;
+        blend_section(t, v.bound, &p, &n);
+        const glm::vec3 center = t.origin + v.center_x * t.x + v.center_y * t.y;
+        const glm::vec3 axis = unit_or(t.normal, 0.0f, glm::vec3(0.0f));
+        float* po = at(out_positions, v.local);
+        const glm::vec3 from = glm::vec3(po[0], po[1], po[2]) - center, to = p - center;
+        const float a0 = glm::dot(from, axis), a1 = glm::dot(to, axis);
+        const glm::vec3 e0 = from - a0 * axis, e1 = to - a1 * axis;
+        const float r0 = glm::length(e0), r1 = glm::length(e1);
+        const glm::vec3 around =
+            unit_or(glm::mix(e0 / std::max(r0, 1e-20f), e1 / std::max(r1, 1e-20f), v.seam), 1e-6f,
+                    glm::vec3(0.0f));
+        p = center + glm::mix(a0, a1, v.seam) * axis + glm::mix(r0, r1, v.seam) * around;
+        std::memcpy(po, &p.x, kFloat3);
+        if (out_normals.data) {
+            float* no = at(out_normals, v.local);
+            n = unit_or(glm::mix(glm::vec3(no[0], no[1], no[2]), n, v.seam), 1e-20f, n);
+            std::memcpy(no, &n.x, kFloat3);
+        }
+    }
+}
+
+#endif
+
+}  // namespace sweepskin::detail

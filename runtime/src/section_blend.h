@@ -1,0 +1,30 @@
+// Internal to the runtime: the per-vertex half of the sweep deformer. A limb vertex blends the
+// two posed sections around its rest plane (SectionTransform, SweepRig::BoundVertex): linear
+// blend skinning with two influences whose "joints" are cross-sections, plus the stretch across
+// the planes, which skinning does not have.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "sweepskin/skinning.h"
+#include "sweepskin/sweep_deformer.h"
+
+namespace sweepskin::detail {
+
+// The section at v's rest plane: table[v.section] and the next entry blended by v.weight.
+SectionTransform interpolate_section(const SectionTransform* table, const SweepRig::BoundVertex& v);
+
+// Moves `count` swept vertices onto the posed sections of `table` (all limbs'), writing positions
+// (and normals, if out_normals.data) at elements locals[i] of the outputs, which must be
+// distinct. No allocation; a vertex gets the same bits in any batch.
+void blend_sections(const SectionTransform* table, const SweepRig::BoundVertex* vertices,
+                    const uint32_t* locals, size_t count, VertexOutput out_positions,
+                    VertexOutput out_normals);
+
+// The same for seam vertices, blending from what the outputs hold (the skinning) into the sweep
+// by each vertex's seam weight.
+void blend_seams(const SectionTransform* table, const SweepRig::SeamVertex* vertices, size_t count,
+                 VertexOutput out_positions, VertexOutput out_normals);
+
+}  // namespace sweepskin::detail
