@@ -3,6 +3,7 @@
 add_library(sweepskin_runtime STATIC
   src/asset.cpp
   src/clip.cpp
+  src/closed_surface.cpp
   src/dual_quaternion_skinning.cpp
   src/lattice.cpp
   src/lattice_evaluator.cpp

@@ -35,6 +35,12 @@ SectionTransform interpolate_section(const SectionTransform* table,
     return t;
 }
 
+glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v) {
+    const float stretch =
+        std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
+    return t.origin + v.q[0] * t.x + v.q[1] * t.y + (v.q[2] * stretch) * t.normal;
+}
+
 #if defined(__SSE2__)
 
 namespace {
@@ -206,7 +212,7 @@ void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, gl
     const float stretch =
         std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
     const glm::vec3 across = stretch * t.normal;
-    *p = t.origin + v.q[0] * t.x + v.q[1] * t.y + v.q[2] * across;
+    *p = point_on(t, v);
     const glm::vec3 rest(v.normal[0], v.normal[1], v.normal[2]);
     *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), rest), 0.0f, rest);
 }

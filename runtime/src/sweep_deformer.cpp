@@ -27,12 +27,6 @@ float* element(VertexOutput out, size_t i) {
     return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
 }
 
-// Distance of p from the hinge line of the bend fan.
-float hinge_distance(const LimbPose& pose, const glm::vec3& p) {
-    const glm::vec3 q = p - pose.hinge;
-    return glm::length(q - glm::dot(q, pose.bend_axis) * pose.bend_axis);
-}
-
 // A smooth bump over the bend fan (0 at its ends, 1 in its middle): where volume is restored.
 float fan_bump(const Limb& limb, const LimbPose& pose, float s) {
     const float x = fan_position(limb, pose, s);
@@ -41,10 +35,10 @@ float fan_bump(const Limb& limb, const LimbPose& pose, float s) {
     return b * b;
 }
 
-// A limb vertex's rest plane, as the baker bound it: plane coordinates in the exact rest section.
+// A limb vertex in its exact rest plane (the baker's binding): the nearest table entry and its x.
 struct PlanePoint {
     uint32_t entry;  // the table entry nearest its plane
-    float x, y;
+    float x;
 };
 
 // Rest arc length of table entry k.
@@ -60,75 +54,36 @@ float muscle_shape(const Limb& limb, float s) {
 }
 
 // The limb's rest sections: the ellipse's center and the muscle weight at each table entry, and
-// the cross-section its vertices sample there (the centroid in the plane frame and the area of
-// the region they enclose: pi times their mean squared distance from the centroid, exact for a
-// ring of vertices on an ellipse).
+// the centroid of the cross-section its vertices sample there (entries without samples take the
+// nearest sampled ones' centroid, linearly).
 std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
                                                  const std::vector<PlanePoint>& points) {
-    std::vector<glm::dvec4> sums(kSectionsPerLimb, glm::dvec4(0.0));  // x, y, x^2 + y^2, count
-    for (const PlanePoint& p : points)
-        sums[p.entry] += glm::dvec4(p.x, p.y, double(p.x) * p.x + double(p.y) * p.y, 1.0);
-    std::vector<glm::vec3> sampled(kSectionsPerLimb, glm::vec3(0.0f));
+    std::vector<glm::dvec2> sums(kSectionsPerLimb, glm::dvec2(0.0));  // x, count
+    for (const PlanePoint& p : points) sums[p.entry] += glm::dvec2(p.x, 1.0);
     std::vector<uint32_t> filled;
-    for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
-        if (sums[k].w < 3.0) continue;
-        const glm::dvec2 c(sums[k].x / sums[k].w, sums[k].y / sums[k].w);
-        sampled[k] = glm::vec3(
-            c.x, c.y, 3.14159265358979 * std::max(sums[k].z / sums[k].w - glm::dot(c, c), 0.0));
-        filled.push_back(k);
-    }
+    for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
+        if (sums[k].y >= 3.0) filled.push_back(k);
+    const auto centroid = [&](uint32_t k) { return float(sums[k].x / sums[k].y); };
     std::vector<SweepRig::RestSection> out(kSectionsPerLimb);
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
-        // Entries between samples take the nearest filled ones' values, linearly.
         const auto next = std::lower_bound(filled.begin(), filled.end(), k);
-        glm::vec3 c = sampled[k];
-        if (filled.empty() || (next != filled.end() && *next == k))
-            ;
+        float c = 0.0f;
+        if (filled.empty())
+            c = 0.0f;
+        else if (next != filled.end() && *next == k)
+            c = centroid(k);
         else if (next == filled.begin())
-            c = sampled[filled.front()];
+            c = centroid(filled.front());
         else if (next == filled.end())
-            c = sampled[filled.back()];
+            c = centroid(filled.back());
         else {
             const uint32_t a = *(next - 1), b = *next;
-            c = glm::mix(sampled[a], sampled[b], float(k - a) / float(b - a));
+            c = centroid(a) + (centroid(b) - centroid(a)) * float(k - a) / float(b - a);
         }
         const float s = section_s(limb, k);
-        out[k] = {limb.profile.center_x(s),
-                  limb.profile.center_y(s),
-                  muscle_shape(limb, s),
-                  c.x,
-                  c.y,
-                  c.z};
+        out[k] = {limb.profile.center_x(s), limb.profile.center_y(s), muscle_shape(limb, s), c};
     }
     return out;
-}
-
-// A cross-section of area A sweeps A times the speed of its centroid (Pappus): across a straight
-// part A * along, in the fan A * rho * turn_rate with rho the centroid's distance from the hinge.
-float swept_area(const Limb& limb, const LimbPose& pose, const SweepRig::RestSection& section,
-                 float s) {
-    const SectionFrame f = section_at(limb, pose, s);
-    if (f.turn_rate <= 0.0f) return section.area * f.along;
-    return section.area *
-           hinge_distance(pose, f.origin + section.centroid_x * f.x + section.centroid_y * f.y) *
-           f.turn_rate;
-}
-
-// The gain g with which stretching the fan's sections along the plane's x axis by
-// 1 + g * fan_bump(s) gives the fan the volume the same stretch of limb has at the bind pose.
-float volume_gain(const Limb& limb, const LimbPose& pose, const LimbPose& bind,
-                  const SweepRig::RestSection* sections) {
-    if (pose.fan_half_length <= 0.0f) return 0.0f;
-    double at_bind = 0, posed = 0, posed_bump = 0;
-    for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
-        const float s = section_s(limb, k);
-        const float bump = fan_bump(limb, pose, s);
-        if (bump <= 0.0f && fan_position(limb, pose, s) < 0.0f) continue;
-        const double swept = swept_area(limb, pose, sections[k], s);
-        at_bind += swept_area(limb, bind, sections[k], s), posed += swept,
-            posed_bump += swept * bump;
-    }
-    return posed_bump > 0.0 ? float((at_bind - posed) / posed_bump) : 0.0f;
 }
 
 // One limb's table under `pose`: each posed section with the controls (scaling about the
@@ -230,7 +185,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     };
     std::vector<Location> where;
     std::vector<glm::vec3> rest_positions, rest_normals, scratch_p, scratch_n;
-    std::vector<uint32_t> primitive_sizes;
+    std::vector<uint32_t> primitive_sizes, primitive_first;  // per (instance, primitive)
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         rig.first_primitive.push_back(uint32_t(primitive_sizes.size()));
         const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
@@ -243,6 +198,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             for (size_t v = 0; v < n; ++v)
                 where.push_back({uint32_t(primitive_sizes.size()), uint32_t(v)});
             primitive_sizes.push_back(uint32_t(n));
+            primitive_first.push_back(uint32_t(first));
         }
     }
     // The rest sections, from the vertices in their exact rest planes (the baker's binding).
@@ -257,7 +213,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             const glm::vec3 q = rest_positions[lv.vertex] - f.origin;
             const auto [entry, weight] = table_position(limb, lv.s);
             points.push_back({std::min(entry + (weight > 0.5f ? 1u : 0u), kSectionsPerLimb - 1),
-                              glm::dot(q, f.x), glm::dot(q, f.y)});
+                              glm::dot(q, f.x)});
         }
         const std::vector<SweepRig::RestSection> sections = rest_sections(limb, points);
         rig.sections.insert(rig.sections.end(), sections.begin(), sections.end());
@@ -272,7 +228,9 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     };
     std::vector<Candidate> candidates;
     std::vector<int64_t> chosen(rest_positions.size(), -1);
+    std::vector<size_t> first_candidate;  // per limb, that of its vertices[0]
     for (uint32_t l = 0; l < asset.limbs.size(); ++l) {
+        first_candidate.push_back(candidates.size());
         const Limb& limb = asset.limbs[l];
         const float band = kSeamBand * (limb.rest_length[0] + limb.rest_length[1]);
         for (uint32_t i = 0; i < limb.vertices.size(); ++i) {
@@ -296,6 +254,46 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
                 best = int64_t(candidates.size());
             candidates.push_back(c);
         }
+    }
+
+    // Each limb's closed surface over its welded vertices, as the volume option measures it.
+    std::vector<Triangle> triangles;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const uint32_t first = primitive_first[rig.first_primitive[i] + p];
+            const std::vector<uint32_t>& indices = mesh.primitives[p].indices;
+            for (size_t k = 0; k + 2 < indices.size(); k += 3)
+                triangles.push_back(
+                    {first + indices[k], first + indices[k + 1], first + indices[k + 2]});
+        }
+    }
+    for (uint32_t l = 0; l < asset.limbs.size(); ++l) {
+        const Limb& limb = asset.limbs[l];
+        std::vector<glm::vec3> positions;
+        for (const LimbVertex& lv : limb.vertices) positions.push_back(rest_positions[lv.vertex]);
+        const std::vector<uint32_t> weld = weld_positions(positions);
+        SweepRig::LimbSurface surface;
+        std::vector<uint32_t> compact(limb.vertices.size());  // welded LimbVertex -> surface index
+        std::vector<glm::vec3> surface_rest;
+        for (uint32_t i = 0; i < limb.vertices.size(); ++i)
+            if (weld[i] == i) {
+                compact[i] = uint32_t(surface.vertices.size());
+                surface.vertices.push_back(candidates[first_candidate[l] + i].vertex.bound);
+                surface_rest.push_back(positions[i]);
+            }
+        std::vector<int64_t> on_limb(rest_positions.size(), -1);
+        for (uint32_t i = 0; i < limb.vertices.size(); ++i)
+            on_limb[limb.vertices[i].vertex] = compact[weld[i]];
+        std::vector<Triangle> own;
+        for (const Triangle& t : triangles)
+            if (on_limb[t[0]] >= 0 && on_limb[t[1]] >= 0 && on_limb[t[2]] >= 0)
+                own.push_back(
+                    {uint32_t(on_limb[t[0]]), uint32_t(on_limb[t[1]]), uint32_t(on_limb[t[2]])});
+        surface.surface = close_surface(std::move(own));
+        surface.rest_volume =
+            enclosed_volume(surface_rest, {}, surface.surface, rig.rest_limbs[l].joint[1])[0];
+        rig.surfaces.push_back(std::move(surface));
     }
 
     // In vertex order, so that a job over a vertex range finds its vertices by bisection.
@@ -391,8 +389,53 @@ SweepState make_sweep_state(const SweepAsset& asset) {
     state.sections.resize(asset.limbs.size() * kSectionsPerLimb);
     state.controls.resize(asset.limbs.size());
     state.bulge.assign(asset.limbs.size(), 0.0f);
+    size_t largest = 0;
+    for (const Limb& limb : asset.limbs) largest = std::max(largest, limb.vertices.size());
+    state.volume_positions.resize(largest), state.volume_motions.resize(largest);
+    state.target_volume.assign(asset.limbs.size(), 0.0);
+    // NaN scale: no target computed yet.
+    state.target_controls.assign(asset.limbs.size(), {std::nanf(""), 1.0f, 1.0f, 0.0f});
     return state;
 }
+
+namespace {
+
+bool same(const LimbControls& a, const LimbControls& b) {
+    return a.scale == b.scale && a.scale_x == b.scale_x && a.scale_y == b.scale_y &&
+           a.muscle == b.muscle;
+}
+
+// The limb's surface under `table` (this limb's entries) into `positions`, and with `bulged`
+// (the same pose with gain 1) the motion per unit of gain into `motions`: linear, since the
+// bulge stretches each section linearly in the gain.
+void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* table,
+                    const SectionTransform* bulged, glm::vec3* positions, glm::vec3* motions) {
+    for (size_t i = 0; i < s.vertices.size(); ++i) {
+        SweepRig::BoundVertex v = s.vertices[i];
+        v.section %= kSectionsPerLimb;
+        positions[i] = detail::point_on(detail::interpolate_section(table, v), v);
+        if (motions)
+            motions[i] = detail::point_on(detail::interpolate_section(bulged, v), v) - positions[i];
+    }
+}
+
+// The gain g >= 0 with which the volume cubic c reaches `target` (0 where bulging cannot help).
+float solve_gain(const std::array<double, 4>& c, double target) {
+    const auto value = [&](double g) { return c[0] + g * (c[1] + g * (c[2] + g * c[3])); };
+    const auto slope = [&](double g) { return c[1] + g * (2.0 * c[2] + g * 3.0 * c[3]); };
+    if (c[1] <= 0.0 || value(0.0) >= target) return 0.0f;
+    double g = (target - c[0]) / c[1];
+    for (int i = 0; i < 16; ++i) {
+        const double d = slope(g);
+        if (d <= 0.0) break;
+        const double step = (value(g) - target) / d;
+        g = std::max(g - step, 0.0);
+        if (std::abs(step) < 1e-7 * (1.0 + g)) break;
+    }
+    return float(g);
+}
+
+}  // namespace
 
 void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                   SweepState& state) {
@@ -401,12 +444,35 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         glm::mat4 models[3], bind[3];
         for (int j = 0; j < 3; ++j)
             models[j] = pose.models[limb.joints[j]], bind[j] = rig.bind_models[limb.joints[j]];
-        state.limbs[l] = pose_limb(limb, models, bind);
+        const LimbPose& lp = state.limbs[l] = pose_limb(limb, models, bind);
+        const LimbControls& controls = state.controls[l];
         const SweepRig::RestSection* rest = &rig.sections[l * kSectionsPerLimb];
+        SectionTransform* table = &state.sections[l * kSectionsPerLimb];
+        fill_sections(limb, lp, controls, 0.0f, rest, table);
+        state.bulge[l] = 0.0f;
+        const SweepRig::LimbSurface& surface = rig.surfaces[l];
+        if (!state.keep_volume || lp.fan_half_length <= 0.0f || surface.vertices.empty() ||
+            state.volume_positions.size() < surface.vertices.size())
+            continue;
+        if (!same(controls, state.target_controls[l])) {  // the bind pose with these controls
+            SectionTransform at_bind[kSectionsPerLimb];
+            fill_sections(limb, rig.rest_limbs[l], controls, 0.0f, rest, at_bind);
+            surface_points(surface, at_bind, nullptr, state.volume_positions.data(), nullptr);
+            state.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
+                                                     rig.rest_limbs[l].joint[1])[0];
+            state.target_controls[l] = controls;
+        }
+        SectionTransform bulged[kSectionsPerLimb];
+        fill_sections(limb, lp, controls, 1.0f, rest, bulged);
+        surface_points(surface, table, bulged, state.volume_positions.data(),
+                       state.volume_motions.data());
+        const Span<const glm::vec3> positions(state.volume_positions.data(),
+                                              surface.vertices.size()),
+            motions(state.volume_motions.data(), surface.vertices.size());
         state.bulge[l] =
-            state.keep_volume ? volume_gain(limb, state.limbs[l], rig.rest_limbs[l], rest) : 0.0f;
-        fill_sections(limb, state.limbs[l], state.controls[l], state.bulge[l], rest,
-                      &state.sections[l * kSectionsPerLimb]);
+            solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
+                       state.target_volume[l]);
+        if (state.bulge[l] > 0.0f) fill_sections(limb, lp, controls, state.bulge[l], rest, table);
     }
 }
 

@@ -2,6 +2,7 @@ sweepskin_add_test(runtime_tests
   allocation_test.cpp
   asset_test.cpp
   clip_test.cpp
+  closed_surface_test.cpp
   dual_quaternion_skinning_test.cpp
   lattice_test.cpp
   limb_test.cpp

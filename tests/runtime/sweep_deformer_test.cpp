@@ -220,6 +220,48 @@ TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     EXPECT_EQ(p.state.bulge[1], 0.0f);  // the straight right arm needs none
 }
 
+// The volume the left arm's triangles enclose (welded and closed), measured on the output.
+double arm_volume(const Scene& scene, const SweepAsset& asset, const Frame& f) {
+    std::vector<bool> on_arm(f.positions.size(), false);
+    for (const LimbVertex& v : asset.limbs[0].vertices) on_arm[v.vertex] = true;
+    const std::vector<uint32_t> weld = weld_positions(f.positions);
+    std::vector<Triangle> triangles;
+    uint32_t first = 0;
+    for (const MeshInstance& inst : scene.instances)
+        for (const Primitive& prim : scene.meshes[inst.mesh].primitives) {
+            for (size_t k = 0; k + 2 < prim.indices.size(); k += 3) {
+                const Triangle t = {first + prim.indices[k], first + prim.indices[k + 1],
+                                    first + prim.indices[k + 2]};
+                if (on_arm[t[0]] && on_arm[t[1]] && on_arm[t[2]])
+                    triangles.push_back({weld[t[0]], weld[t[1]], weld[t[2]]});
+            }
+            first += uint32_t(prim.positions.size());
+        }
+    return enclosed_volume(f.positions, {}, close_surface(triangles), glm::vec3(0.0f))[0];
+}
+
+TEST(SweepDeformer, VolumeOptionKeepsTheLimbsVolume) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    // The target is the bind pose's volume with the same controls.
+    Posed rest = bind_pose(asset, rig);
+    rest.state.controls[0].scale = 1.1f;
+    update_sweep(asset, rig, rest.pose, rest.state);
+    const double v0 = arm_volume(scene, asset, deform(asset, rig, rest.pose, &rest.state));
+    for (float degrees : {30.0f, 60.0f, 90.0f, 120.0f, 150.0f}) {
+        Posed p = bind_pose(asset, rig);
+        p.state.keep_volume = true;
+        p.state.controls[0].scale = 1.1f;
+        rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
+        update_matrices(scene, p.pose);
+        update_sweep(asset, rig, p.pose, p.state);
+        EXPECT_GT(p.state.bulge[0], 0.0f) << degrees;
+        const double v = arm_volume(scene, asset, deform(asset, rig, p.pose, &p.state));
+        EXPECT_NEAR(v / v0, 1.0, 0.005) << degrees;
+    }
+}
+
 // Jobs over vertex ranges on several threads give exactly what one call per primitive gives,
 // morph targets included (RobotExpressive's head, with its face weights set).
 TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {

@@ -164,8 +164,8 @@ void run_pose(const PoseOptions& o) {
         state.keep_volume = o.keep_volume;
         for (const std::string& spec : o.scales) apply_scale(asset, spec, state);
         update_sweep(asset, rig, pose, state);
-        posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3> sp,
-                                           Span<glm::vec3> sn, VertexOutput op, VertexOutput on) {
+        posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3>, Span<glm::vec3>,
+                                           VertexOutput op, VertexOutput on) {
             return deform_primitive_sweep(asset, rig, pose, state, i, p, op, on);
         });
     } else {

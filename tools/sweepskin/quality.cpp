@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <unordered_map>
 #include <utility>
 
@@ -15,64 +14,6 @@ namespace sweepskin::quality {
 namespace {
 
 using D3 = glm::dvec3;
-
-uint64_t edge_key(uint32_t a, uint32_t b) {
-    return uint64_t(a) << 32 | b;
-}
-
-// The boundary of a surface as directed edges: each edge as often as it occurs more than its
-// reverse, so interior edges of a consistently oriented surface cancel.
-std::vector<Edge> boundary_edges(Span<const Triangle> triangles) {
-    std::vector<uint64_t> directed;
-    directed.reserve(3 * triangles.size);
-    for (const Triangle& t : triangles)
-        for (int k = 0; k < 3; ++k) directed.push_back(edge_key(t[k], t[(k + 1) % 3]));
-    std::sort(directed.begin(), directed.end());
-    std::vector<Edge> boundary;
-    for (size_t i = 0; i < directed.size();) {
-        size_t j = i;
-        while (j < directed.size() && directed[j] == directed[i]) ++j;
-        const uint32_t a = uint32_t(directed[i] >> 32), b = uint32_t(directed[i]);
-        const auto reverse = std::equal_range(directed.begin(), directed.end(), edge_key(b, a));
-        const ptrdiff_t excess = ptrdiff_t(j - i) - (reverse.second - reverse.first);
-        for (ptrdiff_t k = 0; k < excess; ++k) boundary.push_back({a, b});
-        i = j;
-    }
-    return boundary;
-}
-
-// Boundary edges chained head to tail into loops of vertices. Where a chain cannot be continued
-// (an inconsistently oriented or non-manifold boundary) it is closed where it stopped.
-std::vector<std::vector<uint32_t>> boundary_loops(const std::vector<Edge>& edges) {
-    std::unordered_map<uint32_t, std::vector<size_t>> outgoing;
-    for (size_t e = 0; e < edges.size(); ++e) outgoing[edges[e][0]].push_back(e);
-    std::vector<bool> used(edges.size(), false);
-    std::vector<std::vector<uint32_t>> loops;
-    for (size_t start = 0; start < edges.size(); ++start) {
-        if (used[start]) continue;
-        used[start] = true;
-        std::vector<uint32_t> loop{edges[start][0]};
-        uint32_t at = edges[start][1];
-        while (at != loop.front()) {
-            loop.push_back(at);
-            size_t next = edges.size();
-            for (size_t e : outgoing[at])
-                if (!used[e]) {
-                    next = e;
-                    break;
-                }
-            if (next == edges.size()) break;
-            used[next] = true;
-            at = edges[next][1];
-        }
-        loops.push_back(std::move(loop));
-    }
-    return loops;
-}
-
-double tetra_volume(const D3& a, const D3& b, const D3& c, const D3& r) {
-    return glm::dot(a - r, glm::cross(b - r, c - r)) / 6.0;
-}
 
 // Where edge (u, w) crosses the plane, from the lower index so both triangles of the edge agree.
 D3 crossing(Span<const glm::vec3> positions, const double* distance, const Triangle& t, int u,
@@ -142,27 +83,6 @@ struct Box {
 
 }  // namespace
 
-std::vector<uint32_t> weld_positions(Span<const glm::vec3> positions) {
-    std::vector<uint32_t> order(positions.size);
-    std::iota(order.begin(), order.end(), 0u);
-    const auto less = [&](uint32_t a, uint32_t b) {
-        const glm::vec3 &p = positions[a], &q = positions[b];
-        if (p.x != q.x) return p.x < q.x;
-        if (p.y != q.y) return p.y < q.y;
-        if (p.z != q.z) return p.z < q.z;
-        return a < b;
-    };
-    std::sort(order.begin(), order.end(), less);
-    std::vector<uint32_t> remap(positions.size);
-    for (size_t i = 0; i < order.size();) {
-        size_t j = i;
-        while (j < order.size() && positions[order[j]] == positions[order[i]])
-            remap[order[j++]] = order[i];
-        i = j;
-    }
-    return remap;
-}
-
 std::vector<Triangle> remap_triangles(Span<const Triangle> triangles, Span<const uint32_t> remap) {
     std::vector<Triangle> out;
     out.reserve(triangles.size);
@@ -185,20 +105,9 @@ std::vector<Edge> unique_edges(Span<const Triangle> triangles) {
 
 double enclosed_volume(Span<const glm::vec3> positions, Span<const Triangle> triangles,
                        const glm::vec3& reference) {
-    const D3 r(reference);
-    double volume = 0;
-    for (const Triangle& t : triangles)
-        volume += tetra_volume(D3(positions[t[0]]), D3(positions[t[1]]), D3(positions[t[2]]), r);
-    for (const std::vector<uint32_t>& loop : boundary_loops(boundary_edges(triangles))) {
-        D3 centroid(0.0);
-        for (uint32_t v : loop) centroid += D3(positions[v]);
-        centroid /= double(loop.size());
-        for (size_t k = 0; k < loop.size(); ++k) {
-            const D3 a(positions[loop[k]]), b(positions[loop[(k + 1) % loop.size()]]);
-            volume += tetra_volume(b, a, centroid, r);
-        }
-    }
-    return volume;
+    return sweepskin::enclosed_volume(
+        positions, {}, close_surface(std::vector<Triangle>(triangles.begin(), triangles.end())),
+        reference)[0];
 }
 
 Section cross_section(Span<const glm::vec3> positions, Span<const Triangle> triangles,

@@ -10,19 +10,15 @@
 
 #include <glm/vec3.hpp>
 
+#include "sweepskin/closed_surface.h"
 #include "sweepskin/span.h"
 
 namespace sweepskin::quality {
 
-// Three indices into a position array, counterclockwise seen from outside the surface.
-using Triangle = std::array<uint32_t, 3>;
+using sweepskin::Triangle;
+using sweepskin::weld_positions;
 // Two indices into a position (or normal) array.
 using Edge = std::array<uint32_t, 2>;
-
-// For every vertex, the lowest index of a vertex at exactly the same position. glTF splits
-// vertices along UV seams and hard edges; mapping triangles through this restores the surface's
-// connectivity, so such splits are neither open boundaries nor gaps between triangles.
-std::vector<uint32_t> weld_positions(Span<const glm::vec3> positions);
 
 // The triangles with their indices replaced by `remap[index]`.
 std::vector<Triangle> remap_triangles(Span<const Triangle> triangles, Span<const uint32_t> remap);
@@ -30,13 +26,8 @@ std::vector<Triangle> remap_triangles(Span<const Triangle> triangles, Span<const
 // Each undirected edge of the triangles once, smaller index first, sorted.
 std::vector<Edge> unique_edges(Span<const Triangle> triangles);
 
-// Signed volume enclosed by the triangles (positive for outward-facing ones), by the divergence
-// theorem: the sum over triangles of the tetrahedron they span with `reference`. An open surface
-// is closed first: its boundary (directed edges whose reverse no triangle has) is followed into
-// loops and each loop is capped by a fan to the centroid of its vertices, oriented against the
-// loop so the capped surface is consistent. For a closed surface `reference` does not change the
-// result beyond rounding; pick a point inside (on the limb's axis) to keep the terms small.
-// Triangles must share indices where they share vertices (see weld_positions).
+// Signed volume enclosed by the triangles, closed as the sweep's volume option closes a limb
+// (sweepskin/closed_surface.h). Triangles must share indices where they share vertices.
 double enclosed_volume(Span<const glm::vec3> positions, Span<const Triangle> triangles,
                        const glm::vec3& reference);
 

@@ -65,7 +65,7 @@ const Deformer kLinearBlend = {
 // The deformers compared, in the order they are reported.
 const Deformer kDeformers[] = {
     {"sweep",
-     [](const Frame& f, size_t i, size_t p, Span<glm::vec3> sp, Span<glm::vec3> sn, VertexOutput op,
+     [](const Frame& f, size_t i, size_t p, Span<glm::vec3>, Span<glm::vec3>, VertexOutput op,
         VertexOutput on) {
          return deform_primitive_sweep(f.asset, f.rig, f.pose, f.state, i, p, op, on);
      }},

@@ -39,7 +39,7 @@ struct SkinningJob {
     Span<const float> joint_weights;     // vertex_count * influences
     size_t vertex_count = 0;
     VertexInput in_positions;
-    VertexInput in_normals;    // optional (data may be null, then out_normals must be too)
+    VertexInput in_normals;  // optional (data may be null, then out_normals must be too)
     VertexOutput out_positions;
     VertexOutput out_normals;  // optional; may alias in_normals only if strides match
 

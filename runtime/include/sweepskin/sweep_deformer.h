@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/closed_surface.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
 
@@ -78,18 +79,28 @@ struct SweepRig {
         std::vector<BoundVertex> swept;     // vertices on the sweep alone, by index
         std::vector<uint32_t> swept_local;  // their indices in the primitive
         std::vector<SeamVertex> seams;      // by index
-        std::vector<VertexRange> skinned;   // runs of vertices that skinning moves: not bound, or seams
+        std::vector<VertexRange>
+            skinned;  // runs of vertices that skinning moves: not bound, or seams
     };
     std::vector<glm::mat4> bind_models;  // per skeleton node
     std::vector<LimbPose> rest_limbs;    // per limb, at the bind pose
-    // Per limb, kSectionsPerLimb entries: what each frame's table needs of the rest sections (the
-    // ellipse's center and the muscle control's weight there) and the cross-section the limb's
-    // vertices sample (centroid in the plane frame, area), which the volume option keeps.
+    // Per limb, kSectionsPerLimb entries: what each frame's table needs of the rest sections: the
+    // ellipse's center, the muscle control's weight, and the centroid (in the plane frame) of
+    // the cross-section the limb's vertices sample, about which the volume option stretches it.
     struct RestSection {
         float center_x, center_y, muscle;
-        float centroid_x, centroid_y, area;
+        float centroid_x;
     };
     std::vector<RestSection> sections;
+    // Per limb, its surface as the volume option measures it: the triangles whose vertices are
+    // all on the limb, welded and closed (closed_surface.h), each welded vertex bound to this limb,
+    // and the volume it encloses at the bind pose.
+    struct LimbSurface {
+        std::vector<BoundVertex> vertices;
+        ClosedSurface surface;
+        double rest_volume = 0;
+    };
+    std::vector<LimbSurface> surfaces;
     std::vector<uint32_t> first_primitive;  // per instance: its first entry in `primitives`
     std::vector<Binding> primitives;        // per (instance, primitive)
     // Per limb, per LimbVertex: its primitive entry and index in `swept` (or in `seams`, with
@@ -113,9 +124,18 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
 struct SweepState {
     std::vector<LimbPose> limbs;
     std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
-    std::vector<LimbControls> controls;  // one per limb, read by update_sweep
-    bool keep_volume = false;            // bulge the bend region so each limb keeps its volume
-    std::vector<float> bulge;            // per limb: the volume-keeping gain of this frame
+    std::vector<LimbControls> controls;      // one per limb, read by update_sweep
+    // Bulge the bend region (stretch its sections along x about their centroid by 1 + g times a
+    // bump over the fan) with the gain g that gives each limb's closed surface the volume it has
+    // at the bind pose with the same controls: the surface's volume is a cubic in g, solved per
+    // frame (one extra pass over the limb's vertices while a limb is bent).
+    bool keep_volume = false;
+    std::vector<float> bulge;  // per limb: this frame's gain g
+    // Scratch for the volume option, and the bind-pose volume of each limb under the controls it
+    // was last computed for.
+    std::vector<glm::vec3> volume_positions, volume_motions;
+    std::vector<double> target_volume;
+    std::vector<LimbControls> target_controls;
 };
 
 SweepState make_sweep_state(const SweepAsset& asset);
