@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
@@ -49,19 +50,21 @@ class Pose : public sweepskin::testing::TempDirTest {
     std::string asset_;
 };
 
-// Largest distance between corresponding vertices of two pose outputs, and the extent of the first.
+// Largest distance between corresponding vertices of two pose outputs, and the diagonal of the
+// first one's bounding box.
 std::pair<double, double> difference(const nlohmann::json& a, const nlohmann::json& b) {
-    double worst = 0, lo = INFINITY, hi = -INFINITY;
+    double worst = 0;
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
     for (size_t m = 0; m < a["meshes"].size(); ++m) {
         const auto &pa = a["meshes"][m]["positions"], &pb = b["meshes"][m]["positions"];
         for (size_t i = 0; i + 2 < pa.size(); i += 3) {
             const glm::vec3 x(pa[i].get<float>(), pa[i + 1].get<float>(), pa[i + 2].get<float>());
             const glm::vec3 y(pb[i].get<float>(), pb[i + 1].get<float>(), pb[i + 2].get<float>());
             worst = std::max(worst, double(glm::distance(x, y)));
-            lo = std::min(lo, double(x.x)), hi = std::max(hi, double(x.x));
+            lo = glm::min(lo, x), hi = glm::max(hi, x);
         }
     }
-    return {worst, hi - lo};
+    return {worst, double(glm::distance(lo, hi))};
 }
 
 TEST_F(Pose, SweepAtTheBindPoseIsTheSkinnedSource) {
@@ -79,6 +82,22 @@ TEST_F(Pose, ScaleChangesOnlyItsLimbAndVolumeOnlyBentLimbs) {
         0.0);
 }
 
+// --bend and --twist find the anatomical axes themselves: on quaternius they are the local axes
+// found by hand (elbow about -z, knee about +x).
+TEST_F(Pose, BendAndTwistMatchTheRigsOwnAxes) {
+    const std::pair<std::string, std::string> same[] = {
+        {"--bend arm_left=90", "--rotate LowerArm.L=0,0,1,-90"},
+        {"--bend leg_left=60", "--rotate LowerLeg.L=1,0,0,60"},
+        {"--twist arm_left=360", ""},  // a full turn of the wrist is no turn
+        {"--rotate '#0=0,1,0,30'", "--rotate '#0=0,1,0,30'"},  // unnamed nodes by index
+    };
+    for (const auto& [motion, rotation] : same) {
+        const auto [worst, extent] = difference(pose("--bind --mode sweep " + motion),
+                                                pose("--bind --mode sweep " + rotation));
+        EXPECT_LT(worst, 0.005 * extent) << motion;  // the hand-found axes are a little off
+    }
+}
+
 TEST_F(Pose, BadArgumentsFailWithOneSentenceAndNoOutput) {
     const fs::path out = dir_ / "never.json";
     const std::string glb = std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb";
@@ -88,6 +107,10 @@ TEST_F(Pose, BadArgumentsFailWithOneSentenceAndNoOutput) {
         {shell_word(asset_) + " --mode sweep --scale arm_left=-1", "positive factor"},
         {shell_word(asset_) + " --scale arm_left=1.2", "with --mode sweep"},
         {shell_word(asset_) + " --mode sweep --rotate Nope=0,0,1,90", "has no joint named 'Nope'"},
+        {shell_word(asset_) + " --rotate '#9999=0,0,1,90'", "has no joint named '#9999'"},
+        {shell_word(asset_) + " --bend elbow=90", "has no limb named 'elbow' (limbs: arm_left"},
+        {shell_word(asset_) + " --twist arm_left=x", "is not of the form LIMB=DEGREES"},
+        {shell_word(glb) + " --bend arm_left=90", "no limbs: bake it first"},
     };
     for (const auto& [args, message] : cases) {
         std::string log;

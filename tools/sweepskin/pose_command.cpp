@@ -23,7 +23,7 @@ struct PoseOptions {
     double time = 0.0;
     bool bind = false;
     std::string mode = "lbs";
-    std::vector<std::string> rotations;
+    std::vector<std::string> rotations, bends, twists;
     std::vector<std::string> scales;
     bool keep_volume = false;
     std::string out;
@@ -155,6 +155,8 @@ void run_pose(const PoseOptions& o) {
         sample(scene.clips[clip], float(o.time), pose.locals, pose.weights);
     }
     for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
+    for (const std::string& b : o.bends) apply_limb_motion(asset, b, LimbMotion::bend, pose);
+    for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
     update_matrices(scene, pose);
 
     std::vector<PosedPrimitive> posed;
@@ -213,6 +215,14 @@ void add_pose_command(CLI::App& app) {
     cmd->add_option(
            "--rotate", o->rotations,
            "JOINT=x,y,z,DEG: rotate a joint about an axis of its local frame, after the clip")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--bend", o->bends,
+                    "LIMB=DEG: bend a limb's elbow (forward) or knee (backward), after --rotate")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--twist", o->twists,
+                    "LIMB=DEG: turn a limb's wrist or ankle about the forearm or shin")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("--out,-o", o->out,

@@ -34,7 +34,7 @@ constexpr float kJointRegion = 1.5f;
 
 struct QualityOptions {
     std::string input;
-    std::vector<std::string> rotations;
+    std::vector<std::string> rotations, bends, twists;
     bool keep_volume = false;
     bool json = false;
 };
@@ -293,6 +293,8 @@ void run_quality(const QualityOptions& o) {
     pose.dual_quaternions = true;  // the dqs rows
     set_bind_pose(scene, pose);
     for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
+    for (const std::string& b : o.bends) apply_limb_motion(asset, b, LimbMotion::bend, pose);
+    for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
     update_matrices(scene, pose);
     SweepState state = make_sweep_state(asset);
     state.keep_volume = o.keep_volume;
@@ -303,6 +305,8 @@ void run_quality(const QualityOptions& o) {
 
     nlohmann::ordered_json json = {{"input", o.input},
                                    {"rotations", o.rotations},
+                                   {"bends", o.bends},
+                                   {"twists", o.twists},
                                    {"keep_volume", o.keep_volume},
                                    {"sections_per_limb", kSections},
                                    {"limbs", nlohmann::ordered_json::array()}};
@@ -342,6 +346,14 @@ void add_quality_command(CLI::App& app) {
     cmd->add_option(
            "--rotate", o->rotations,
            "JOINT=x,y,z,DEG: rotate a joint about an axis of its local frame, from the bind pose")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--bend", o->bends,
+                    "LIMB=DEG: bend a limb's elbow (forward) or knee (backward), after --rotate")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--twist", o->twists,
+                    "LIMB=DEG: turn a limb's wrist or ankle about the forearm or shin")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_flag("--volume", o->keep_volume, "turn on the sweep deformer's volume keeping");

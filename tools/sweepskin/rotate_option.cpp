@@ -2,12 +2,97 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <glm/gtc/quaternion.hpp>
 
 #include "commands.h"
 
 namespace sweepskin::cli {
+namespace {
+
+// A joint by name, or an unnamed one by "#index" as `sweepskin inspect` lists it; -1 if none.
+int32_t find_joint(const Skeleton& skeleton, const std::string& joint) {
+    const int32_t named = skeleton.find(joint);
+    if (named >= 0 || joint.size() < 2 || joint[0] != '#') return named;
+    char* end = nullptr;
+    const long index = std::strtol(joint.c_str() + 1, &end, 10);
+    return *end == '\0' && index >= 0 && size_t(index) < skeleton.size() ? int32_t(index) : -1;
+}
+
+glm::vec3 position(const ScenePose& pose, int32_t node) {
+    return glm::vec3(pose.models[node][3]);
+}
+
+// The body's left and up axes in model space under `pose`, from the limbs' root joints and legs.
+void body_axes(const SweepAsset& asset, const ScenePose& pose, glm::vec3* left, glm::vec3* up) {
+    glm::vec3 sides[2][2] = {};  // [arm, leg][left, right] root positions
+    bool found[2][2] = {};
+    glm::vec3 down(0.0f);
+    for (const Limb& limb : asset.limbs) {
+        const int kind = limb.kind == LimbKind::leg, side = limb.side == Side::right;
+        sides[kind][side] = position(pose, limb.joints[0]), found[kind][side] = true;
+        if (limb.kind == LimbKind::leg)
+            down += position(pose, limb.joints[2]) - position(pose, limb.joints[0]);
+    }
+    *left = glm::vec3(1, 0, 0);
+    for (int kind : {1, 0})
+        if (found[kind][0] && found[kind][1] && sides[kind][0] != sides[kind][1]) {
+            *left = glm::normalize(sides[kind][0] - sides[kind][1]);
+            break;
+        }
+    glm::vec3 u = glm::length(down) > 0.0f ? -glm::normalize(down) : glm::vec3(0, 1, 0);
+    u -= glm::dot(u, *left) * *left;
+    *up = glm::length(u) > 1e-6f ? glm::normalize(u) : glm::vec3(0, 1, 0);
+}
+
+}  // namespace
+
+void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,
+                       ScenePose& pose) {
+    const Scene& scene = asset.scene;
+    const size_t eq = spec.rfind('=');
+    float deg;
+    char tail;
+    const char* option = motion == LimbMotion::bend ? "--bend" : "--twist";
+    if (eq == std::string::npos || std::sscanf(spec.c_str() + eq + 1, "%f%c", &deg, &tail) != 1 ||
+        !std::isfinite(deg))
+        throw CommandError(std::string(option) + " '" + spec +
+                           "' is not of the form LIMB=DEGREES.");
+    const std::string name = spec.substr(0, eq);
+    const Limb* limb = nullptr;
+    std::string names;
+    for (const Limb& l : asset.limbs) {
+        if (l.name == name) limb = &l;
+        names += (names.empty() ? "" : ", ") + l.name;
+    }
+    if (!limb)
+        throw CommandError(scene.source + ": has no limb named '" + name + "' (" +
+                           (names.empty() ? "no limbs: bake it first" : "limbs: " + names) + ").");
+    update_matrices(scene, pose);
+    const glm::vec3 root = position(pose, limb->joints[0]),
+                    middle = position(pose, limb->joints[1]), end = position(pose, limb->joints[2]);
+    glm::vec3 axis;
+    int32_t joint;
+    if (motion == LimbMotion::bend) {
+        glm::vec3 left, up;
+        body_axes(asset, pose, &left, &up);
+        // Rotating the upper bone's direction d about d x t turns it toward t.
+        const glm::vec3 toward =
+            glm::cross(left, up) * (limb->kind == LimbKind::arm ? 1.0f : -1.0f);
+        const glm::vec3 across = glm::cross(middle - root, toward);
+        axis = glm::length(across) > 1e-9f ? glm::normalize(across) : left;
+        joint = limb->joints[1];
+    } else {
+        axis = glm::length(end - middle) > 0.0f ? glm::normalize(end - middle) : glm::vec3(0, 1, 0);
+        joint = limb->joints[2];
+    }
+    // The world axis in the joint's own frame, where a right-multiplied rotation acts.
+    const glm::mat3 frame(pose.models[joint]);
+    const glm::vec3 local_axis = glm::normalize(glm::inverse(frame) * axis);
+    Transform& local = pose.locals[joint];
+    local.rotation = glm::normalize(local.rotation * glm::angleAxis(glm::radians(deg), local_axis));
+}
 
 void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose) {
     const size_t eq = spec.rfind('=');
@@ -17,7 +102,7 @@ void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose
         std::sscanf(spec.c_str() + eq + 1, "%f,%f,%f,%f%c", &x, &y, &z, &deg, &tail) != 4)
         throw CommandError("--rotate '" + spec + "' is not of the form JOINT=x,y,z,DEGREES.");
     const std::string joint = spec.substr(0, eq);
-    const int32_t node = scene.skeleton.find(joint);
+    const int32_t node = find_joint(scene.skeleton, joint);
     if (node < 0) throw CommandError(scene.source + ": has no joint named '" + joint + "'.");
     const glm::vec3 axis(x, y, z);
     if (!(glm::length(axis) > 0.0f) || !std::isfinite(deg))

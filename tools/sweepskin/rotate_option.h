@@ -1,9 +1,11 @@
-// `--rotate JOINT=x,y,z,DEG`, shared by the commands that pose a character: an extra rotation of
-// a joint about an axis of its local frame, applied to the joint's local transform.
+// The options shared by the commands that pose a character: `--rotate JOINT=x,y,z,DEG`, an extra
+// rotation of a joint about an axis of its local frame, and `--bend LIMB=DEG` / `--twist
+// LIMB=DEG`, anatomical motions of a baked limb that need no knowledge of the rig's local axes.
 #pragma once
 
 #include <string>
 
+#include "sweepskin/asset.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::cli {
@@ -12,5 +14,18 @@ namespace sweepskin::cli {
 // the joint's own frame). Throws CommandError naming the problem for a malformed spec, an unknown
 // joint, a zero axis or a non-finite angle. Call update_matrices afterwards.
 void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose);
+
+enum class LimbMotion {
+    bend,   // the middle joint flexes: an elbow bends forward, a knee backward
+    twist,  // the end joint (wrist, ankle) turns about the lower bone, right-handed
+};
+
+// Parses `spec` (LIMB=DEGREES, LIMB as `sweepskin inspect` lists the asset's limbs) and applies
+// the motion to the joint's local rotation under the current pose. The body's axes come from the
+// skeleton: left from the right hip (or shoulder) to the left one, up against the legs, forward =
+// left x up (glTF characters face +z with their left at +x). Calls update_matrices first. Throws
+// CommandError for a malformed spec, an unknown limb or a non-finite angle.
+void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,
+                       ScenePose& pose);
 
 }  // namespace sweepskin::cli
