@@ -10,15 +10,16 @@ layout(local_size_x = 64) in;
 struct SweepVertex {
     float qx, qy, qz, weight;  // SweepRig::BoundVertex
     float nx, ny, nz;
-    uint section;
+    uint section;  // top bit: the vertex is on the lower bone
     uint index;  // its vertex in out_vertices
     float seam;  // 1: the sweep alone; below 1: blended into the skinning about the center
     float center_x, center_y;
 };
 
-// SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin.
+// SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: the
+// contact gap), contact.
 struct Section {
-    vec4 x, y, normal, origin;
+    vec4 x, y, normal, origin, contact;
 };
 
 struct OutVertex {
@@ -41,11 +42,15 @@ void main() {
     const uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
     if (i >= vertex_count) return;
     const SweepVertex v = vertices[i];
-    const Section a = sections[v.section], b = sections[v.section + 1u];
+    const uint entry = v.section & 0x7FFFFFFFu;
+    const Section a = sections[entry], b = sections[entry + 1u];
     const float w = v.weight;
     const vec4 x = a.x + w * (b.x - a.x), y = a.y + w * (b.y - a.y);
     const vec4 normal = a.normal + w * (b.normal - a.normal);
     const vec4 origin = a.origin + w * (b.origin - a.origin);
+    // The lower bone's vertices keep to the other side of the contact plane.
+    const vec4 contact =
+        (a.contact + w * (b.contact - a.contact)) * ((v.section & 0x80000000u) != 0u ? -1.0 : 1.0);
     const float stretch = max(x.w + y.w * v.qx + normal.w * v.qy, 1e-4);
     const vec3 across = stretch * normal.xyz;
     vec3 p = origin.xyz + v.qx * x.xyz + v.qy * y.xyz + v.qz * across;
@@ -56,6 +61,13 @@ void main() {
     if (dot(x.xyz, c0) < 0.0) r = -r;
     const float len2 = dot(r, r);
     vec3 n = len2 > 0.0 ? r / sqrt(len2) : nl;
+    // Pressed against the bent joint's bisector plane: onto it, facing along its normal.
+    const float depth = dot(contact.xyz, p) + contact.w;
+    const float n2 = dot(contact.xyz, contact.xyz);
+    if (depth > 0.0 && n2 > 0.0) {  // onto the plane, then the gap (origin.w) further back
+        p -= (depth / max(n2, 1e-30) + origin.w / sqrt(max(n2, 1e-30))) * contact.xyz;
+        n = contact.xyz / sqrt(n2);
+    }
     if (v.seam < 1.0) {  // in the torso's seam band: blend from skin.comp's skinning
         const OutVertex o = out_vertices[v.index];
         const vec3 center = origin.xyz + v.center_x * x.xyz + v.center_y * y.xyz;

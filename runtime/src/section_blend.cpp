@@ -19,96 +19,41 @@ namespace {
 
 constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
 
-static_assert(sizeof(SectionTransform) == 64 && sizeof(SweepRig::BoundVertex) == 32,
-              "the kernels read sections as four rows and vertices as two of four floats");
+constexpr int kRows = 5;  // of four floats in a SectionTransform
+static_assert(sizeof(SectionTransform) == 4 * kRows * sizeof(float) &&
+                  sizeof(SweepRig::BoundVertex) == 32,
+              "the kernels read sections as rows and vertices as two rows of four floats");
 
 }  // namespace
 
 SectionTransform interpolate_section(const SectionTransform* table,
                                      const SweepRig::BoundVertex& v) {
-    const float* a = &table[v.section].x.x;
-    const float* b = a + 16;
-    float r[16];
-    for (int i = 0; i < 16; ++i) r[i] = a[i] + v.weight * (b[i] - a[i]);
+    const float* a = &table[v.section & ~SweepRig::kLowerBone].x.x;
+    const float* b = a + 4 * kRows;
+    float r[4 * kRows];
+    for (int i = 0; i < 4 * kRows; ++i) r[i] = a[i] + v.weight * (b[i] - a[i]);
     SectionTransform t;
     std::memcpy(&t, r, sizeof(t));
     return t;
 }
 
-glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v) {
+glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v, bool* pressed) {
+    bool unused;
+    if (!pressed) pressed = &unused;
     const float stretch =
         std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
-    return t.origin + v.q[0] * t.x + v.q[1] * t.y + (v.q[2] * stretch) * t.normal;
+    const glm::vec3 p = t.origin + v.q[0] * t.x + v.q[1] * t.y + (v.q[2] * stretch) * t.normal;
+    const float side = v.section & SweepRig::kLowerBone ? -1.0f : 1.0f;
+    const glm::vec3 n = side * glm::vec3(t.contact);
+    const float depth = side * (glm::dot(glm::vec3(t.contact), p) + t.contact.w);
+    const float n2 = glm::dot(n, n);
+    *pressed = depth > 0.0f && n2 > 0.0f;
+    return *pressed ? p - (depth / n2 + t.contact_gap / std::sqrt(n2)) * n : p;
 }
 
 #if defined(__SSE2__)
 
 namespace {
-
-// Four vertices' interpolated sections and their posed positions and normals, one per lane.
-struct Lanes {
-    Soa3 x, y, normal, origin;
-    Soa3 p, n;
-};
-
-// Lanes for vertices[0..3]; a tail block repeats its last vertex in the spare lanes.
-inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* const vertex[4]) {
-    __m128 rows[4][4], vq[4], vn[4];
-    for (size_t i = 0; i < 4; ++i) {
-        const SweepRig::BoundVertex& v = *vertex[i];
-        const float* a = &table[v.section].x.x;
-        const __m128 w = _mm_set1_ps(v.weight);
-        for (int r = 0; r < 4; ++r) {
-            const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 16 + 4 * r);
-            rows[r][i] = madd(w, _mm_sub_ps(rb, ra), ra);
-        }
-        vq[i] = _mm_loadu_ps(v.q), vn[i] = _mm_loadu_ps(v.normal);
-    }
-    // Lanes: rows[0] -> x.xyz, stretch0; rows[1] -> y.xyz, stretch_x; rows[2] -> normal.xyz,
-    // stretch_y; rows[3] -> origin.xyz; vq -> q.xyz, weight; vn -> normal.xyz, section.
-    for (int r = 0; r < 4; ++r) _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
-    _MM_TRANSPOSE4_PS(vq[0], vq[1], vq[2], vq[3]);
-    _MM_TRANSPOSE4_PS(vn[0], vn[1], vn[2], vn[3]);
-    Lanes l;
-    l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
-    l.normal = {rows[2][0], rows[2][1], rows[2][2]};
-    l.origin = {rows[3][0], rows[3][1], rows[3][2]};
-    const Soa3 q = {vq[0], vq[1], vq[2]};
-    const __m128 stretch = _mm_max_ps(madd(rows[2][3], q.y, madd(rows[1][3], q.x, rows[0][3])),
-                                      _mm_set1_ps(kMinStretch));
-    const Soa3 across = {_mm_mul_ps(stretch, l.normal.x), _mm_mul_ps(stretch, l.normal.y),
-                         _mm_mul_ps(stretch, l.normal.z)};
-    l.p = {madd(q.z, across.x, madd(q.y, l.y.x, madd(q.x, l.x.x, l.origin.x))),
-           madd(q.z, across.y, madd(q.y, l.y.y, madd(q.x, l.x.y, l.origin.y))),
-           madd(q.z, across.z, madd(q.y, l.y.z, madd(q.x, l.x.z, l.origin.z)))};
-    l.n = cofactor_normal4(l.x, l.y, across, {vn[0], vn[1], vn[2]});
-    return l;
-}
-
-char* at(VertexOutput out, uint32_t i) {
-    return reinterpret_cast<char*>(out.data) + i * out.stride;
-}
-
-// Lanes 0..n-1 of `s` to elements local[0..n-1] of `out`: four consecutive elements as one
-// block (the common case: limb vertices come in runs), others one by one.
-inline void scatter(const Soa3& s, const uint32_t local[4], size_t n, VertexOutput out) {
-    if (n == 4 && local[1] == local[0] + 1 && local[2] == local[0] + 2 &&
-        local[3] == local[0] + 3) {
-        store4(at(out, local[0]), out.stride, s);
-        return;
-    }
-    __m128 v[4] = {s.x, s.y, s.z, _mm_setzero_ps()};
-    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
-    for (size_t i = 0; i < n; ++i) store3(at(out, local[i]), v[i]);
-}
-
-// Elements local[0..3] of `out` as lanes.
-inline Soa3 gather(const uint32_t local[4], VertexOutput out) {
-    __m128 v[4];
-    for (int i = 0; i < 4; ++i) v[i] = load3(at(out, local[i]));
-    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
-    return {v[0], v[1], v[2]};
-}
 
 inline __m128 dot(const Soa3& a, const Soa3& b) {
     return madd(a.z, b.z, madd(a.y, b.y, _mm_mul_ps(a.x, b.x)));
@@ -137,6 +82,95 @@ inline Soa3 unit_or(const Soa3& a, float floor, const Soa3& otherwise) {
         return _mm_or_ps(_mm_and_ps(ok, x), _mm_andnot_ps(ok, y));
     };
     return {pick(u.x, otherwise.x), pick(u.y, otherwise.y), pick(u.z, otherwise.z)};
+}
+
+// Four vertices' interpolated sections and their posed positions and normals, one per lane.
+struct Lanes {
+    Soa3 x, y, normal, origin;
+    Soa3 p, n;
+};
+
+// Lanes for vertices[0..3]; a tail block repeats its last vertex in the spare lanes.
+inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* const vertex[4]) {
+    __m128 rows[kRows][4], vq[4], vn[4];
+    for (size_t i = 0; i < 4; ++i) {
+        const SweepRig::BoundVertex& v = *vertex[i];
+        const float* a = &table[v.section & ~SweepRig::kLowerBone].x.x;
+        const __m128 w = _mm_set1_ps(v.weight);
+        for (int r = 0; r < kRows; ++r) {
+            const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 4 * (kRows + r));
+            rows[r][i] = madd(w, _mm_sub_ps(rb, ra), ra);
+        }
+        vq[i] = _mm_loadu_ps(v.q), vn[i] = _mm_loadu_ps(v.normal);
+    }
+    // Lanes: rows[0] -> x.xyz, stretch0; rows[1] -> y.xyz, stretch_x; rows[2] -> normal.xyz,
+    // stretch_y; rows[3] -> origin.xyz; rows[4] -> contact; vq -> q.xyz, weight; vn -> normal.xyz,
+    // section.
+    for (int r = 0; r < kRows; ++r)
+        _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
+    _MM_TRANSPOSE4_PS(vq[0], vq[1], vq[2], vq[3]);
+    _MM_TRANSPOSE4_PS(vn[0], vn[1], vn[2], vn[3]);
+    Lanes l;
+    l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
+    l.normal = {rows[2][0], rows[2][1], rows[2][2]};
+    l.origin = {rows[3][0], rows[3][1], rows[3][2]};
+    const Soa3 q = {vq[0], vq[1], vq[2]};
+    const __m128 stretch = _mm_max_ps(madd(rows[2][3], q.y, madd(rows[1][3], q.x, rows[0][3])),
+                                      _mm_set1_ps(kMinStretch));
+    const Soa3 across = {_mm_mul_ps(stretch, l.normal.x), _mm_mul_ps(stretch, l.normal.y),
+                         _mm_mul_ps(stretch, l.normal.z)};
+    l.p = {madd(q.z, across.x, madd(q.y, l.y.x, madd(q.x, l.x.x, l.origin.x))),
+           madd(q.z, across.y, madd(q.y, l.y.y, madd(q.x, l.x.y, l.origin.y))),
+           madd(q.z, across.z, madd(q.y, l.y.z, madd(q.x, l.x.z, l.origin.z)))};
+    l.n = cofactor_normal4(l.x, l.y, across, {vn[0], vn[1], vn[2]});
+    // Pressed against the bisector plane: onto it, facing along its normal. The lower bone's
+    // vertices (kLowerBone: the sign bit of the section's bits in vn[3]) keep to its other side.
+    const __m128 side = _mm_and_ps(vn[3], _mm_set1_ps(-0.0f));
+    const Soa3 contact = {_mm_xor_ps(rows[4][0], side), _mm_xor_ps(rows[4][1], side),
+                          _mm_xor_ps(rows[4][2], side)};
+    const __m128 depth = _mm_add_ps(dot(contact, l.p), _mm_xor_ps(rows[4][3], side)),
+                 n2 = dot(contact, contact);
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 pressed = _mm_and_ps(_mm_cmpgt_ps(depth, zero), _mm_cmpgt_ps(n2, zero));
+    if (_mm_movemask_ps(pressed) != 0) {
+        // Onto the plane, then contact_gap (rows[3][3]) further back.
+        const __m128 safe = _mm_max_ps(n2, _mm_set1_ps(1e-30f));
+        const __m128 push = _mm_and_ps(
+            pressed,
+            _mm_add_ps(_mm_div_ps(depth, safe), _mm_div_ps(rows[3][3], _mm_sqrt_ps(safe))));
+        l.p = minus(l.p, scaled(contact, push));
+        const Soa3 facing = unit_or(contact, 0.0f, l.n);
+        const auto pick = [pressed](__m128 a, __m128 b) {
+            return _mm_or_ps(_mm_and_ps(pressed, a), _mm_andnot_ps(pressed, b));
+        };
+        l.n = {pick(facing.x, l.n.x), pick(facing.y, l.n.y), pick(facing.z, l.n.z)};
+    }
+    return l;
+}
+
+char* at(VertexOutput out, uint32_t i) {
+    return reinterpret_cast<char*>(out.data) + i * out.stride;
+}
+
+// Lanes 0..n-1 of `s` to elements local[0..n-1] of `out`: four consecutive elements as one
+// block (the common case: limb vertices come in runs), others one by one.
+inline void scatter(const Soa3& s, const uint32_t local[4], size_t n, VertexOutput out) {
+    if (n == 4 && local[1] == local[0] + 1 && local[2] == local[0] + 2 &&
+        local[3] == local[0] + 3) {
+        store4(at(out, local[0]), out.stride, s);
+        return;
+    }
+    __m128 v[4] = {s.x, s.y, s.z, _mm_setzero_ps()};
+    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
+    for (size_t i = 0; i < n; ++i) store3(at(out, local[i]), v[i]);
+}
+
+// Elements local[0..3] of `out` as lanes.
+inline Soa3 gather(const uint32_t local[4], VertexOutput out) {
+    __m128 v[4];
+    for (int i = 0; i < 4; ++i) v[i] = load3(at(out, local[i]));
+    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
+    return {v[0], v[1], v[2]};
 }
 
 }  // namespace
@@ -212,9 +246,12 @@ void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, gl
     const float stretch =
         std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
     const glm::vec3 across = stretch * t.normal;
-    *p = point_on(t, v);
+    bool pressed;
+    *p = point_on(t, v, &pressed);
     const glm::vec3 rest(v.normal[0], v.normal[1], v.normal[2]);
     *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), rest), 0.0f, rest);
+    const float side = v.section & SweepRig::kLowerBone ? -1.0f : 1.0f;
+    if (pressed) *n = unit_or(side * glm::vec3(t.contact), 0.0f, *n);
 }
 
 }  // namespace

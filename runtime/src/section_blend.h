@@ -15,8 +15,10 @@ namespace sweepskin::detail {
 // The section at v's rest plane: table[v.section] and the next entry blended by v.weight.
 SectionTransform interpolate_section(const SectionTransform* table, const SweepRig::BoundVertex& v);
 
-// The posed position of v on its interpolated section t (the normal's cofactor is skipped).
-glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v);
+// The posed position of v on its interpolated section t (the normal's cofactor is skipped), and
+// whether the contact plane moved it (`pressed`, optional).
+glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
+                   bool* pressed = nullptr);
 
 // Moves `count` swept vertices onto the posed sections of `table` (all limbs'), writing positions
 // (and normals, if out_normals.data) at elements locals[i] of the outputs, which must be

@@ -16,7 +16,8 @@ namespace {
 
 constexpr float kTwoPi = 6.28318530717959f;
 constexpr float kPi = 3.14159265358979f;
-constexpr float kSeamBand = 0.08f;  // of the limb's length, at the torso cut
+constexpr float kSeamBand = 0.08f;    // of the limb's length, at the torso cut
+constexpr float kContactGap = 0.01f;  // of the hinge offset, between pressed flesh and the plane
 
 float smoothstep01(float x) {
     x = std::clamp(x, 0.0f, 1.0f);
@@ -92,6 +93,17 @@ std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
 // coordinates.
 void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
                    float bulge, const SweepRig::RestSection* rest, SectionTransform* out) {
+    // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
+    // facing the lower bone: the upper bone's flesh stays behind it, the lower bone's in front.
+    // The two sides stop a little short of it, so that they touch without crossing.
+    glm::vec4 contact(0.0f);  // a straight limb's binds nothing
+    float gap = 0.0f;
+    const glm::vec3 sum = pose.dir[0] + pose.dir[1];
+    if (pose.bend_angle > 0.0f && glm::length(sum) > 1e-6f) {
+        const glm::vec3 n = glm::normalize(sum);
+        contact = glm::vec4(n, -glm::dot(n, pose.hinge));
+        gap = kContactGap * limb.hinge_offset;
+    }
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
         const float s = section_s(limb, k);
         const SectionFrame f = section_at(limb, pose, s);
@@ -106,7 +118,8 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
         t.y = ky * f.y;
         t.normal = f.normal;
         t.origin = f.origin + shift_x * f.x + (r.center_y * (1.0f - ky)) * f.y;
-        t.unused = 0.0f;
+        t.contact_gap = gap;
+        t.contact = contact;
         if (f.turn_rate > 0.0f) {
             // The distance from the hinge line is linear across the plane: along the unit m in
             // the plane perpendicular to the hinge, from the hinge toward the skeleton.
@@ -239,6 +252,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             Candidate c;
             SweepRig::BoundVertex& v = c.vertex.bound;
             v.section = l * kSectionsPerLimb + entry, v.weight = weight;
+            if (lv.s > limb.rest_length[0]) v.section |= SweepRig::kLowerBone;
             place(rest.data(), rest_positions[lv.vertex], v);
             place_normal(rest.data(), rest_normals[lv.vertex], v);
             const SectionFrame f = section_at(limb, rig.rest_limbs[l], lv.s);
@@ -412,7 +426,8 @@ void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* tabl
                     const SectionTransform* bulged, glm::vec3* positions, glm::vec3* motions) {
     for (size_t i = 0; i < s.vertices.size(); ++i) {
         SweepRig::BoundVertex v = s.vertices[i];
-        v.section %= kSectionsPerLimb;
+        v.section = (v.section & SweepRig::kLowerBone) |
+                    (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
         positions[i] = detail::point_on(detail::interpolate_section(table, v), v);
         if (motions)
             motions[i] = detail::point_on(detail::interpolate_section(bulged, v), v) - positions[i];

@@ -224,9 +224,10 @@ bool Deformer::update_rig(const SweepRig& rig, std::string* error) {
             k + 1 < primitive_first_.size() ? primitive_first_[k + 1] : vertex_count_;
         const auto add = [&](const SweepRig::BoundVertex& v, uint32_t local, float seam,
                              float center_x, float center_y) {
+            const uint32_t section = v.section & ~SweepRig::kLowerBone;
             in_range &= primitive_first_[k] + local < end &&
-                        v.section % kSectionsPerLimb + 1 < kSectionsPerLimb &&
-                        v.section < limb_count_ * kSectionsPerLimb;
+                        section % kSectionsPerLimb + 1 < kSectionsPerLimb &&
+                        section < limb_count_ * kSectionsPerLimb;
             layout::SweepVertex g = {};
             std::copy(v.q, v.q + 3, g.q), g.weight = v.weight;
             std::copy(v.normal, v.normal + 3, g.normal), g.section = v.section;

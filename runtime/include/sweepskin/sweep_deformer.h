@@ -38,11 +38,15 @@ struct LimbControls {
 constexpr uint32_t kSectionsPerLimb = 64;
 
 // A posed cross-section of the per-frame table, with the limb's controls and volume bulge in it,
-// as the vertex kernels read it (one 64-byte row; the GPU's std430 layout too). A vertex with
-// coordinates q in its rest plane lands at origin + q.x x + q.y y + q.z c normal, and its normal
-// goes through the cofactor of (x, y, c normal), where c = stretch0 + stretch_x q.x +
-// stretch_y q.y is the stretch across the planes: the bone's on straight parts, in the bend fan
-// the planes' turn times the distance from the hinge line.
+// as the vertex kernels read it (five rows of four floats; the GPU's std430 layout too). A
+// vertex with coordinates q in its rest plane lands at p = origin + q.x x + q.y y + q.z c normal,
+// and its normal goes through the cofactor of (x, y, c normal), where c = stretch0 + stretch_x
+// q.x + stretch_y q.y is the stretch across the planes: the bone's on straight parts, in the
+// bend fan the planes' turn times the distance from the hinge line. Where an acute bend presses
+// the two bones' flesh together, p is kept on its bone's side of the joint's bisector plane,
+// side (contact.xyz . p + contact.w) <= 0 with side 1 for the upper bone and -1 for the lower
+// one; a point past it is moved onto it and contact_gap further back (so that the two sides touch
+// without crossing), its normal along side contact.
 struct SectionTransform {
     glm::vec3 x;
     float stretch0;
@@ -51,7 +55,8 @@ struct SectionTransform {
     glm::vec3 normal;
     float stretch_y;
     glm::vec3 origin;
-    float unused;
+    float contact_gap;
+    glm::vec4 contact;
 };
 
 // What the runtime precomputes from an asset (the lattices evaluated once: the cached fast path).
@@ -63,8 +68,11 @@ struct SweepRig {
         float q[3];
         float weight;
         float normal[3];
-        uint32_t section;  // limb * kSectionsPerLimb + entry
+        // limb * kSectionsPerLimb + entry, with kLowerBone set for a vertex past the middle
+        // joint (which side of the contact plane it keeps to).
+        uint32_t section;
     };
+    static constexpr uint32_t kLowerBone = 0x80000000u;
     // A limb vertex in the seam band at the torso cut, blended into the skinning about the
     // ellipse's center (in the coordinates of q) by `seam`: 0 at the cut, 1 inside the limb.
     struct SeamVertex {
