@@ -106,7 +106,9 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
     }
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
         const float s = section_s(limb, k);
-        const SectionFrame f = section_at(limb, pose, s);
+        SectionFrame f = section_at(limb, pose, s);
+        const float bone = pose.scale[s <= limb.rest_length[0] ? 0 : 1];
+        f.x *= bone, f.y *= bone;
         const SweepRig::RestSection& r = rest[k];
         const float scale = controls.scale * (1.0f + controls.muscle * r.muscle);
         const float kx = scale * controls.scale_x, ky = scale * controls.scale_y;

@@ -202,6 +202,22 @@ TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     EXPECT_EQ(r2, r0);
 }
 
+// A scaled armature (quaternius' is scaled by 100 at its stored pose) scales the cross-sections
+// with the bones: an unbent, scaled character is its skinned self.
+TEST(SweepDeformer, ScaledSkeletonScalesTheSections) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed p = bind_pose(asset, rig);
+    p.pose.locals[scene.skeleton.find("pelvis")].scale = glm::vec3(3.0f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.state);
+    const Frame swept = deform(asset, rig, p.pose, &p.state);
+    const Frame skinned = deform(asset, rig, p.pose, nullptr);
+    for (size_t v = 0; v < swept.positions.size(); ++v)
+        ASSERT_LT(glm::distance(swept.positions[v], skinned.positions[v]), 3e-5f) << v;
+}
+
 TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);

@@ -100,6 +100,9 @@ struct LimbPose {
     glm::vec3 dir[2];       // unit bone directions
     glm::vec3 frame_x[2];   // plane x axes: the upper bone's, and it carried across the bend
     float length[2];        // posed bone lengths
+    // The bones' scale relative to the bind pose (from the joints' model matrices, e.g. a scaled
+    // armature), which the cross-sections take on.
+    float scale[2];
     float bend_angle;       // between dir[0] and dir[1], radians
     glm::vec3 bend_axis;    // unit, dir[0] x dir[1] (or frame_x[0] when straight)
     glm::vec3 hinge;        // a point of the hinge line
