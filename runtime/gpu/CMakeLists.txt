@@ -1,28 +1,40 @@
 # sweepskin::gpu — the GL 4.3 compute backend: the same deformation as the CPU runtime, written
-# into a GL buffer that draws as a vertex buffer, and live lattices evaluated by OpenSubdiv's GL
-# compute evaluator. GL entry points come from libepoxy, headless contexts from EGL. The kernels
+# into a GL buffer that draws as a vertex buffer, live lattices evaluated by OpenSubdiv's GL
+# compute evaluator, and the renderer that draws characters from that buffer (tools, viewer).
+# GL entry points come from libepoxy, headless contexts from EGL. The kernels and draw shaders
 # in shaders/ are compiled into the library as strings.
 set(shader_dir "${PROJECT_SOURCE_DIR}/shaders")
-set(kernel_name_skin kSkinKernel)
-set(kernel_name_sweep kSweepKernel)
+# Each shader file and the name of its string in sweepskin::gpu::shaders (program.h).
+set(shaders
+  skin.comp kSkinKernel
+  sweep.comp kSweepKernel
+  mesh.vert kMeshVertex
+  mesh.frag kMeshFragment
+  backdrop.vert kBackdropVertex
+  backdrop.frag kBackdropFragment
+  text.vert kTextVertex
+  text.frag kTextFragment)
 set(embedded_sources)
-foreach(kernel skin sweep)
-  set(output "${CMAKE_CURRENT_BINARY_DIR}/shaders/${kernel}_comp.cpp")
+while(shaders)
+  list(POP_FRONT shaders shader name)
+  string(REPLACE "." "_" stem "${shader}")
+  set(output "${CMAKE_CURRENT_BINARY_DIR}/shaders/${stem}.cpp")
   add_custom_command(
     OUTPUT "${output}"
-    COMMAND "${CMAKE_COMMAND}" -DINPUT=${shader_dir}/${kernel}.comp -DOUTPUT=${output}
-            -DNAME=${kernel_name_${kernel}} -P "${PROJECT_SOURCE_DIR}/cmake/embed_shader.cmake"
-    DEPENDS "${shader_dir}/${kernel}.comp" "${PROJECT_SOURCE_DIR}/cmake/embed_shader.cmake"
-    COMMENT "Embedding shaders/${kernel}.comp"
+    COMMAND "${CMAKE_COMMAND}" -DINPUT=${shader_dir}/${shader} -DOUTPUT=${output}
+            -DNAME=${name} -P "${PROJECT_SOURCE_DIR}/cmake/embed_shader.cmake"
+    DEPENDS "${shader_dir}/${shader}" "${PROJECT_SOURCE_DIR}/cmake/embed_shader.cmake"
+    COMMENT "Embedding shaders/${shader}"
     VERBATIM)
   list(APPEND embedded_sources "${output}")
-endforeach()
+endwhile()
 
 add_library(sweepskin_gpu STATIC
   src/context.cpp
   src/deformer.cpp
   src/lattice_evaluator.cpp
   src/program.cpp
+  src/renderer.cpp
   ${embedded_sources})
 add_library(sweepskin::gpu ALIAS sweepskin_gpu)
 target_include_directories(sweepskin_gpu PUBLIC include PRIVATE src)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -130,6 +132,21 @@ void tessellate_bone(const glm::vec3& head, const glm::vec3& tail, TriangleMesh&
             }
             out.indices.insert(out.indices.end(), {base, base + 1, base + 2});
         }
+}
+
+void tessellate_skeleton(const Scene& scene, Span<const glm::mat4> models,
+                         Span<const Limb> skipped_limbs, TriangleMesh& out) {
+    std::set<int32_t> joints;
+    for (const Skin& skin : scene.skins) joints.insert(skin.joints.begin(), skin.joints.end());
+    std::set<std::pair<int32_t, int32_t>> skipped;
+    for (const Limb& limb : skipped_limbs)
+        skipped.insert({{limb.joints[0], limb.joints[1]}, {limb.joints[1], limb.joints[2]}});
+    for (int32_t child : joints) {
+        const int32_t parent = scene.skeleton.parents[child];
+        if (parent < 0 || !joints.count(parent) || skipped.count({parent, child})) continue;
+        tessellate_bone(glm::vec3(models[size_t(parent)][3]), glm::vec3(models[size_t(child)][3]),
+                        out);
+    }
 }
 
 }  // namespace sweepskin

@@ -5,7 +5,16 @@ target_include_directories(sweepskin_quality PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sweepskin_quality PUBLIC sweepskin::runtime)
 sweepskin_target_defaults(sweepskin_quality)
 
-add_executable(sweepskin main.cpp bake_command.cpp character_file.cpp export_command.cpp inspect_command.cpp output_file.cpp pose_command.cpp
-               quality_command.cpp rotate_option.cpp)
-target_link_libraries(sweepskin PRIVATE sweepskin::gltf sweepskin::baker sweepskin_quality CLI11::CLI11 nlohmann_json::nlohmann_json)
+# What the commands and the viewer share: opening a character, posing it with the command-line
+# options on either backend, drawing it, atomic output files.
+add_library(sweepskin_cli STATIC character_drawing.cpp character_file.cpp output_file.cpp
+                                 posed_character.cpp rotate_option.cpp)
+target_include_directories(sweepskin_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sweepskin_cli PUBLIC sweepskin::gltf sweepskin::gpu CLI11::CLI11)
+sweepskin_target_defaults(sweepskin_cli)
+
+add_executable(sweepskin main.cpp bake_command.cpp export_command.cpp inspect_command.cpp
+               pose_command.cpp quality_command.cpp render_command.cpp)
+target_link_libraries(sweepskin PRIVATE sweepskin_cli sweepskin::baker sweepskin_quality
+                                        nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin)

@@ -2,7 +2,6 @@
 // reconstruction can be inspected in any glTF viewer.
 #include <algorithm>
 #include <cstdio>
-#include <set>
 #include <utility>
 
 #include "commands.h"
@@ -23,27 +22,6 @@ struct NamedMesh {
     std::string name;
     TriangleMesh mesh;
 };
-
-glm::vec3 joint_position(const ScenePose& pose, int32_t node) {
-    return glm::vec3(pose.models[node][3]);
-}
-
-// The bones of every skin not drawn with a limb: one per joint whose parent is a joint too.
-TriangleMesh other_bones(const SweepAsset& asset, const ScenePose& pose) {
-    std::set<int32_t> joints;
-    for (const Skin& skin : asset.scene.skins)
-        joints.insert(skin.joints.begin(), skin.joints.end());
-    std::set<std::pair<int32_t, int32_t>> limb_bones;
-    for (const Limb& limb : asset.limbs)
-        limb_bones.insert({{limb.joints[0], limb.joints[1]}, {limb.joints[1], limb.joints[2]}});
-    TriangleMesh mesh;
-    for (int32_t child : joints) {
-        const int32_t parent = asset.scene.skeleton.parents[child];
-        if (parent < 0 || !joints.count(parent) || limb_bones.count({parent, child})) continue;
-        tessellate_bone(joint_position(pose, parent), joint_position(pose, child), mesh);
-    }
-    return mesh;
-}
 
 std::vector<NamedMesh> build_meshes(const SweepAsset& asset, const ExportArgs& args) {
     ScenePose pose = make_pose(asset.scene);
@@ -73,7 +51,11 @@ std::vector<NamedMesh> build_meshes(const SweepAsset& asset, const ExportArgs& a
             for (int k = 0; k < 2; ++k) tessellate_bone(rest.joint[k], rest.joint[k + 1], mesh);
         }
     }
-    if (args.what == "skeleton") out.push_back({"skeleton", other_bones(asset, pose)});
+    if (args.what == "skeleton") {
+        // The bones not drawn with a limb above.
+        out.push_back({"skeleton", {}});
+        tessellate_skeleton(asset.scene, pose.models, asset.limbs, out.back().mesh);
+    }
     // A limb without key ellipsoids or a skin of one joint leaves nothing to draw.
     std::vector<NamedMesh> drawn;
     for (NamedMesh& m : out)

@@ -1,4 +1,4 @@
-// sweepskin: bake, pose, inspect, export and measure characters; one subcommand per job.
+// sweepskin: bake, pose, inspect, export, measure and render characters; one subcommand per job.
 #include <cstdio>
 
 #include "commands.h"
@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     sweepskin::cli::add_inspect_command(app);
     sweepskin::cli::add_export_command(app);
     sweepskin::cli::add_quality_command(app);
+    sweepskin::cli::add_render_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

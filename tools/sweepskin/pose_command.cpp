@@ -1,60 +1,25 @@
 // `sweepskin pose`: world-space positions and normals of every mesh primitive after posing.
-#include <cmath>
 #include <cstdio>
-#include <functional>
 
-#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include "character_file.h"
 #include "commands.h"
 #include "output_file.h"
-#include "rotate_option.h"
+#include "posed_character.h"
 #include "sweepskin/gltf/save.h"
+#include "sweepskin/gpu/context.h"
 #include "sweepskin/scene.h"
-#include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin::cli {
 namespace {
 
-struct PoseOptions {
+struct PoseArgs {
     std::string input;
-    std::string clip;
+    PoseOptions pose;
     double time = 0.0;
-    bool bind = false;
-    std::string mode = "lbs";
-    std::vector<std::string> rotations;
-    std::vector<std::string> scales;
-    bool keep_volume = false;
     std::string out;
 };
-
-// One primitive's world-space positions and normals under the chosen deformer.
-using Deform =
-    std::function<bool(size_t instance, size_t primitive, Span<glm::vec3> scratch_p,
-                       Span<glm::vec3> scratch_n, VertexOutput positions, VertexOutput normals)>;
-
-// LIMB=F: the uniform scale control of a sweep limb's moving ellipse.
-void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state) {
-    const size_t eq = spec.rfind('=');
-    float factor;
-    char tail;
-    if (eq == std::string::npos ||
-        std::sscanf(spec.c_str() + eq + 1, "%f%c", &factor, &tail) != 1 || !(factor > 0.0f) ||
-        !std::isfinite(factor))
-        throw CommandError("--scale '" + spec +
-                           "' is not of the form LIMB=FACTOR with a positive factor.");
-    const std::string name = spec.substr(0, eq);
-    for (size_t l = 0; l < asset.limbs.size(); ++l)
-        if (asset.limbs[l].name == name) {
-            state.controls[l].scale = factor;
-            return;
-        }
-    std::string names;
-    for (const Limb& l : asset.limbs) names += (names.empty() ? "" : ", ") + l.name;
-    throw CommandError(asset.scene.source + ": has no sweep limb '" + name + "' (limbs: " + names +
-                       ").");
-}
 
 void append_floats(std::string& out, const float* values, size_t count) {
     char buf[32];
@@ -71,19 +36,23 @@ struct PosedPrimitive {
     std::vector<glm::vec3> positions, normals;
 };
 
-std::vector<PosedPrimitive> pose_primitives(const Scene& scene, const Deform& deform) {
+// Each primitive's slice of the character's deformed vertices (6 floats each).
+std::vector<PosedPrimitive> split_primitives(const Scene& scene,
+                                             const std::vector<float>& vertices) {
     std::vector<PosedPrimitive> out;
-    std::vector<glm::vec3> scratch_p, scratch_n;
+    size_t first = 0;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const MeshInstance& inst = scene.instances[i];
         for (size_t p = 0; p < scene.meshes[inst.mesh].primitives.size(); ++p) {
             const size_t n = scene.meshes[inst.mesh].primitives[p].positions.size();
             PosedPrimitive posed{i, p, std::vector<glm::vec3>(n), std::vector<glm::vec3>(n)};
-            scratch_p.resize(n), scratch_n.resize(n);
-            if (!deform(i, p, scratch_p, scratch_n, {&posed.positions[0].x}, {&posed.normals[0].x}))
-                throw CommandError(scene.source + ": mesh " + std::to_string(inst.mesh) +
-                                   " cannot be deformed (inconsistent skin data).");
+            for (size_t v = 0; v < n; ++v) {
+                const float* record = &vertices[6 * (first + v)];
+                posed.positions[v] = glm::vec3(record[0], record[1], record[2]);
+                posed.normals[v] = glm::vec3(record[3], record[4], record[5]);
+            }
             out.push_back(std::move(posed));
+            first += n;
         }
     }
     return out;
@@ -129,55 +98,18 @@ std::string posed_glb(const Scene& scene, const std::vector<PosedPrimitive>& pos
     return std::string(bytes.begin(), bytes.end());
 }
 
-void run_pose(const PoseOptions& o) {
+void run_pose(const PoseArgs& o) {
     const Character character = load_character(o.input);
-    const SweepAsset& asset = character.asset;
-    const Scene& scene = asset.scene;
-    const bool sweep = o.mode == "sweep";
-    if (sweep && !character.baked)
-        throw CommandError(
-            o.input + ": --mode sweep needs a baked .sweep asset (run `sweepskin bake` first).");
-    if (!sweep && (!o.scales.empty() || o.keep_volume))
-        throw CommandError(
-            "--scale and --volume control the sweep deformer: use them with --mode sweep.");
-
-    ScenePose pose = make_pose(scene);
-    pose.dual_quaternions = o.mode == "dqs";
-    if (o.bind) set_bind_pose(scene, pose);
-    if (!o.clip.empty()) {
-        const int32_t clip = scene.find_clip(o.clip);
-        if (clip < 0)
-            throw CommandError(o.input + ": has no clip named or numbered '" + o.clip + "' (" +
-                               std::to_string(scene.clips.size()) +
-                               " clips; see `sweepskin inspect`).");
-        if (!std::isfinite(o.time))
-            throw CommandError("--time must be a finite number of seconds.");
-        sample(scene.clips[clip], float(o.time), pose.locals, pose.weights);
-    }
-    for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
-    update_matrices(scene, pose);
-
-    std::vector<PosedPrimitive> posed;
-    if (sweep) {
-        const SweepRig rig = make_sweep_rig(asset);
-        SweepState state = make_sweep_state(asset);
-        state.keep_volume = o.keep_volume;
-        for (const std::string& spec : o.scales) apply_scale(asset, spec, state);
-        update_sweep(asset, rig, pose, state);
-        posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3> sp,
-                                           Span<glm::vec3> sn, VertexOutput op, VertexOutput on) {
-            return deform_primitive_sweep(asset, rig, pose, state, i, p, sp, sn, op, on);
-        });
-    } else {
-        const Skinning skinning = o.mode == "dqs" ? Skinning::dual_quaternion : Skinning::linear;
-        posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3> sp,
-                                           Span<glm::vec3> sn, VertexOutput op, VertexOutput on) {
-            return deform_primitive(scene, pose, i, p, sp, sn, op, on, skinning);
-        });
-    }
+    const Scene& scene = character.asset.scene;
+    gpu::Context context;  // the GPU backend's; current for the rest of the command
+    std::string error;
+    if (o.pose.backend == "gpu" && !gpu::Context::create(&context, &error))
+        throw CommandError("--backend gpu needs an OpenGL 4.3 context: " + error);
+    PosedCharacter posed_character(character, o.input, o.pose);
+    posed_character.pose_at(float(o.time));
+    const std::vector<PosedPrimitive> posed = split_primitives(scene, posed_character.vertices());
     const bool glb = o.out.size() > 4 && o.out.compare(o.out.size() - 4, 4, ".glb") == 0;
     const std::string json = glb ? posed_glb(scene, posed) : posed_json(scene, posed);
-    std::string error;
     if (o.out.empty() || o.out == "-") {
         std::fwrite(json.data(), 1, json.size(), stdout);
     } else if (!write_file_atomically(o.out, json, &error)) {
@@ -188,33 +120,15 @@ void run_pose(const PoseOptions& o) {
 }  // namespace
 
 void add_pose_command(CLI::App& app) {
-    auto o = std::make_shared<PoseOptions>();
+    auto o = std::make_shared<PoseArgs>();
     CLI::App* cmd = app.add_subcommand(
         "pose",
         "Write world-space positions and normals of every mesh primitive after posing, as JSON");
     cmd->add_option("input", o->input, "character file (.glb, .gltf) or baked .sweep asset")
         ->required();
-    cmd->add_option("--clip", o->clip,
-                    "clip name or index (default: no clip, the stored node pose)");
+    add_pose_options(cmd, o->pose);
     cmd->add_option("--time", o->time,
                     "time in seconds on the clip's timeline; clamped to its keys");
-    cmd->add_flag("--bind", o->bind, "start from the bind pose given by the inverse bind matrices");
-    cmd->add_option(
-           "--mode", o->mode,
-           "deformer: lbs (linear blend skinning, default), dqs (dual quaternion skinning) or "
-           "sweep (ellipsoidal sweep limbs; needs a .sweep asset)")
-        ->check(CLI::IsMember({"lbs", "dqs", "sweep"}));
-    cmd->add_option("--scale", o->scales,
-                    "LIMB=FACTOR: scale a sweep limb's moving ellipse (e.g. arm_left=1.2)")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cmd->add_flag("--volume", o->keep_volume,
-                  "sweep: bulge bent elbows and knees so each limb keeps its volume");
-    cmd->add_option(
-           "--rotate", o->rotations,
-           "JOINT=x,y,z,DEG: rotate a joint about an axis of its local frame, after the clip")
-        ->expected(1)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("--out,-o", o->out,
                     "output file: JSON, or a .glb of the posed meshes (default: JSON on stdout)");
     cmd->callback([o] { run_pose(*o); });

@@ -11,6 +11,8 @@
 #include <glm/vec3.hpp>
 
 #include "sweepskin/limb.h"
+#include "sweepskin/scene.h"
+#include "sweepskin/span.h"
 
 namespace sweepskin {
 
@@ -38,5 +40,11 @@ void tessellate_ellipsoid(const Limb& limb, const LimbPose& pose, const KeyEllip
 // A flat-shaded octahedral bone from `head` to `tail` (nothing when they coincide): its square
 // waist, a tenth of the way along, is a tenth of its length across.
 void tessellate_bone(const glm::vec3& head, const glm::vec3& tail, TriangleMesh& out);
+
+// The bones of every skin of `scene`: one from each joint to each child that is a joint too, at
+// the joints' positions in `models` (ScenePose::models, one per node), except the two bones of
+// each limb in `skipped_limbs`.
+void tessellate_skeleton(const Scene& scene, Span<const glm::mat4> models,
+                         Span<const Limb> skipped_limbs, TriangleMesh& out);
 
 }  // namespace sweepskin

@@ -1,0 +1,9 @@
+#version 430 core
+// One triangle that covers the viewport; the fragment shader finds the ground under each pixel.
+out vec2 v_ndc;
+
+void main() {
+    const vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    v_ndc = corner * 2.0 - 1.0;
+    gl_Position = vec4(v_ndc, 0.0, 1.0);
+}

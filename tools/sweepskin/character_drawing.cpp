@@ -1,0 +1,91 @@
+#include "character_drawing.h"
+
+#include <algorithm>
+
+#include "commands.h"
+
+namespace sweepskin::cli {
+namespace {
+
+const glm::vec3 kBaseColor(0.36f, 0.61f, 0.84f);
+const glm::vec3 kEllipsoidColor(0.93f, 0.62f, 0.30f);
+const glm::vec3 kBoneColor(0.88f, 0.30f, 0.23f);
+constexpr float kGhostOpacity = 0.3f;  // the character over sweep overlays
+constexpr uint32_t kSurfaceRows = 64, kSurfaceColumns = 32;
+constexpr uint32_t kEllipsoidRows = 12, kEllipsoidColumns = 24;
+
+}  // namespace
+
+Overlays parse_overlays(const std::vector<std::string>& lists, bool baked,
+                        const std::string& input) {
+    Overlays o;
+    for (const std::string& list : lists) {
+        size_t begin = 0;
+        while (begin <= list.size()) {
+            const size_t end = std::min(list.find(',', begin), list.size());
+            const std::string name = list.substr(begin, end - begin);
+            begin = end + 1;
+            if (name == "skeleton") {
+                o.skeleton = true;
+                continue;
+            }
+            bool* flag = name == "ellipsoids" ? &o.ellipsoids
+                         : name == "base"     ? &o.base
+                         : name == "heat"     ? &o.heat
+                                              : nullptr;
+            if (!flag)
+                throw CommandError("--overlay '" + name +
+                                   "' is none of skeleton, ellipsoids, base and heat.");
+            if (!baked)
+                throw CommandError(input + ": --overlay " + name +
+                                   " shows the sweep model, which needs a baked .sweep asset.");
+            *flag = true;
+        }
+    }
+    return o;
+}
+
+CharacterDrawing::CharacterDrawing(gpu::Renderer& renderer, const PosedCharacter& character)
+    : renderer_(renderer) {
+    if (character.baked())
+        renderer_.set_heat(gpu::displacement_heat(character.asset().scene, character.rig()));
+}
+
+void CharacterDrawing::draw(PosedCharacter& character, const Overlays& overlays,
+                            const gpu::View& view, uint32_t width, uint32_t height) {
+    const SweepAsset& asset = character.asset();
+    const uint32_t vertices = character.vertex_buffer(
+        [&](const std::vector<float>& v) { return renderer_.upload_vertices(v); });
+    renderer_.begin_frame(view, width, height);
+    renderer_.draw_shadow(vertices);
+    const SweepState& state = character.state();
+    if (overlays.base || overlays.ellipsoids) {
+        for (const bool base : {true, false}) {
+            if (base ? !overlays.base : !overlays.ellipsoids) continue;
+            mesh_.clear();
+            for (size_t l = 0; l < asset.limbs.size(); ++l) {
+                const Limb& limb = asset.limbs[l];
+                if (base) {
+                    tessellate_surface(limb, state.limbs[l], nullptr, kSurfaceRows, kSurfaceColumns,
+                                       mesh_);
+                    continue;
+                }
+                for (const KeyEllipsoid& key : limb.keys)
+                    tessellate_ellipsoid(limb, state.limbs[l], key, kEllipsoidRows,
+                                         kEllipsoidColumns, mesh_);
+            }
+            renderer_.draw_mesh(mesh_, {base ? kBaseColor : kEllipsoidColor, 1.0f, false});
+        }
+    }
+    gpu::Material skin;
+    skin.heat = overlays.heat;
+    if (overlays.base || overlays.ellipsoids) skin.opacity = kGhostOpacity;
+    renderer_.draw_character(vertices, skin);
+    if (overlays.skeleton) {
+        mesh_.clear();
+        tessellate_skeleton(asset.scene, character.pose().models, {}, mesh_);
+        renderer_.draw_mesh(mesh_, {kBoneColor, 1.0f, false}, true);
+    }
+}
+
+}  // namespace sweepskin::cli

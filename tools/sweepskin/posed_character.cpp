@@ -1,0 +1,179 @@
+#include "posed_character.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "commands.h"
+#include "rotate_option.h"
+#include "sweepskin/asset.h"
+
+namespace sweepskin::cli {
+
+void add_pose_options(CLI::App* command, PoseOptions& o) {
+    command->add_option("--clip", o.clip,
+                        "clip name or index (default: no clip, the stored node pose)");
+    command->add_flag("--bind", o.bind,
+                      "start from the bind pose given by the inverse bind matrices");
+    command
+        ->add_option("--mode", o.mode,
+                     "deformer: lbs (linear blend skinning), dqs (dual quaternion skinning) or "
+                     "sweep (ellipsoidal sweep limbs; needs a .sweep asset)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"lbs", "dqs", "sweep"}));
+    command
+        ->add_option("--backend", o.backend,
+                     "cpu (the runtime's jobs) or gpu (GL 4.3 compute shaders; no dqs)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"cpu", "gpu"}));
+    command
+        ->add_option("--scale", o.scales,
+                     "LIMB=FACTOR: scale a sweep limb's moving ellipse (e.g. arm_left=1.2)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    command->add_flag("--volume", o.keep_volume,
+                      "sweep: bulge bent elbows and knees so each limb keeps its volume");
+    command
+        ->add_option(
+            "--rotate", o.rotations,
+            "JOINT=x,y,z,DEG: rotate a joint about an axis of its local frame, after the clip")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state) {
+    const size_t eq = spec.rfind('=');
+    float factor;
+    char tail;
+    if (eq == std::string::npos ||
+        std::sscanf(spec.c_str() + eq + 1, "%f%c", &factor, &tail) != 1 || !(factor > 0.0f) ||
+        !std::isfinite(factor))
+        throw CommandError("--scale '" + spec +
+                           "' is not of the form LIMB=FACTOR with a positive factor.");
+    const std::string name = spec.substr(0, eq);
+    for (size_t l = 0; l < asset.limbs.size(); ++l)
+        if (asset.limbs[l].name == name) {
+            state.controls[l].scale = factor;
+            return;
+        }
+    std::string names;
+    for (const Limb& l : asset.limbs) names += (names.empty() ? "" : ", ") + l.name;
+    throw CommandError(asset.scene.source + ": has no sweep limb '" + name + "' (limbs: " + names +
+                       ").");
+}
+
+PosedCharacter::PosedCharacter(const Character& character, const std::string& input,
+                               const PoseOptions& options)
+    : character_(character), input_(input), options_(options) {
+    const SweepAsset& asset = character.asset;
+    const Scene& scene = asset.scene;
+    mode_ = options.mode == "sweep" ? DeformMode::sweep
+            : options.mode == "dqs" ? DeformMode::dqs
+                                    : DeformMode::lbs;
+    backend_ = options.backend == "gpu" ? Backend::gpu : Backend::cpu;
+    check_mode(mode_);
+    if (mode_ != DeformMode::sweep && (!options.scales.empty() || options.keep_volume))
+        throw CommandError(
+            "--scale and --volume control the sweep deformer: use them with --mode sweep.");
+    if (!options.clip.empty()) {
+        clip_ = scene.find_clip(options.clip);
+        if (clip_ < 0)
+            throw CommandError(input + ": has no clip named or numbered '" + options.clip + "' (" +
+                               std::to_string(scene.clips.size()) +
+                               " clips; see `sweepskin inspect`).");
+    }
+    pose_ = make_pose(scene);
+    if (character.baked) {
+        rig_ = make_sweep_rig(asset);
+        state_ = make_sweep_state(asset);
+        state_.keep_volume = options.keep_volume;
+        for (const std::string& spec : options.scales) apply_scale(asset, spec, state_);
+    }
+    // The rotations are checked here, once, rather than on the first frame.
+    for (const std::string& r : options.rotations) apply_rotation(scene, r, pose_);
+    std::string error;
+    if (backend_ == Backend::gpu &&
+        !(character.baked ? gpu::Deformer::create(asset, rig_, &deformer_, &error)
+                          : gpu::Deformer::create(scene, &deformer_, &error)))
+        throw CommandError(input + ": the GPU backend cannot be set up: " + error);
+    cpu_vertices_.resize(6 * vertex_count(scene));
+}
+
+void PosedCharacter::check_mode(DeformMode mode) const {
+    if (mode == DeformMode::sweep && !character_.baked)
+        throw CommandError(
+            input_ + ": --mode sweep needs a baked .sweep asset (run `sweepskin bake` first).");
+    if (mode == DeformMode::dqs && backend_ == Backend::gpu)
+        throw CommandError(
+            "The GPU backend has no dual quaternion skinning: use --backend cpu with --mode dqs.");
+}
+
+void PosedCharacter::set_mode(DeformMode mode) {
+    check_mode(mode);
+    mode_ = mode;
+}
+
+void PosedCharacter::pose_at(float time) {
+    const Scene& scene = character_.asset.scene;
+    if (!std::isfinite(time)) throw CommandError("--time must be a finite number of seconds.");
+    pose_.dual_quaternions = mode_ == DeformMode::dqs;
+    options_.bind ? set_bind_pose(scene, pose_) : set_rest_pose(scene, pose_);
+    if (clip_ >= 0) sample(scene.clips[size_t(clip_)], time, pose_.locals, pose_.weights);
+    for (const std::string& r : options_.rotations) apply_rotation(scene, r, pose_);
+    for (const auto& [node, rotation] : extra_rotations)
+        pose_.locals[size_t(node)].rotation = pose_.locals[size_t(node)].rotation * rotation;
+    update_matrices(scene, pose_);
+    if (character_.baked) update_sweep(character_.asset, rig_, pose_, state_);
+    deform();
+}
+
+void PosedCharacter::deform() {
+    const SweepAsset& asset = character_.asset;
+    const Scene& scene = asset.scene;
+    if (backend_ == Backend::gpu) {
+        const bool ok =
+            character_.baked
+                ? deformer_.update(pose_, state_,
+                                   mode_ == DeformMode::sweep ? gpu::Mode::sweep : gpu::Mode::lbs)
+                : deformer_.update(pose_);
+        if (!ok) throw CommandError(input_ + ": the GPU backend cannot deform this pose.");
+        return;
+    }
+    const Skinning skinning =
+        mode_ == DeformMode::dqs ? Skinning::dual_quaternion : Skinning::linear;
+    size_t first = 0;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const MeshInstance& inst = scene.instances[i];
+        for (size_t p = 0; p < scene.meshes[inst.mesh].primitives.size(); ++p) {
+            const size_t n = scene.meshes[inst.mesh].primitives[p].positions.size();
+            scratch_positions_.resize(n), scratch_normals_.resize(n);
+            const VertexOutput out_p{&cpu_vertices_[6 * first], gpu::kOutputStride};
+            const VertexOutput out_n{&cpu_vertices_[6 * first + 3], gpu::kOutputStride};
+            const bool ok =
+                mode_ == DeformMode::sweep
+                    ? deform_primitive_sweep(asset, rig_, pose_, state_, i, p, scratch_positions_,
+                                             scratch_normals_, out_p, out_n)
+                    : deform_primitive(scene, pose_, i, p, scratch_positions_, scratch_normals_,
+                                       out_p, out_n, skinning);
+            if (!ok)
+                throw CommandError(scene.source + ": mesh " + std::to_string(inst.mesh) +
+                                   " cannot be deformed (inconsistent skin data).");
+            first += n;
+        }
+    }
+}
+
+const std::vector<float>& PosedCharacter::vertices() {
+    if (backend_ == Backend::gpu) {
+        std::vector<glm::vec3> positions, normals;
+        if (!deformer_.read_back(&positions, &normals))
+            throw CommandError(input_ + ": the GPU backend's output cannot be read back.");
+        for (size_t v = 0; v < positions.size(); ++v) {
+            std::memcpy(&cpu_vertices_[6 * v], &positions[v], sizeof(glm::vec3));
+            std::memcpy(&cpu_vertices_[6 * v + 3], &normals[v], sizeof(glm::vec3));
+        }
+    }
+    return cpu_vertices_;
+}
+
+}  // namespace sweepskin::cli

@@ -1,0 +1,99 @@
+// Posing and deforming a character the way `pose`, `render` and the viewer share: the options
+// (--clip, --bind, --mode, --backend, --rotate, --scale, --volume), their checks against the
+// character, and every vertex deformed on the CPU or by gpu::Deformer in the Deformer's layout.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "character_file.h"
+#include "sweepskin/gpu/deformer.h"
+#include "sweepskin/scene.h"
+#include "sweepskin/sweep_deformer.h"
+
+namespace sweepskin::cli {
+
+enum class DeformMode : uint8_t { lbs, dqs, sweep };
+enum class Backend : uint8_t { cpu, gpu };
+
+struct PoseOptions {
+    std::string clip;  // name or index; empty: no clip
+    bool bind = false;
+    std::string mode = "lbs";  // lbs | dqs | sweep
+    std::string backend = "cpu";
+    std::vector<std::string> rotations;  // JOINT=x,y,z,DEG (rotate_option.h)
+    std::vector<std::string> scales;     // LIMB=FACTOR
+    bool keep_volume = false;
+};
+
+// Registers the options above on `command`, with the values already in `options` as defaults.
+void add_pose_options(CLI::App* command, PoseOptions& options);
+
+// LIMB=F: the uniform scale control of a sweep limb's moving ellipse. Throws CommandError naming
+// the problem for a malformed spec or an unknown limb.
+void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state);
+
+class PosedCharacter {
+  public:
+    // Checks `options` against the character loaded from `input` (sweep needs a .sweep asset, the
+    // clip must exist, shape controls need the sweep, the GPU has no dual quaternions) and throws
+    // CommandError with one sentence naming the problem. The GPU backend needs a GL 4.3 context
+    // current (gpu::Context) for the object's whole life. `character` must outlive this.
+    PosedCharacter(const Character& character, const std::string& input,
+                   const PoseOptions& options);
+
+    // Poses the character at `time` on its clip (or the stored/bind pose without one), then the
+    // --rotate rotations and `extra_rotations` (viewer edits), and deforms every vertex.
+    void pose_at(float time);
+    // Switches the deformer (same checks as the constructor).
+    void set_mode(DeformMode mode);
+    DeformMode mode() const { return mode_; }
+    Backend backend() const { return backend_; }
+
+    // Every vertex after pose_at, 6 floats each (position, normal), in the asset's vertex order.
+    // On the GPU this reads the output back (allocates and waits).
+    const std::vector<float>& vertices();
+    // The GL buffer to draw: the Deformer's output, or `upload`ed CPU vertices (returns the
+    // buffer name the caller's renderer gave them).
+    template <typename Upload>
+    uint32_t vertex_buffer(Upload&& upload) {
+        return backend_ == Backend::gpu ? deformer_.output_buffer() : upload(cpu_vertices_);
+    }
+
+    const SweepAsset& asset() const { return character_.asset; }
+    bool baked() const { return character_.baked; }
+    const ScenePose& pose() const { return pose_; }
+    ScenePose& pose() { return pose_; }
+    const SweepRig& rig() const { return rig_; }
+    SweepState& state() { return state_; }  // shape controls: edit, then pose_at
+    const SweepState& state() const { return state_; }
+    int32_t clip() const { return clip_; }
+    void set_clip(int32_t clip) { clip_ = clip; }
+    // Extra local rotations (node, quaternion) applied after the options' --rotate.
+    std::vector<std::pair<int32_t, glm::quat>> extra_rotations;
+
+  private:
+    void check_mode(DeformMode mode) const;
+    void deform();
+
+    const Character& character_;
+    std::string input_;
+    PoseOptions options_;
+    DeformMode mode_ = DeformMode::lbs;
+    Backend backend_ = Backend::cpu;
+    int32_t clip_ = -1;
+    ScenePose pose_;
+    SweepRig rig_;
+    SweepState state_;
+    gpu::Deformer deformer_;
+    std::vector<float> cpu_vertices_;  // or the GPU output read back
+    std::vector<glm::vec3> scratch_positions_, scratch_normals_;
+};
+
+}  // namespace sweepskin::cli

@@ -1,0 +1,248 @@
+// `sweepskin render`: shaded pictures of a posed character through a headless GL context, one
+// PNG per frame and optionally a labelled contact sheet of all of them.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "character_drawing.h"
+#include "commands.h"
+#include "output_file.h"
+#include "posed_character.h"
+#include "sweepskin/gpu/context.h"
+#include "sweepskin/gpu/renderer.h"
+
+namespace sweepskin::cli {
+namespace {
+
+constexpr size_t kMaxFrames = 10000;
+constexpr uint32_t kSheetColumns = 6;
+constexpr float kLabelScale = 2.0f;
+
+struct RenderArgs {
+    std::string input;
+    PoseOptions pose;
+    double time = 0.0;
+    std::string frames;
+    std::vector<std::string> overlays;
+    std::string size = "480x640";
+    std::string camera;
+    std::string contact_sheet;
+    std::string out;
+};
+
+struct Camera {
+    float yaw = 20.0f, pitch = 8.0f, zoom = 1.0f;
+    std::string joint;  // empty: the character's bounding box
+};
+
+bool ends_with_png(const std::string& path) {
+    if (path.size() < 4) return false;
+    std::string tail = path.substr(path.size() - 4);
+    std::transform(tail.begin(), tail.end(), tail.begin(), [](char c) { return char(tolower(c)); });
+    return tail == ".png";
+}
+
+// A:B:STEP -> A, A + STEP, ... up to B.
+std::vector<float> parse_frames(const std::string& spec) {
+    double a, b, step;
+    char tail;
+    if (std::sscanf(spec.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 ||
+        !std::isfinite(a) || !std::isfinite(b) || !(step > 0.0) || b < a ||
+        (b - a) / step >= double(kMaxFrames))
+        throw CommandError("--frames '" + spec +
+                           "' is not of the form START:END:STEP with START <= END, STEP > 0 and "
+                           "at most " +
+                           std::to_string(kMaxFrames) + " frames.");
+    std::vector<float> times;
+    // A little slack so END is included despite rounding (0:1:0.1 gives 11 frames).
+    for (size_t k = 0; a + double(k) * step <= b + 1e-9 * std::max(1.0, std::fabs(b)); ++k)
+        times.push_back(float(a + double(k) * step));
+    return times;
+}
+
+void parse_size(const std::string& spec, uint32_t* width, uint32_t* height) {
+    unsigned w, h;
+    char tail;
+    if (std::sscanf(spec.c_str(), "%ux%u%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 ||
+        h > 8192)
+        throw CommandError("--size '" + spec +
+                           "' is not of the form WIDTHxHEIGHT with each from 16 to 8192.");
+    *width = w, *height = h;
+}
+
+// yaw=DEG,pitch=DEG,zoom=F,joint=NAME in any order, each optional.
+Camera parse_camera(const std::string& spec) {
+    Camera c;
+    size_t begin = 0;
+    while (!spec.empty() && begin <= spec.size()) {
+        const size_t end = std::min(spec.find(',', begin), spec.size());
+        const std::string item = spec.substr(begin, end - begin);
+        begin = end + 1;
+        const size_t eq = item.find('=');
+        const std::string key = item.substr(0, eq),
+                          value = eq == std::string::npos ? "" : item.substr(eq + 1);
+        if (key == "joint" && !value.empty()) {
+            c.joint = value;
+            continue;
+        }
+        float number;
+        char tail;
+        float* field = key == "yaw"     ? &c.yaw
+                       : key == "pitch" ? &c.pitch
+                       : key == "zoom"  ? &c.zoom
+                                        : nullptr;
+        if (!field || std::sscanf(value.c_str(), "%f%c", &number, &tail) != 1 ||
+            !std::isfinite(number) || (field == &c.zoom && !(number > 0.0f)) ||
+            (field == &c.pitch && std::fabs(number) >= 90.0f))
+            throw CommandError("--camera '" + spec +
+                               "' is not a list of yaw=DEGREES, pitch=DEGREES (within +-90), "
+                               "zoom=FACTOR (> 0) and joint=NAME.");
+        *field = number;
+    }
+    return c;
+}
+
+struct Box {
+    glm::vec3 lo{INFINITY}, hi{-INFINITY};
+    void add(const std::vector<float>& vertices) {
+        for (size_t v = 0; v + 5 < vertices.size(); v += 6) {
+            const glm::vec3 p(vertices[v], vertices[v + 1], vertices[v + 2]);
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
+        }
+    }
+};
+
+void write_png(const std::string& path, const gpu::Image& image) {
+    std::string error;
+    if (!write_file_atomically(path, gpu::encode_png(image), &error)) throw CommandError(error);
+}
+
+void run_render(const RenderArgs& args) {
+    const Character character = load_character(args.input);
+    const Scene& scene = character.asset.scene;
+    const std::vector<float> times =
+        args.frames.empty() ? std::vector<float>{float(args.time)} : parse_frames(args.frames);
+    uint32_t width, height;
+    parse_size(args.size, &width, &height);
+    const Camera camera = parse_camera(args.camera);
+    const Overlays overlays = parse_overlays(args.overlays, character.baked, args.input);
+    if (args.out.empty() && args.contact_sheet.empty())
+        throw CommandError("Nothing to write: give -o OUT.png|DIR or --contact-sheet FILE.png.");
+    const bool single_file = ends_with_png(args.out);
+    if (single_file && times.size() != 1)
+        throw CommandError("-o " + args.out + " names one picture but --frames gives " +
+                           std::to_string(times.size()) + ": give a directory.");
+    if (!args.contact_sheet.empty() && !ends_with_png(args.contact_sheet))
+        throw CommandError("--contact-sheet " + args.contact_sheet + " must name a .png file.");
+    int32_t joint = -1;
+    if (!camera.joint.empty()) {
+        const auto& names = scene.skeleton.names;
+        const auto found = std::find(names.begin(), names.end(), camera.joint);
+        if (found == names.end())
+            throw CommandError(args.input + ": has no joint named '" + camera.joint + "'.");
+        joint = int32_t(found - names.begin());
+    }
+
+    gpu::Context context;
+    std::string error;
+    if (!gpu::Context::create(&context, &error))
+        throw CommandError("render needs an OpenGL 4.3 context: " + error);
+    PosedCharacter posed(character, args.input, args.pose);
+
+    // Frame the character over all frames, so the camera holds still while it moves.
+    Box box;
+    glm::vec3 joint_position(0.0f);
+    for (size_t k = 0; k < times.size(); ++k) {
+        posed.pose_at(times[k]);
+        box.add(posed.vertices());
+        if (k == 0 && joint >= 0) joint_position = glm::vec3(posed.pose().models[joint][3]);
+    }
+    if (!(box.lo.x <= box.hi.x)) throw CommandError(args.input + ": has no vertices to render.");
+    const float radius = std::max(0.5f * glm::length(box.hi - box.lo), 1e-6f) / camera.zoom;
+    const glm::vec3 center = joint >= 0 ? joint_position : 0.5f * (box.lo + box.hi);
+    const gpu::View view = gpu::orbit_view(center, radius, camera.yaw, camera.pitch,
+                                           float(width) / float(height), box.lo.y);
+
+    gpu::OffscreenTarget target;
+    gpu::Renderer renderer;
+    if (!gpu::OffscreenTarget::create(width, height, &target, &error) ||
+        !gpu::Renderer::create(scene, &renderer, &error))
+        throw CommandError("render cannot draw: " + error);
+    CharacterDrawing drawing(renderer, posed);
+
+    if (!single_file && !args.out.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(args.out, ec);
+        if (ec || !std::filesystem::is_directory(args.out))
+            throw CommandError(args.out + ": cannot create the output directory (" +
+                               (ec ? ec.message() : "a file is in the way") + ").");
+    }
+    const uint32_t columns = std::min<uint32_t>(kSheetColumns, uint32_t(times.size()));
+    const uint32_t rows = uint32_t((times.size() + columns - 1) / columns);
+    gpu::Image sheet, frame;
+    if (!args.contact_sheet.empty()) {
+        sheet.width = columns * width, sheet.height = rows * height;
+        sheet.rgba.assign(size_t(4) * sheet.width * sheet.height, 235);
+    }
+    const std::string clip_name =
+        posed.clip() >= 0 ? scene.clips[size_t(posed.clip())].name + " " : std::string();
+    for (size_t k = 0; k < times.size(); ++k) {
+        posed.pose_at(times[k]);
+        target.bind();
+        drawing.draw(posed, overlays, view, width, height);
+        target.read(&frame);
+        if (!args.out.empty()) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%03zu.png", k);
+            write_png(single_file ? args.out : (std::filesystem::path(args.out) / name).string(),
+                      frame);
+        }
+        if (args.contact_sheet.empty()) continue;
+        char label[128];
+        std::snprintf(label, sizeof label, "%s%.2f s", clip_name.c_str(), double(times[k]));
+        renderer.draw_text(8.0f, float(height) - 8.0f - 7.0f * kLabelScale, label, kLabelScale,
+                           glm::vec3(1.0f));
+        target.read(&frame);
+        paste(frame, uint32_t(k % columns) * width, uint32_t(k / columns) * height, sheet);
+    }
+    if (!args.out.empty())
+        std::printf("wrote %zu frame%s to %s\n", times.size(), times.size() == 1 ? "" : "s",
+                    args.out.c_str());
+    if (!args.contact_sheet.empty()) {
+        write_png(args.contact_sheet, sheet);
+        std::printf("wrote the contact sheet %s (%ux%u)\n", args.contact_sheet.c_str(), sheet.width,
+                    sheet.height);
+    }
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    a->pose.backend = "gpu";
+    CLI::App* cmd = app.add_subcommand(
+        "render", "Draw shaded pictures of a posed character (PNG, headless OpenGL)");
+    cmd->add_option("input", a->input, "character file (.glb, .gltf) or baked .sweep asset")
+        ->required();
+    add_pose_options(cmd, a->pose);
+    cmd->add_option("--time", a->time, "one frame at this time in seconds on the clip's timeline");
+    cmd->add_option("--frames", a->frames, "START:END:STEP: a frame every STEP seconds")
+        ->excludes("--time");
+    cmd->add_option("--overlay", a->overlays,
+                    "skeleton, ellipsoids (key ellipsoids), base (sweep without displacement), "
+                    "heat (displacement magnitude); comma-separated or repeated")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--size", a->size, "picture size WIDTHxHEIGHT")->capture_default_str();
+    cmd->add_option("--camera", a->camera,
+                    "yaw=DEG,pitch=DEG,zoom=F,joint=NAME: orbit and zoom (default yaw=20, "
+                    "pitch=8; zoom on a joint for a close-up)");
+    cmd->add_option("--contact-sheet", a->contact_sheet,
+                    "also write all frames, labelled, side by side into this .png");
+    cmd->add_option("-o,--out", a->out,
+                    "OUT.png for one frame, or a directory for frame_000.png, frame_001.png, ...");
+    cmd->callback([a] { run_render(*a); });
+}
+
+}  // namespace sweepskin::cli
