@@ -1,4 +1,6 @@
 # The GL compute backend against the CPU runtime on every fixture. Runs in a headless EGL context
-# (Mesa's llvmpipe where there is no GPU, DESIGN §6) and skips when none can be created.
-sweepskin_add_test(gpu_tests gl_context.cpp allocation_test.cpp deformer_test.cpp lattice_evaluator_test.cpp)
+# (Mesa's llvmpipe where there is no GPU, DESIGN §6) and skips when none can be created. The
+# renderer's pictures are checked there too.
+sweepskin_add_test(gpu_tests gl_context.cpp allocation_test.cpp deformer_test.cpp lattice_evaluator_test.cpp
+                   renderer_test.cpp)
 target_link_libraries(gpu_tests PRIVATE sweepskin::gpu sweepskin::baker sweepskin::gltf sweepskin_test_support)

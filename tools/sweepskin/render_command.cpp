@@ -159,14 +159,15 @@ void run_render(const RenderArgs& args) {
         if (k == 0 && joint >= 0) joint_position = glm::vec3(posed.pose().models[joint][3]);
     }
     if (!(box.lo.x <= box.hi.x)) throw CommandError(args.input + ": has no vertices to render.");
-    const float radius = std::max(0.5f * glm::length(box.hi - box.lo), 1e-6f) / camera.zoom;
-    const glm::vec3 center = joint >= 0 ? joint_position : 0.5f * (box.lo + box.hi);
-    const gpu::View view = gpu::orbit_view(center, radius, camera.yaw, camera.pitch,
-                                           float(width) / float(height), box.lo.y);
-
-    gpu::OffscreenTarget target;
+    const float aspect = float(width) / float(height);
+    const float distance =
+        gpu::framing_distance(box.lo, box.hi, camera.yaw, camera.pitch, aspect) / camera.zoom;
+    const glm::vec3 target = joint >= 0 ? joint_position : 0.5f * (box.lo + box.hi);
+    const gpu::View view = gpu::orbit_view(target, distance, camera.yaw, camera.pitch, aspect,
+                                           box.lo.y, glm::length(box.hi - box.lo));
+    gpu::OffscreenTarget offscreen;
     gpu::Renderer renderer;
-    if (!gpu::OffscreenTarget::create(width, height, &target, &error) ||
+    if (!gpu::OffscreenTarget::create(width, height, &offscreen, &error) ||
         !gpu::Renderer::create(scene, &renderer, &error))
         throw CommandError("render cannot draw: " + error);
     CharacterDrawing drawing(renderer, posed);
@@ -189,9 +190,9 @@ void run_render(const RenderArgs& args) {
         posed.clip() >= 0 ? scene.clips[size_t(posed.clip())].name + " " : std::string();
     for (size_t k = 0; k < times.size(); ++k) {
         posed.pose_at(times[k]);
-        target.bind();
+        offscreen.bind();
         drawing.draw(posed, overlays, view, width, height);
-        target.read(&frame);
+        offscreen.read(&frame);
         if (!args.out.empty()) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%03zu.png", k);
@@ -203,7 +204,7 @@ void run_render(const RenderArgs& args) {
         std::snprintf(label, sizeof label, "%s%.2f s", clip_name.c_str(), double(times[k]));
         renderer.draw_text(8.0f, float(height) - 8.0f - 7.0f * kLabelScale, label, kLabelScale,
                            glm::vec3(1.0f));
-        target.read(&frame);
+        offscreen.read(&frame);
         paste(frame, uint32_t(k % columns) * width, uint32_t(k / columns) * height, sheet);
     }
     if (!args.out.empty())

@@ -32,7 +32,7 @@ namespace sweepskin::gpu {
 namespace {
 
 constexpr int kLit = 0, kHeat = 1, kFlat = 2;
-constexpr float kFieldOfViewDegrees = 30.0f;
+constexpr float kFieldOfViewDegrees = 30.0f;  // vertical
 // Toward the light that casts the ground shadow: high, a little left and in front.
 const glm::vec3 kShadowLight = glm::normalize(glm::vec3(-0.35f, 1.0f, 0.3f));
 constexpr size_t kTextBytes = 64 * 1024;  // stb_easy_font quads: about 270 bytes per glyph
@@ -54,6 +54,13 @@ void reserve(GLuint buffer, GLenum target, size_t bytes, size_t* capacity) {
     glBufferData(target, GLsizeiptr(*capacity), nullptr, GL_DYNAMIC_DRAW);
 }
 
+// Blends colour by the source's opacity but leaves the picture's alpha as it is (opaque), so
+// translucent draws do not make the saved image translucent.
+void blend_keeping_opacity() {
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+}
+
 // Projects points onto the ground plane along kShadowLight.
 glm::mat4 flatten_onto_ground(float height) {
     const float kx = kShadowLight.x / kShadowLight.y, kz = kShadowLight.z / kShadowLight.y;
@@ -63,25 +70,48 @@ glm::mat4 flatten_onto_ground(float height) {
     return m;
 }
 
+// The camera's unit direction from its target.
+glm::vec3 eye_direction(float yaw_degrees, float pitch_degrees) {
+    const float yaw = glm::radians(yaw_degrees), pitch = glm::radians(pitch_degrees);
+    return glm::vec3(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
+                     std::cos(yaw) * std::cos(pitch));
+}
+
 }  // namespace
 
-View orbit_view(const glm::vec3& center, float radius, float yaw_degrees, float pitch_degrees,
-                float aspect, float ground_height) {
-    const float yaw = glm::radians(yaw_degrees), pitch = glm::radians(pitch_degrees);
-    const float half_fov = glm::radians(kFieldOfViewDegrees) / 2.0f;
-    // The vertical field of view is fixed; in a tall viewport the horizontal one is smaller.
-    const float half_fov_min = aspect >= 1.0f ? half_fov : std::atan(std::tan(half_fov) * aspect);
-    const float distance = radius / std::sin(half_fov_min);
-    const glm::vec3 direction(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
-                              std::cos(yaw) * std::cos(pitch));
+View orbit_view(const glm::vec3& target, float distance, float yaw_degrees, float pitch_degrees,
+                float aspect, float ground_height, float ground_radius) {
     View v;
-    v.view = glm::lookAt(center + distance * direction, center, glm::vec3(0, 1, 0));
-    v.projection =
-        glm::perspective(2.0f * half_fov, aspect, distance * 0.05f, distance + 20.0f * radius);
+    v.view = glm::lookAt(target + distance * eye_direction(yaw_degrees, pitch_degrees), target,
+                         glm::vec3(0, 1, 0));
+    v.projection = glm::perspective(glm::radians(kFieldOfViewDegrees), aspect, distance * 0.02f,
+                                    4.0f * (distance + ground_radius));
     v.ground_height = ground_height;
-    v.ground_center = glm::vec3(center.x, ground_height, center.z);
-    v.ground_radius = 3.0f * radius;
+    v.ground_center = glm::vec3(target.x, ground_height, target.z);
+    v.ground_radius = ground_radius;
     return v;
+}
+
+float framing_distance(const glm::vec3& lo, const glm::vec3& hi, float yaw_degrees,
+                       float pitch_degrees, float aspect) {
+    constexpr float kMargin = 1.06f;
+    const glm::vec3 back = eye_direction(yaw_degrees, pitch_degrees);
+    const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
+    const glm::vec3 up = glm::cross(back, right);
+    const float tan_y = std::tan(glm::radians(kFieldOfViewDegrees) / 2.0f), tan_x = tan_y * aspect;
+    const glm::vec3 center = 0.5f * (lo + hi);
+    // A corner at (x, y) across and z toward the camera is in view from distance d when
+    // |x| <= (d - z) tan_x and |y| <= (d - z) tan_y.
+    float distance = 0.0f;
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::vec3 p = glm::vec3(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y,
+                                      corner & 4 ? hi.z : lo.z) -
+                            center;
+        const float z = glm::dot(p, back);
+        distance = std::max({distance, z + kMargin * std::fabs(glm::dot(p, right)) / tan_x,
+                             z + kMargin * std::fabs(glm::dot(p, up)) / tan_y});
+    }
+    return std::max(distance, 1e-6f);
 }
 
 std::vector<float> displacement_heat(const Scene& scene, const SweepRig& rig) {
@@ -417,8 +447,7 @@ void Renderer::draw_triangles(uint32_t vertex_buffer, uint32_t index_buffer, siz
         draw();
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         glDepthFunc(GL_LEQUAL);
-        glEnable(GL_BLEND);
-        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        blend_keeping_opacity();
         draw();
         glDisable(GL_BLEND);
         glDepthFunc(GL_LESS);
@@ -437,8 +466,7 @@ void Renderer::draw_shadow(uint32_t vertex_buffer) {
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_EQUAL, 0, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    blend_keeping_opacity();
     glBindVertexArray(vertex_array_);
     glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(kOutputStride));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, character_indices_);
@@ -503,8 +531,7 @@ void Renderer::draw_text(float x, float y, const char* text, float scale, const 
     glUniform2f(uniform(text_program_, "u_viewport"), float(viewport_width_),
                 float(viewport_height_));
     glDisable(GL_DEPTH_TEST);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    blend_keeping_opacity();
     glBindVertexArray(text_vertex_array_);
     glBindVertexBuffer(0, text_vertices_, 0, 2 * sizeof(float));
     const GLsizei count = GLsizei(text_triangles_.size() / 2);

@@ -34,11 +34,17 @@ struct View {
     float ground_radius = 1.0f;
 };
 
-// A perspective camera looking at `center` from `yaw_degrees` about the vertical (0: from +z,
-// where glTF characters face) and `pitch_degrees` above the horizon, close enough that a sphere
-// of `radius` about the center just fills the smaller side of a viewport of `aspect` (w / h).
-View orbit_view(const glm::vec3& center, float radius, float yaw_degrees, float pitch_degrees,
-                float aspect, float ground_height);
+// A perspective camera (30 degrees vertical field of view) `distance` from `target`, seen from
+// `yaw_degrees` about the vertical (0: from +z, where glTF characters face) and `pitch_degrees`
+// above the horizon, for a viewport of `aspect` (width / height); the ground fades out
+// `ground_radius` around the point below the target.
+View orbit_view(const glm::vec3& target, float distance, float yaw_degrees, float pitch_degrees,
+                float aspect, float ground_height, float ground_radius);
+
+// The distance from the center of the box (lo, hi) at which orbit_view, aimed at that center
+// from yaw and pitch, shows the whole box with a small margin.
+float framing_distance(const glm::vec3& lo, const glm::vec3& hi, float yaw_degrees,
+                       float pitch_degrees, float aspect);
 
 struct Material {
     glm::vec3 color{0.80f, 0.68f, 0.58f};

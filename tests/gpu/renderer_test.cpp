@@ -1,0 +1,181 @@
+// gpu::Renderer and OffscreenTarget on baked mannequiny: pictures have the requested size, show
+// the character (pixels that differ from the same frame drawn without it), change with the
+// pose, and do not depend on the backend (the CPU runtime's vertices uploaded, or the GPU
+// Deformer's output drawn as is). Without an OpenGL 4.3 context every test skips and says why.
+#include "sweepskin/gpu/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include <glm/geometric.hpp>
+
+#include "gl_context.h"
+#include "sweepskin/baker/bake.h"
+#include "sweepskin/gltf/load.h"
+#include "sweepskin/gpu/deformer.h"
+
+namespace sweepskin {
+namespace {
+
+constexpr uint32_t kWidth = 160, kHeight = 240;
+
+// Baked mannequiny, its rig and one walk pose per call to pose_at.
+struct Character {
+    SweepAsset asset;
+    SweepRig rig;
+    ScenePose pose;
+    SweepState state;
+
+    void pose_at(float time) {
+        set_rest_pose(asset.scene, pose);
+        sample(asset.scene.clips[0], time, pose.locals, pose.weights);
+        update_matrices(asset.scene, pose);
+        update_sweep(asset, rig, pose, state);
+    }
+    // Every vertex through the CPU backend, 6 floats each (the Deformer layout).
+    std::vector<float> cpu_vertices() const {
+        const Scene& scene = asset.scene;
+        std::vector<float> out(6 * vertex_count(scene));
+        std::vector<glm::vec3> sp, sn;
+        size_t first = 0;
+        for (size_t i = 0; i < scene.instances.size(); ++i)
+            for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
+                const size_t n =
+                    scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
+                sp.resize(n), sn.resize(n);
+                EXPECT_TRUE(deform_primitive_sweep(asset, rig, pose, state, i, p, sp, sn,
+                                                   {&out[6 * first], gpu::kOutputStride},
+                                                   {&out[6 * first + 3], gpu::kOutputStride}));
+                first += n;
+            }
+        return out;
+    }
+};
+
+const Character& mannequiny() {
+    static const Character c = [] {
+        Character m;
+        Scene scene;
+        std::string error;
+        EXPECT_TRUE(gltf::load(SWEEPSKIN_TEST_DATA "/mannequiny.glb", &scene, &error)) << error;
+        baker::BakeReport report;
+        EXPECT_TRUE(baker::bake(scene, {}, &m.asset, &report, &error)) << error;
+        m.rig = make_sweep_rig(m.asset);
+        m.pose = make_pose(m.asset.scene);
+        m.state = make_sweep_state(m.asset);
+        return m;
+    }();
+    return c;
+}
+
+class RendererTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        SWEEPSKIN_SKIP_WITHOUT_GL();
+        character_ = mannequiny();
+        std::string error;
+        ASSERT_TRUE(gpu::OffscreenTarget::create(kWidth, kHeight, &target_, &error)) << error;
+        ASSERT_TRUE(gpu::Renderer::create(character_.asset.scene, &renderer_, &error)) << error;
+        // Framed on the bind pose's box, as `sweepskin render` frames its frames.
+        character_.pose_at(0.0f);
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        const std::vector<float> v = character_.cpu_vertices();
+        for (size_t i = 0; i < v.size(); i += 6) {
+            const glm::vec3 p(v[i], v[i + 1], v[i + 2]);
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
+        }
+        const float aspect = float(kWidth) / float(kHeight);
+        view_ = gpu::orbit_view(0.5f * (lo + hi), gpu::framing_distance(lo, hi, 20, 8, aspect), 20,
+                                8, aspect, lo.y, glm::length(hi - lo));
+    }
+
+    gpu::Image draw(uint32_t vertex_buffer) {
+        target_.bind();
+        renderer_.begin_frame(view_, kWidth, kHeight);
+        if (vertex_buffer) {
+            renderer_.draw_shadow(vertex_buffer);
+            renderer_.draw_character(vertex_buffer, {});
+        }
+        gpu::Image image;
+        target_.read(&image);
+        return image;
+    }
+    gpu::Image draw_cpu(float time) {
+        character_.pose_at(time);
+        return draw(renderer_.upload_vertices(character_.cpu_vertices()));
+    }
+
+    Character character_;
+    gpu::OffscreenTarget target_;
+    gpu::Renderer renderer_;
+    gpu::View view_;
+};
+
+// Pixels whose colour differs by more than `threshold` in some channel.
+size_t differing_pixels(const gpu::Image& a, const gpu::Image& b, int threshold) {
+    size_t count = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+        for (size_t c = 0; c < 3; ++c)
+            if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > threshold) {
+                ++count;
+                break;
+            }
+    return count;
+}
+
+TEST_F(RendererTest, PictureHasTheSizeAndShowsTheCharacter) {
+    const gpu::Image backdrop = draw(0);
+    const gpu::Image frame = draw_cpu(0.3f);
+    ASSERT_EQ(frame.width, kWidth);
+    ASSERT_EQ(frame.height, kHeight);
+    ASSERT_EQ(frame.rgba.size(), size_t(4) * kWidth * kHeight);
+    // A framed standing character covers a good part of the picture, but not all of it.
+    const size_t character = differing_pixels(frame, backdrop, 8);
+    std::printf("character (and shadow) pixels: %zu of %u\n", character, kWidth * kHeight);
+    EXPECT_GT(character, size_t(kWidth * kHeight) / 10);
+    EXPECT_LT(character, size_t(kWidth * kHeight) * 3 / 4);
+    // Opaque everywhere: the sky and the ground cover what the character does not.
+    for (size_t i = 3; i < frame.rgba.size(); i += 4) ASSERT_EQ(frame.rgba[i], 255);
+}
+
+TEST_F(RendererTest, PosesGiveDifferentPictures) {
+    const gpu::Image a = draw_cpu(0.1f), b = draw_cpu(0.6f);
+    EXPECT_GT(differing_pixels(a, b, 8), size_t(kWidth * kHeight) / 50);
+}
+
+TEST_F(RendererTest, CpuAndGpuBackendsDrawTheSamePicture) {
+    gpu::Deformer deformer;
+    std::string error;
+    ASSERT_TRUE(gpu::Deformer::create(character_.asset, character_.rig, &deformer, &error))
+        << error;
+    for (const float time : {0.1f, 0.45f, 0.8f}) {
+        const gpu::Image cpu = draw_cpu(time);
+        ASSERT_TRUE(deformer.update(character_.pose, character_.state, gpu::Mode::sweep));
+        const gpu::Image gpu = draw(deformer.output_buffer());
+        // Positions agree to about 1e-7 of the height, so at most a few edge pixels may round
+        // the other way.
+        const size_t differing = differing_pixels(cpu, gpu, 2);
+        EXPECT_LE(differing, size_t(kWidth * kHeight) / 1000) << "t = " << time;
+    }
+}
+
+TEST(Image, TilesArePastedClippedAndEncoded) {
+    gpu::Image tile{2, 2, std::vector<uint8_t>(16, 200)}, sheet{3, 3, std::vector<uint8_t>(36, 0)};
+    gpu::paste(tile, 2, 1, sheet);  // one column fits
+    for (uint32_t y = 0; y < 3; ++y)
+        for (uint32_t x = 0; x < 3; ++x)
+            EXPECT_EQ(sheet.rgba[4 * (y * 3 + x)], x == 2 && y >= 1 ? 200 : 0) << x << "," << y;
+    EXPECT_EQ(gpu::encode_png(sheet).substr(1, 3), "PNG");
+}
+
+TEST(OffscreenTarget, RefusesSizesOutOfRange) {
+    SWEEPSKIN_SKIP_WITHOUT_GL();
+    gpu::OffscreenTarget target;
+    std::string error;
+    EXPECT_FALSE(gpu::OffscreenTarget::create(0, 10, &target, &error));
+    EXPECT_NE(error.find("0x10"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace sweepskin
