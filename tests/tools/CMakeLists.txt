@@ -25,3 +25,8 @@ target_compile_definitions(pose_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")
 add_dependencies(pose_test sweepskin)
+
+# sweepskin render: picture sizes and contents, backends, frames, contact sheets, errors.
+sweepskin_add_test(render_test render_test.cpp)
+target_compile_definitions(render_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>")
+add_dependencies(render_test sweepskin)

@@ -69,6 +69,24 @@ TEST_F(Pose, SweepAtTheBindPoseIsTheSkinnedSource) {
     EXPECT_LT(worst, 1e-5 * extent);
 }
 
+TEST_F(Pose, GpuBackendGivesTheCpuPositions) {
+    std::string log;
+    if (sweepskin("pose " + shell_word(asset_) + " --backend gpu --out " +
+                      shell_word((dir_ / "probe.json").string()),
+                  &log) != 0 &&
+        log.find("OpenGL 4.3 context") != std::string::npos)
+        GTEST_SKIP() << log;
+    for (const char* args :
+         {"--mode sweep --bind --rotate LowerLeg.L=1,0,0,90 --scale arm_left=1.2",
+          "--mode lbs --bind --rotate LowerArm.L=0,0,1,-90"}) {
+        const auto [worst, extent] = difference(pose(std::string(args) + " --backend cpu"),
+                                                pose(std::string(args) + " --backend gpu"));
+        EXPECT_LT(worst, 1e-5 * extent) << args;
+    }
+    EXPECT_NE(sweepskin("pose " + shell_word(asset_) + " --mode dqs --backend gpu", &log), 0);
+    EXPECT_NE(log.find("no dual quaternion skinning"), std::string::npos) << log;
+}
+
 TEST_F(Pose, ScaleChangesOnlyItsLimbAndVolumeOnlyBentLimbs) {
     const nlohmann::json rest = pose("--bind --mode sweep");
     EXPECT_GT(difference(rest, pose("--bind --mode sweep --scale arm_left=1.2")).first, 0.0);

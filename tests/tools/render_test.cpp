@@ -1,0 +1,181 @@
+// `sweepskin render` end to end on baked mannequiny: pictures of the requested size that show
+// the character, differ between poses, agree between the CPU and GPU backends; frame
+// directories and contact sheets; overlays; and bad arguments failing with one sentence, a
+// non-zero exit and no file. Skips, saying why, where no OpenGL 4.3 context can be created.
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "process.h"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_STATIC
+#include <stb/stb_image.h>
+#pragma GCC diagnostic pop
+
+namespace {
+
+namespace fs = std::filesystem;
+using sweepskin::testing::shell_word;
+using sweepskin::testing::sweepskin;
+
+struct Picture {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgb;
+};
+
+Picture load_png(const fs::path& path) {
+    Picture p;
+    int channels = 0;
+    stbi_uc* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 3);
+    if (data) p.rgb.assign(data, data + size_t(3) * p.width * p.height);
+    stbi_image_free(data);
+    return p;
+}
+
+// Pixels of the clay-coloured character: clearly redder than blue, which neither the blue-grey
+// sky nor the grey ground is.
+size_t character_pixels(const Picture& p) {
+    size_t count = 0;
+    for (size_t i = 0; i + 2 < p.rgb.size(); i += 3)
+        count += int(p.rgb[i]) - int(p.rgb[i + 2]) > 30;
+    return count;
+}
+
+size_t differing_pixels(const Picture& a, const Picture& b, int threshold) {
+    size_t count = 0;
+    for (size_t i = 0; i + 2 < a.rgb.size(); i += 3)
+        count += std::abs(int(a.rgb[i]) - int(b.rgb[i])) > threshold ||
+                 std::abs(int(a.rgb[i + 1]) - int(b.rgb[i + 1])) > threshold ||
+                 std::abs(int(a.rgb[i + 2]) - int(b.rgb[i + 2])) > threshold;
+    return count;
+}
+
+class Render : public sweepskin::testing::TempDirTest {
+  protected:
+    void SetUp() override {
+        TempDirTest::SetUp();
+        asset_ = (dir_ / "m.sweep").string();
+        std::string log;
+        ASSERT_EQ(sweepskin("bake " + shell_word(SWEEPSKIN_TEST_DATA "/mannequiny.glb") + " -o " +
+                                shell_word(asset_),
+                            &log),
+                  0)
+            << log;
+        // Without a GL 4.3 context every render fails the same way: skip, giving the reason.
+        if (sweepskin(
+                "render " + shell_word(asset_) + " -o " + shell_word((dir_ / "probe.png").string()),
+                &log) != 0 &&
+            log.find("OpenGL 4.3 context") != std::string::npos)
+            GTEST_SKIP() << log;
+        fs::remove(dir_ / "probe.png");
+    }
+
+    // `sweepskin render ASSET ARGS`, expected to succeed.
+    void render(const std::string& args) {
+        std::string log;
+        ASSERT_EQ(sweepskin("render " + shell_word(asset_) + " " + args, &log), 0) << log;
+    }
+    Picture render_png(const std::string& args) {
+        const fs::path out = dir_ / "out.png";
+        render(args + " -o " + shell_word(out.string()));
+        return load_png(out);
+    }
+
+    std::string asset_;
+};
+
+TEST_F(Render, PictureHasTheSizeAndShowsTheCharacter) {
+    const Picture p = render_png("--mode sweep --clip walk --time 0.3 --size 200x300");
+    ASSERT_EQ(p.width, 200);
+    ASSERT_EQ(p.height, 300);
+    const size_t character = character_pixels(p);
+    EXPECT_GT(character, size_t(200 * 300) / 20) << "character pixels: " << character;
+    EXPECT_LT(character, size_t(200 * 300) / 2) << "character pixels: " << character;
+}
+
+TEST_F(Render, PosesGiveDifferentPictures) {
+    const Picture a = render_png("--mode sweep --clip walk --time 0.1 --size 120x180");
+    const Picture b = render_png("--mode sweep --clip walk --time 0.6 --size 120x180");
+    EXPECT_GT(differing_pixels(a, b, 8), size_t(120 * 180) / 50);
+    const Picture bent = render_png("--bind --rotate lowerarm.l=0.785,0,-0.619,90 --size 120x180");
+    EXPECT_GT(differing_pixels(bent, render_png("--bind --size 120x180"), 8), size_t(50));
+}
+
+TEST_F(Render, CpuAndGpuBackendsGiveTheSamePicture) {
+    for (const char* mode : {"sweep", "lbs"}) {
+        const std::string args = std::string("--mode ") + mode + " --clip walk --time 0.45";
+        const Picture cpu = render_png(args + " --backend cpu");
+        const Picture gpu = render_png(args + " --backend gpu");
+        EXPECT_LE(differing_pixels(cpu, gpu, 2), size_t(cpu.width * cpu.height) / 1000) << mode;
+    }
+}
+
+TEST_F(Render, FramesGoToADirectoryAndAContactSheet) {
+    const fs::path frames = dir_ / "frames", sheet = dir_ / "sheet.png";
+    render("--clip walk --frames 0.0333:0.72:0.1 --size 64x96 -o " + shell_word(frames.string()) +
+           " --contact-sheet " + shell_word(sheet.string()));
+    for (int k = 0; k < 7; ++k) {
+        const Picture p = load_png(frames / ("frame_00" + std::to_string(k) + ".png"));
+        EXPECT_EQ(p.width, 64) << k;
+        EXPECT_EQ(p.height, 96) << k;
+    }
+    EXPECT_FALSE(fs::exists(frames / "frame_007.png"));
+    // Seven frames: six across, two rows.
+    const Picture s = load_png(sheet);
+    EXPECT_EQ(s.width, 6 * 64);
+    EXPECT_EQ(s.height, 2 * 96);
+}
+
+TEST_F(Render, OverlaysChangeThePicture) {
+    const Picture plain = render_png("--bind --mode sweep --size 120x180");
+    for (const char* overlay : {"skeleton", "ellipsoids", "base", "heat"}) {
+        const Picture p =
+            render_png(std::string("--bind --mode sweep --size 120x180 --overlay ") + overlay);
+        EXPECT_GT(differing_pixels(plain, p, 8), size_t(100)) << overlay;
+    }
+    const Picture close =
+        render_png("--bind --size 120x180 --camera yaw=0,zoom=4,joint=lowerarm.l");
+    EXPECT_GT(differing_pixels(plain, close, 8), size_t(120 * 180) / 4);
+}
+
+TEST_F(Render, BadArgumentsFailWithOneSentenceAndNoFile) {
+    const std::string out = shell_word((dir_ / "bad.png").string());
+    const std::string asset = shell_word(asset_);
+    const struct {
+        std::string args, says;
+    } cases[] = {
+        {shell_word((dir_ / "missing.glb").string()) + " -o " + out, "missing.glb"},
+        {asset + " --clip nope -o " + out, "no clip named or numbered 'nope'"},
+        {asset + " --clip walk --frames 1:0:0.1 -o " + out, "--frames '1:0:0.1'"},
+        {asset + " --clip walk --frames a:b -o " + out, "--frames 'a:b'"},
+        {asset + " --clip walk --frames 0:1:0.5 -o " + out, "names one picture"},
+        {asset + " --overlay bones -o " + out, "--overlay 'bones'"},
+        {asset + " --size 10x10000 -o " + out, "--size '10x10000'"},
+        {asset + " --camera zoom=0 -o " + out, "--camera 'zoom=0'"},
+        {asset + " --camera joint=elbow -o " + out, "no joint named 'elbow'"},
+        {asset + " --mode dqs --backend gpu -o " + out, "no dual quaternion skinning"},
+        {asset + " -o " + shell_word((dir_ / "m.sweep" / "x.png").string()), "x.png"},
+        {asset + " --clip walk --frames 0:0.2:0.1 -o " + shell_word(asset_), "output directory"},
+    };
+    for (const auto& c : cases) {
+        std::string log;
+        EXPECT_NE(sweepskin("render " + c.args, &log), 0) << c.args;
+        EXPECT_NE(log.find(c.says), std::string::npos) << c.args << ": " << log;
+        // One sentence on one line.
+        ASSERT_FALSE(log.empty()) << c.args;
+        EXPECT_EQ(log.find('\n'), log.size() - 1) << log;
+        EXPECT_EQ(log[log.size() - 2], '.') << log;
+    }
+    for (const auto& entry : fs::directory_iterator(dir_))
+        EXPECT_EQ(entry.path().filename(), "m.sweep") << "left behind: " << entry.path();
+}
+
+}  // namespace
