@@ -1,27 +1,18 @@
 #!/usr/bin/env bash
 # The main job on the bundled character: installs what is missing, builds, bakes mannequiny into
 # a .sweep asset (sweep limbs + displacement lattices, with its fit report), plays its "walk"
-# clip with the sweep deformer, writes each posed frame (as glTF and as JSON) to out/walk/, and
-# draws the frames side by side into out/walk.png.
+# clip with the sweep deformer and renders it headless (EGL; Mesa's llvmpipe where there is no
+# GPU): one PNG per frame in out/walk/ and a labelled contact sheet out/walk.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup.sh
 tool=build/tools/sweepskin/sweepskin
 character=tests/data/mannequiny.glb
-out=out/walk
-mkdir -p "$out"
+mkdir -p out
 "$tool" bake "$character" -o out/mannequiny.sweep --report out/mannequiny.report.json
-frames=6
-panels=()
-for i in $(seq 0 $((frames - 1))); do
-  t=$(awk -v i="$i" -v n="$frames" 'BEGIN { printf "%.4f", 0.0333 + i / n }')
-  name="$out/frame_$(printf %03d "$i")"
-  "$tool" pose out/mannequiny.sweep --mode sweep --clip walk --time "$t" --out "$name.glb"
-  "$tool" pose out/mannequiny.sweep --mode sweep --clip walk --time "$t" --out "$name.json"
-  panels+=("$name.glb")
-done
-node scripts/render_glb.mjs out/walk.png 360 "${panels[@]}"
+# The walk is a second long from 0.033 s: twelve frames across it.
+"$tool" render out/mannequiny.sweep --mode sweep --clip walk --frames 0.0333:1.0:0.0833 \
+  --size 240x360 -o out/walk --contact-sheet out/walk.png
 echo "demo: baked out/mannequiny.sweep (report: out/mannequiny.report.json)"
-echo "demo: wrote $frames frames of mannequiny's walk with the sweep deformer to $out/ (.glb and .json)"
-echo "demo: drew them side by side in out/walk.png"
+echo "demo: rendered mannequiny's walk with the sweep deformer: frames in out/walk/, contact sheet out/walk.png"

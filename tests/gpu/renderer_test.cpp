@@ -156,6 +156,8 @@ TEST_F(RendererTest, CpuAndGpuBackendsDrawTheSamePicture) {
         // Positions agree to about 1e-7 of the height, so at most a few edge pixels may round
         // the other way.
         const size_t differing = differing_pixels(cpu, gpu, 2);
+        std::printf("t = %.2f: %zu of %u pixels differ by more than 2/255\n", double(time),
+                    differing, kWidth * kHeight);
         EXPECT_LE(differing, size_t(kWidth * kHeight) / 1000) << "t = " << time;
     }
 }

@@ -27,8 +27,10 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
         ->capture_default_str()
         ->check(CLI::IsMember({"cpu", "gpu"}));
     command
-        ->add_option("--scale", o.scales,
-                     "LIMB=FACTOR: scale a sweep limb's moving ellipse (e.g. arm_left=1.2)")
+        ->add_option(
+            "--scale", o.scales,
+            "LIMB=FACTOR[,muscle=AMOUNT]: scale a sweep limb's moving ellipse (arm_left=1.2: "
+            "20 % fatter), and bulge it mid-bone (muscle=0.3: 30 % more there)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     command->add_flag("--volume", o.keep_volume,
@@ -42,18 +44,22 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
 }
 
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state) {
-    const size_t eq = spec.rfind('=');
-    float factor;
+    const size_t eq = spec.find('=');
+    float factor, muscle = 0.0f;
     char tail;
-    if (eq == std::string::npos ||
-        std::sscanf(spec.c_str() + eq + 1, "%f%c", &factor, &tail) != 1 || !(factor > 0.0f) ||
-        !std::isfinite(factor))
+    const char* value = eq == std::string::npos ? "" : spec.c_str() + eq + 1;
+    const bool parsed = std::sscanf(value, "%f%c", &factor, &tail) == 1 ||
+                        std::sscanf(value, "%f,muscle=%f%c", &factor, &muscle, &tail) == 2;
+    if (!parsed || !(factor > 0.0f) || !std::isfinite(factor) || !std::isfinite(muscle) ||
+        muscle <= -1.0f)
         throw CommandError("--scale '" + spec +
-                           "' is not of the form LIMB=FACTOR with a positive factor.");
+                           "' is not of the form LIMB=FACTOR[,muscle=AMOUNT] with a positive "
+                           "factor and an amount above -1.");
     const std::string name = spec.substr(0, eq);
     for (size_t l = 0; l < asset.limbs.size(); ++l)
         if (asset.limbs[l].name == name) {
             state.controls[l].scale = factor;
+            state.controls[l].muscle = muscle;
             return;
         }
     std::string names;

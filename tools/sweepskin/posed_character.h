@@ -28,14 +28,14 @@ struct PoseOptions {
     std::string mode = "lbs";  // lbs | dqs | sweep
     std::string backend = "cpu";
     std::vector<std::string> rotations;  // JOINT=x,y,z,DEG (rotate_option.h)
-    std::vector<std::string> scales;     // LIMB=FACTOR
+    std::vector<std::string> scales;     // LIMB=FACTOR[,muscle=AMOUNT]
     bool keep_volume = false;
 };
 
 // Registers the options above on `command`, with the values already in `options` as defaults.
 void add_pose_options(CLI::App* command, PoseOptions& options);
 
-// LIMB=F: the uniform scale control of a sweep limb's moving ellipse. Throws CommandError naming
+// LIMB=F[,muscle=M]: the uniform scale and muscle controls of a sweep limb's moving ellipse. Throws CommandError naming
 // the problem for a malformed spec or an unknown limb.
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state);
 

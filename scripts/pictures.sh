@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Regenerates the README's pictures in docs/images/ with `sweepskin render` (needs a build,
+# scripts/setup.sh): mannequiny's walk, the rest pose with its key ellipsoids, the base and the
+# displaced surface, bent elbows and knees and twisted forearms under the sweep, linear blend
+# and dual quaternion skinning (mannequiny and quaternius_men_casual), and the paper's scaling.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tool=build/tools/sweepskin/sweepskin
+images=docs/images
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$tool" bake tests/data/mannequiny.glb -o "$work/m.sweep" >/dev/null 2>&1
+"$tool" bake tests/data/quaternius_men_casual.glb -o "$work/q.sweep" >/dev/null 2>&1
+m=("$work/m.sweep" --bind)
+# quaternius' bind pose lies on its back (its armature node stands it up); turn it upright.
+q=("$work/q.sweep" --bind --rotate Root=1,0,0,-90)
+render() { "$tool" render "$@" >/dev/null; }
+
+render "$work/m.sweep" --mode sweep --clip walk --frames 0.0333:0.9:0.1667 --size 200x320 \
+  --contact-sheet "$images/walk_sweep.png"
+render "${m[@]}" --overlay ellipsoids,skeleton --size 360x480 -o "$images/rest_ellipsoids.png"
+render "${m[@]}" --overlay base --size 360x480 -o "$images/base_surface.png"
+render "${m[@]}" --mode sweep --overlay heat --size 360x480 -o "$images/displaced_heat.png"
+
+# Bends and twists (the axes of scripts/quality_results.sh): the left elbow seen from above,
+# the left knee from the side, the left forearm twisted 180 degrees at the wrist from the front.
+# The CPU backend, which has all three deformers.
+for mode in sweep lbs dqs; do
+  render "${m[@]}" --backend cpu --mode "$mode" --rotate lowerarm.l=0.785,0,-0.619,120 --size 240x240 \
+    --camera yaw=20,pitch=55,zoom=3.5,joint=lowerarm.l -o "$images/elbow_mannequiny_$mode.png"
+  render "${m[@]}" --backend cpu --mode "$mode" --rotate calf.l=-0.265,0,0.964,120 --size 240x240 \
+    --camera yaw=60,pitch=10,zoom=2.2,joint=calf.l -o "$images/knee_mannequiny_$mode.png"
+  render "${m[@]}" --backend cpu --mode "$mode" --rotate hand.l=0,1,0,180 --size 240x240 \
+    --camera yaw=0,pitch=15,zoom=3,joint=hand.l -o "$images/twist_mannequiny_$mode.png"
+  render "${q[@]}" --backend cpu --mode "$mode" --rotate LowerArm.L=0,0,1,-120 --size 240x240 \
+    --camera yaw=20,pitch=55,zoom=3.5,joint=LowerArm.L -o "$images/elbow_quaternius_$mode.png"
+  render "${q[@]}" --backend cpu --mode "$mode" --rotate LowerLeg.L=1,0,0,120 --size 240x240 \
+    --camera yaw=60,pitch=10,zoom=2.2,joint=LowerLeg.L -o "$images/knee_quaternius_$mode.png"
+  render "${q[@]}" --backend cpu --mode "$mode" --rotate Hand.L=0,1,0,180 --size 240x240 \
+    --camera yaw=0,pitch=15,zoom=3,joint=Hand.L -o "$images/twist_quaternius_$mode.png"
+done
+
+# The paper's scaling figure: every limb's moving ellipse as baked, 120 %, 80 % and muscular.
+limbs=(arm_left arm_right leg_left leg_right)
+for variant in "original 1" "fat 1.2" "thin 0.8" "muscular 1,muscle=0.5"; do
+  read -r name factor <<<"$variant"
+  scales=()
+  for limb in "${limbs[@]}"; do scales+=(--scale "$limb=$factor"); done
+  render "${m[@]}" --mode sweep "${scales[@]}" --size 200x300 -o "$images/scale_$name.png"
+done
+ls -l "$images"
