@@ -34,11 +34,15 @@ if(SWEEPSKIN_BUILD_GPU)
   if(NOT TARGET OpenSubdiv::osdGPU)
     message(FATAL_ERROR "SWEEPSKIN_BUILD_GPU needs OpenSubdiv's osdGPU library (libosd-dev).")
   endif()
+  find_package(glfw3 3.3 REQUIRED)  # the viewer's window
 endif()
 
 add_subdirectory(runtime)
 add_subdirectory(baker)
 add_subdirectory(tools/sweepskin)
+if(SWEEPSKIN_BUILD_GPU)
+  add_subdirectory(samples/viewer)
+endif()
 
 if(SWEEPSKIN_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,7 @@
+# The GLFW viewer under Xvfb: it opens a character, draws frames and saves a screenshot.
+sweepskin_add_test(viewer_test viewer_test.cpp)
+target_compile_definitions(viewer_test PRIVATE
+  SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
+  SWEEPSKIN_VIEWER="$<TARGET_FILE:sweepskin-viewer>")
+target_include_directories(viewer_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/tools)
+add_dependencies(viewer_test sweepskin sweepskin-viewer)
