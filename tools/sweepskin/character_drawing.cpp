@@ -51,11 +51,10 @@ CharacterDrawing::CharacterDrawing(gpu::Renderer& renderer, const PosedCharacter
         renderer_.set_heat(gpu::displacement_heat(character.asset().scene, character.rig()));
 }
 
-void CharacterDrawing::draw(PosedCharacter& character, const Overlays& overlays,
+void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& overlays,
                             const gpu::View& view, uint32_t width, uint32_t height) {
     const SweepAsset& asset = character.asset();
-    const uint32_t vertices = character.vertex_buffer(
-        [&](const std::vector<float>& v) { return renderer_.upload_vertices(v); });
+    const uint32_t vertices = character.vertex_buffer(renderer_);
     renderer_.begin_frame(view, width, height);
     renderer_.draw_shadow(vertices);
     const SweepState& state = character.state();

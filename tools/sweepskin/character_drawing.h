@@ -28,7 +28,7 @@ class CharacterDrawing {
     CharacterDrawing(gpu::Renderer& renderer, const PosedCharacter& character);
     // Draws the character as posed by its last pose_at, into the bound framebuffer. Allocates
     // only while the overlay meshes grow.
-    void draw(PosedCharacter& character, const Overlays& overlays, const gpu::View& view,
+    void draw(const PosedCharacter& character, const Overlays& overlays, const gpu::View& view,
               uint32_t width, uint32_t height);
 
   private:

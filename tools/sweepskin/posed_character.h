@@ -14,6 +14,7 @@
 
 #include "character_file.h"
 #include "sweepskin/gpu/deformer.h"
+#include "sweepskin/gpu/renderer.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
 
@@ -35,8 +36,8 @@ struct PoseOptions {
 // Registers the options above on `command`, with the values already in `options` as defaults.
 void add_pose_options(CLI::App* command, PoseOptions& options);
 
-// LIMB=F[,muscle=M]: the uniform scale and muscle controls of a sweep limb's moving ellipse. Throws CommandError naming
-// the problem for a malformed spec or an unknown limb.
+// LIMB=F[,muscle=M]: the uniform scale and muscle controls of a sweep limb's moving ellipse. Throws
+// CommandError naming the problem for a malformed spec or an unknown limb.
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state);
 
 class PosedCharacter {
@@ -59,17 +60,16 @@ class PosedCharacter {
     // Every vertex after pose_at, 6 floats each (position, normal), in the asset's vertex order.
     // On the GPU this reads the output back (allocates and waits).
     const std::vector<float>& vertices();
-    // The GL buffer to draw: the Deformer's output, or `upload`ed CPU vertices (returns the
-    // buffer name the caller's renderer gave them).
-    template <typename Upload>
-    uint32_t vertex_buffer(Upload&& upload) {
-        return backend_ == Backend::gpu ? deformer_.output_buffer() : upload(cpu_vertices_);
+    // The GL buffer to draw: the Deformer's output as is, or the CPU vertices uploaded into
+    // `renderer`'s vertex buffer.
+    uint32_t vertex_buffer(gpu::Renderer& renderer) const {
+        return backend_ == Backend::gpu ? deformer_.output_buffer()
+                                        : renderer.upload_vertices(cpu_vertices_);
     }
 
     const SweepAsset& asset() const { return character_.asset; }
     bool baked() const { return character_.baked; }
     const ScenePose& pose() const { return pose_; }
-    ScenePose& pose() { return pose_; }
     const SweepRig& rig() const { return rig_; }
     SweepState& state() { return state_; }  // shape controls: edit, then pose_at
     const SweepState& state() const { return state_; }
