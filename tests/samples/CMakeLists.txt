@@ -2,6 +2,7 @@
 sweepskin_add_test(viewer_test viewer_test.cpp)
 target_compile_definitions(viewer_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
-  SWEEPSKIN_VIEWER="$<TARGET_FILE:sweepskin-viewer>")
+  SWEEPSKIN_VIEWER="$<TARGET_FILE:sweepskin-viewer>"
+  SWEEPSKIN_LEAK_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/x11_leaks.supp")
 target_include_directories(viewer_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/tools)
 add_dependencies(viewer_test sweepskin sweepskin-viewer)

@@ -26,6 +26,9 @@ using sweepskin::testing::run;
 using sweepskin::testing::shell_word;
 using sweepskin::testing::sweepskin;
 
+// For the sanitizer build: what X11, GLX and Mesa keep until exit is not the viewer's leak.
+const std::string kLeakSuppressions = SWEEPSKIN_LEAK_SUPPRESSIONS;
+
 class Viewer : public sweepskin::testing::TempDirTest {
   protected:
     void SetUp() override {
