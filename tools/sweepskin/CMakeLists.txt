@@ -5,6 +5,10 @@ target_include_directories(sweepskin_quality PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sweepskin_quality PUBLIC sweepskin::runtime)
 sweepskin_target_defaults(sweepskin_quality)
 
+if(NOT SWEEPSKIN_BUILD_GPU)
+  message(FATAL_ERROR "The sweepskin tool renders and deforms through sweepskin::gpu (render, "
+                      "pose --backend gpu): configure with SWEEPSKIN_BUILD_GPU=ON.")
+endif()
 # What the commands and the viewer share: opening a character, posing it with the command-line
 # options on either backend, drawing it, atomic output files.
 add_library(sweepskin_cli STATIC character_drawing.cpp character_file.cpp output_file.cpp
