@@ -71,7 +71,6 @@ class Viewer {
         overlays_ = cli::parse_overlays(args.overlays, character_.baked, args.input);
         make_posed(options_);
         options_.scales.clear();  // applied once; the controls carry them from now on
-        options_.rotations.clear();
         twist_degrees_.assign(character_.asset.limbs.size(), 0.0f);
         time_ =
             posed_->clip() >= 0 ? character_.asset.scene.clips[size_t(posed_->clip())].start : 0.0f;

@@ -5,7 +5,6 @@
 #include <cstring>
 
 #include "commands.h"
-#include "rotate_option.h"
 #include "sweepskin/asset.h"
 
 namespace sweepskin::cli {
@@ -70,7 +69,7 @@ void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& s
 
 PosedCharacter::PosedCharacter(const Character& character, const std::string& input,
                                const PoseOptions& options)
-    : character_(character), input_(input), options_(options) {
+    : character_(character), input_(input), bind_(options.bind) {
     const SweepAsset& asset = character.asset;
     const Scene& scene = asset.scene;
     mode_ = options.mode == "sweep" ? DeformMode::sweep
@@ -95,8 +94,7 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
         state_.keep_volume = options.keep_volume;
         for (const std::string& spec : options.scales) apply_scale(asset, spec, state_);
     }
-    // The rotations are checked here, once, rather than on the first frame.
-    for (const std::string& r : options.rotations) apply_rotation(scene, r, pose_);
+    for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
     std::string error;
     if (backend_ == Backend::gpu &&
         !(character.baked ? gpu::Deformer::create(asset, rig_, &deformer_, &error)
@@ -123,11 +121,10 @@ void PosedCharacter::pose_at(float time) {
     const Scene& scene = character_.asset.scene;
     if (!std::isfinite(time)) throw CommandError("--time must be a finite number of seconds.");
     pose_.dual_quaternions = mode_ == DeformMode::dqs;
-    options_.bind ? set_bind_pose(scene, pose_) : set_rest_pose(scene, pose_);
+    bind_ ? set_bind_pose(scene, pose_) : set_rest_pose(scene, pose_);
     if (clip_ >= 0) sample(scene.clips[size_t(clip_)], time, pose_.locals, pose_.weights);
-    for (const std::string& r : options_.rotations) apply_rotation(scene, r, pose_);
-    for (const auto& [node, rotation] : extra_rotations)
-        pose_.locals[size_t(node)].rotation = pose_.locals[size_t(node)].rotation * rotation;
+    for (const JointRotation& r : rotations_) apply_rotation(r, pose_);
+    for (const JointRotation& r : extra_rotations) apply_rotation(r, pose_);
     update_matrices(scene, pose_);
     if (character_.baked) update_sweep(character_.asset, rig_, pose_, state_);
     deform();

@@ -7,12 +7,10 @@
 
 #include <cstdint>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include <glm/gtc/quaternion.hpp>
-
 #include "character_file.h"
+#include "rotate_option.h"
 #include "sweepskin/gpu/deformer.h"
 #include "sweepskin/gpu/renderer.h"
 #include "sweepskin/scene.h"
@@ -75,8 +73,8 @@ class PosedCharacter {
     const SweepState& state() const { return state_; }
     int32_t clip() const { return clip_; }
     void set_clip(int32_t clip) { clip_ = clip; }
-    // Extra local rotations (node, quaternion) applied after the options' --rotate.
-    std::vector<std::pair<int32_t, glm::quat>> extra_rotations;
+    // Rotations applied after the options' --rotate (the viewer's twists).
+    std::vector<JointRotation> extra_rotations;
 
   private:
     void check_mode(DeformMode mode) const;
@@ -84,7 +82,8 @@ class PosedCharacter {
 
     const Character& character_;
     std::string input_;
-    PoseOptions options_;
+    bool bind_ = false;
+    std::vector<JointRotation> rotations_;  // --rotate, parsed once
     DeformMode mode_ = DeformMode::lbs;
     Backend backend_ = Backend::cpu;
     int32_t clip_ = -1;

@@ -9,7 +9,7 @@
 
 namespace sweepskin::cli {
 
-void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose) {
+JointRotation parse_rotation(const Scene& scene, const std::string& spec) {
     const size_t eq = spec.rfind('=');
     float x, y, z, deg;
     char tail;
@@ -22,9 +22,16 @@ void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose
     const glm::vec3 axis(x, y, z);
     if (!(glm::length(axis) > 0.0f) || !std::isfinite(deg))
         throw CommandError("--rotate '" + spec + "' needs a non-zero axis and a finite angle.");
-    Transform& local = pose.locals[node];
-    local.rotation =
-        glm::normalize(local.rotation * glm::angleAxis(glm::radians(deg), glm::normalize(axis)));
+    return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
+}
+
+void apply_rotation(const JointRotation& rotation, ScenePose& pose) {
+    Transform& local = pose.locals[size_t(rotation.node)];
+    local.rotation = glm::normalize(local.rotation * rotation.rotation);
+}
+
+void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose) {
+    apply_rotation(parse_rotation(scene, spec), pose);
 }
 
 }  // namespace sweepskin::cli
