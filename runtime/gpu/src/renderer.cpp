@@ -269,6 +269,7 @@ Renderer& Renderer::operator=(Renderer&& other) noexcept {
         text_program_ = std::exchange(other.text_program_, 0);
         vertex_array_ = std::exchange(other.vertex_array_, 0);
         text_vertex_array_ = std::exchange(other.text_vertex_array_, 0);
+        empty_vertex_array_ = std::exchange(other.empty_vertex_array_, 0);
         character_indices_ = std::exchange(other.character_indices_, 0);
         character_vertices_ = std::exchange(other.character_vertices_, 0);
         heat_ = std::exchange(other.heat_, 0);
@@ -296,12 +297,13 @@ void Renderer::release() {
     if (!mesh_program_ && !vertex_array_) return;
     glDeleteProgram(mesh_program_), glDeleteProgram(backdrop_program_),
         glDeleteProgram(text_program_);
-    const GLuint arrays[] = {vertex_array_, text_vertex_array_};
-    glDeleteVertexArrays(2, arrays);
+    const GLuint arrays[] = {vertex_array_, text_vertex_array_, empty_vertex_array_};
+    glDeleteVertexArrays(3, arrays);
     const GLuint buffers[] = {character_indices_, character_vertices_, heat_,
                               overlay_vertices_,  overlay_indices_,    text_vertices_};
     glDeleteBuffers(6, buffers);
-    mesh_program_ = backdrop_program_ = text_program_ = vertex_array_ = text_vertex_array_ = 0;
+    mesh_program_ = backdrop_program_ = text_program_ = 0;
+    vertex_array_ = text_vertex_array_ = empty_vertex_array_ = 0;
 }
 
 bool Renderer::create(const Scene& scene, Renderer* out, std::string* error) {
@@ -345,9 +347,10 @@ bool Renderer::create(const Scene& scene, Renderer* out, std::string* error) {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
 
     // Binding 0: position and normal as the Deformer writes them; binding 1: the heat value.
-    GLuint arrays[2];
-    glGenVertexArrays(2, arrays);
-    r.vertex_array_ = arrays[0], r.text_vertex_array_ = arrays[1];
+    GLuint arrays[3];
+    glGenVertexArrays(3, arrays);
+    r.vertex_array_ = arrays[0], r.text_vertex_array_ = arrays[1],
+    r.empty_vertex_array_ = arrays[2];
     glBindVertexArray(r.vertex_array_);
     glVertexAttribFormat(0, 3, GL_FLOAT, GL_FALSE, GLuint(kPositionOffset));
     glVertexAttribFormat(1, 3, GL_FLOAT, GL_FALSE, GLuint(kNormalOffset));
@@ -405,7 +408,7 @@ void Renderer::begin_frame(const View& view, uint32_t width, uint32_t height) {
     glUniform3fv(uniform(backdrop_program_, "u_ground_center"), 1,
                  glm::value_ptr(view.ground_center));
     glUniform1f(uniform(backdrop_program_, "u_ground_radius"), view.ground_radius);
-    glBindVertexArray(text_vertex_array_);  // any array: the triangle needs no attributes
+    glBindVertexArray(empty_vertex_array_);  // the triangle's corners come from gl_VertexID
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
     glUseProgram(0);

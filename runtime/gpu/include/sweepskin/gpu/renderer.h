@@ -141,7 +141,7 @@ class Renderer {
                         const Material& material, bool use_heat);
 
     uint32_t mesh_program_ = 0, backdrop_program_ = 0, text_program_ = 0;
-    uint32_t vertex_array_ = 0, text_vertex_array_ = 0;
+    uint32_t vertex_array_ = 0, text_vertex_array_ = 0, empty_vertex_array_ = 0;
     uint32_t character_indices_ = 0, character_vertices_ = 0, heat_ = 0;
     uint32_t overlay_vertices_ = 0, overlay_indices_ = 0, text_vertices_ = 0;
     size_t character_index_count_ = 0, vertex_count_ = 0;
