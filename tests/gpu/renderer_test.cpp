@@ -37,14 +37,12 @@ struct Character {
     std::vector<float> cpu_vertices() const {
         const Scene& scene = asset.scene;
         std::vector<float> out(6 * vertex_count(scene));
-        std::vector<glm::vec3> sp, sn;
         size_t first = 0;
         for (size_t i = 0; i < scene.instances.size(); ++i)
             for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
                 const size_t n =
                     scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
-                sp.resize(n), sn.resize(n);
-                EXPECT_TRUE(deform_primitive_sweep(asset, rig, pose, state, i, p, sp, sn,
+                EXPECT_TRUE(deform_primitive_sweep(asset, rig, pose, state, i, p,
                                                    {&out[6 * first], gpu::kOutputStride},
                                                    {&out[6 * first + 3], gpu::kOutputStride}));
                 first += n;

@@ -47,8 +47,7 @@ Overlays parse_overlays(const std::vector<std::string>& lists, bool baked,
 
 CharacterDrawing::CharacterDrawing(gpu::Renderer& renderer, const PosedCharacter& character)
     : renderer_(renderer) {
-    if (character.baked())
-        renderer_.set_heat(gpu::displacement_heat(character.asset().scene, character.rig()));
+    if (character.baked()) renderer_.set_heat(gpu::displacement_heat(character.asset()));
 }
 
 void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& overlays,

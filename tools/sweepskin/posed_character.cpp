@@ -154,8 +154,7 @@ void PosedCharacter::deform() {
             const VertexOutput out_n{&cpu_vertices_[6 * first + 3], gpu::kOutputStride};
             const bool ok =
                 mode_ == DeformMode::sweep
-                    ? deform_primitive_sweep(asset, rig_, pose_, state_, i, p, scratch_positions_,
-                                             scratch_normals_, out_p, out_n)
+                    ? deform_primitive_sweep(asset, rig_, pose_, state_, i, p, out_p, out_n)
                     : deform_primitive(scene, pose_, i, p, scratch_positions_, scratch_normals_,
                                        out_p, out_n, skinning);
             if (!ok)

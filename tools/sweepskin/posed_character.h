@@ -68,7 +68,6 @@ class PosedCharacter {
     const SweepAsset& asset() const { return character_.asset; }
     bool baked() const { return character_.baked; }
     const ScenePose& pose() const { return pose_; }
-    const SweepRig& rig() const { return rig_; }
     SweepState& state() { return state_; }  // shape controls: edit, then pose_at
     const SweepState& state() const { return state_; }
     int32_t clip() const { return clip_; }

@@ -16,6 +16,7 @@
 #include "program.h"
 #include "sweepskin/asset.h"
 #include "sweepskin/gpu/deformer.h"
+#include "sweepskin/lattice.h"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
@@ -114,22 +115,16 @@ float framing_distance(const glm::vec3& lo, const glm::vec3& hi, float yaw_degre
     return std::max(distance, 1e-6f);
 }
 
-std::vector<float> displacement_heat(const Scene& scene, const SweepRig& rig) {
-    std::vector<float> heat(vertex_count(scene), -1.0f);
+std::vector<float> displacement_heat(const SweepAsset& asset) {
+    std::vector<float> heat(vertex_count(asset.scene), -1.0f);
     float largest = 0.0f;
-    size_t first = 0;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            if (i < rig.first_primitive.size()) {
-                for (const SweepRig::Vertex& v : rig.primitives[rig.first_primitive[i] + p]) {
-                    heat[first + v.local] = std::fabs(v.displacement);
-                    largest = std::max(largest, heat[first + v.local]);
-                }
-            }
-            first += mesh.primitives[p].positions.size();
+    for (const Limb& limb : asset.limbs)
+        for (const LimbVertex& v : limb.vertices) {
+            const float d =
+                std::fabs(evaluate(limb.layers[v.layer].lattice, v.u, v.v) + v.residual);
+            heat[v.vertex] = d;
+            largest = std::max(largest, d);
         }
-    }
     if (largest > 0.0f)
         for (float& h : heat)
             if (h >= 0.0f) h /= largest;

@@ -19,9 +19,9 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "sweepskin/asset.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/span.h"
-#include "sweepskin/sweep_deformer.h"
 #include "sweepskin/tessellate.h"
 
 namespace sweepskin::gpu {
@@ -52,10 +52,10 @@ struct Material {
     bool heat = false;     // colour by the heat values of set_heat (character only)
 };
 
-// Per vertex of a character (asset order, as vertex_count counts): the magnitude of its baked
-// displacement (lattice + residual) over the largest one, in [0, 1]; -1 where the vertex is not
-// on a sweep limb. For Material::heat.
-std::vector<float> displacement_heat(const Scene& scene, const SweepRig& rig);
+// Per vertex of a baked character (asset order, as vertex_count counts): the magnitude of its
+// displacement from the base surface (lattice + residual) over the largest one, in [0, 1]; -1
+// where the vertex is not on a sweep limb. For Material::heat.
+std::vector<float> displacement_heat(const SweepAsset& asset);
 
 // An RGBA8 image, rows from the top.
 struct Image {
