@@ -2,7 +2,8 @@
 # Regenerates the README's pictures in docs/images/ with `sweepskin render` (needs a build,
 # scripts/setup.sh): mannequiny's walk, the rest pose with its key ellipsoids, the base and the
 # displaced surface, bent elbows and knees and twisted forearms under the sweep, linear blend
-# and dual quaternion skinning (mannequiny and quaternius_men_casual), and the paper's scaling.
+# and dual quaternion skinning (mannequiny and quaternius_men_casual), the paper's scaling, and
+# the viewer (under xvfb-run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=build/tools/sweepskin/sweepskin
@@ -48,4 +49,9 @@ for variant in "original 1" "fat 1.2" "thin 0.8" "muscular 1,muscle=0.5"; do
   for limb in "${limbs[@]}"; do scales+=(--scale "$limb=$factor"); done
   render "${m[@]}" --mode sweep "${scales[@]}" --size 200x300 -o "$images/scale_$name.png"
 done
+# The viewer, where an X server can be started.
+if command -v xvfb-run >/dev/null; then
+  xvfb-run -a -s "-screen 0 1024x768x24" build/samples/viewer/sweepskin-viewer "$work/m.sweep" \
+    --clip walk --keys HF --size 720x420 --frames 12 --screenshot "$images/viewer.png" >/dev/null
+fi
 ls -l "$images"
