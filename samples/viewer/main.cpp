@@ -129,12 +129,8 @@ class Viewer {
     // The camera on the character's box in its first pose.
     void frame_camera() {
         posed_->pose_at(time_);
-        const std::vector<float>& v = posed_->vertices();
         glm::vec3 lo(1e30f), hi(-1e30f);
-        for (size_t i = 0; i + 5 < v.size(); i += 6) {
-            const glm::vec3 p(v[i], v[i + 1], v[i + 2]);
-            lo = glm::min(lo, p), hi = glm::max(hi, p);
-        }
+        posed_->extend_bounds(lo, hi);
         if (!(lo.x <= hi.x)) lo = hi = glm::vec3(0.0f);
         int width, height;
         glfwGetFramebufferSize(window_, &width, &height);

@@ -8,20 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include "picture.h"
 #include "process.h"
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_STATIC
-#include <stb/stb_image.h>
-#pragma GCC diagnostic pop
 
 namespace {
 
 namespace fs = std::filesystem;
+using sweepskin::testing::character_pixels;
+using sweepskin::testing::load_png;
+using sweepskin::testing::Picture;
 using sweepskin::testing::run;
 using sweepskin::testing::shell_word;
 using sweepskin::testing::sweepskin;
@@ -43,8 +38,8 @@ class Viewer : public sweepskin::testing::TempDirTest {
             << log;
     }
 
-    // Runs the viewer on `input` for a few frames; returns the screenshot's RGB pixels.
-    std::vector<uint8_t> screenshot(const std::string& input, const std::string& args) {
+    // Runs the viewer on `input` for a few frames; returns the screenshot.
+    Picture screenshot(const std::string& input, const std::string& args) {
         const fs::path png = dir_ / "shot.png";
         fs::remove(png);
         std::string log;
@@ -58,40 +53,28 @@ class Viewer : public sweepskin::testing::TempDirTest {
             return {};
         }
         EXPECT_EQ(code, 0) << log;
-        int width = 0, height = 0, channels = 0;
-        stbi_uc* data = stbi_load(png.c_str(), &width, &height, &channels, 3);
-        EXPECT_NE(data, nullptr) << log;
-        std::vector<uint8_t> rgb;
-        if (data) rgb.assign(data, data + size_t(3) * width * height);
-        stbi_image_free(data);
-        EXPECT_EQ(width, 320);
-        EXPECT_EQ(height, 240);
-        return rgb;
+        const Picture p = load_png(png);
+        EXPECT_EQ(p.width, 320) << log;
+        EXPECT_EQ(p.height, 240) << log;
+        return p;
     }
 
     std::string asset_, skipped_;
 };
 
-// Pixels of the clay-coloured character (clearly redder than blue; the sky and ground are not).
-size_t character_pixels(const std::vector<uint8_t>& rgb) {
-    size_t count = 0;
-    for (size_t i = 0; i + 2 < rgb.size(); i += 3) count += int(rgb[i]) - int(rgb[i + 2]) > 30;
-    return count;
-}
-
 TEST_F(Viewer, PlaysABakedCharacterAndSavesAScreenshot) {
-    const std::vector<uint8_t> rgb = screenshot(asset_, "--clip walk");
+    const Picture p = screenshot(asset_, "--clip walk");
     if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
-    EXPECT_GT(character_pixels(rgb), size_t(320 * 240) / 30);
+    EXPECT_GT(character_pixels(p), size_t(320 * 240) / 30);
 }
 
 TEST_F(Viewer, ScriptedKeysSwitchDeformersBackendsOverlaysAndControls) {
     // GPU, LBS, DQS (refused on the GPU: reported, not fatal), CPU, DQS, sweep, every overlay,
     // the next limb fatter, muscular and twisted, the next clip.
-    const std::vector<uint8_t> rgb = screenshot(asset_, "--keys G23G31KEBH+FUWWC");
+    const Picture keyed = screenshot(asset_, "--keys G23G31KEBH+FUWWC");
     if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
-    EXPECT_GT(rgb.size(), size_t(0));
-    const std::vector<uint8_t> gltf = screenshot(SWEEPSKIN_TEST_DATA "/CesiumMan.glb", "--keys K");
+    EXPECT_GT(keyed.rgb.size(), size_t(0));
+    const Picture gltf = screenshot(SWEEPSKIN_TEST_DATA "/CesiumMan.glb", "--keys K");
     EXPECT_GT(character_pixels(gltf), size_t(0));
 }
 

@@ -2,61 +2,24 @@
 // the character, differ between poses, agree between the CPU and GPU backends; frame
 // directories and contact sheets; overlays; and bad arguments failing with one sentence, a
 // non-zero exit and no file. Skips, saying why, where no OpenGL 4.3 context can be created.
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "picture.h"
 #include "process.h"
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_STATIC
-#include <stb/stb_image.h>
-#pragma GCC diagnostic pop
 
 namespace {
 
 namespace fs = std::filesystem;
+using sweepskin::testing::character_pixels;
+using sweepskin::testing::differing_pixels;
+using sweepskin::testing::load_png;
+using sweepskin::testing::Picture;
 using sweepskin::testing::shell_word;
 using sweepskin::testing::sweepskin;
-
-struct Picture {
-    int width = 0, height = 0;
-    std::vector<uint8_t> rgb;
-};
-
-Picture load_png(const fs::path& path) {
-    Picture p;
-    int channels = 0;
-    stbi_uc* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 3);
-    if (data) p.rgb.assign(data, data + size_t(3) * p.width * p.height);
-    stbi_image_free(data);
-    return p;
-}
-
-// Pixels of the clay-coloured character: clearly redder than blue, which neither the blue-grey
-// sky nor the grey ground is.
-size_t character_pixels(const Picture& p) {
-    size_t count = 0;
-    for (size_t i = 0; i + 2 < p.rgb.size(); i += 3)
-        count += int(p.rgb[i]) - int(p.rgb[i + 2]) > 30;
-    return count;
-}
-
-size_t differing_pixels(const Picture& a, const Picture& b, int threshold) {
-    size_t count = 0;
-    for (size_t i = 0; i + 2 < a.rgb.size(); i += 3)
-        count += std::abs(int(a.rgb[i]) - int(b.rgb[i])) > threshold ||
-                 std::abs(int(a.rgb[i + 1]) - int(b.rgb[i + 1])) > threshold ||
-                 std::abs(int(a.rgb[i + 2]) - int(b.rgb[i + 2])) > threshold;
-    return count;
-}
 
 class Render : public sweepskin::testing::TempDirTest {
   protected:

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <glm/common.hpp>
+
 #include "commands.h"
 #include "sweepskin/asset.h"
 
@@ -176,6 +178,14 @@ const std::vector<float>& PosedCharacter::vertices() {
         }
     }
     return cpu_vertices_;
+}
+
+void PosedCharacter::extend_bounds(glm::vec3& lo, glm::vec3& hi) {
+    const std::vector<float>& v = vertices();
+    for (size_t i = 0; i + 5 < v.size(); i += 6) {
+        const glm::vec3 p(v[i], v[i + 1], v[i + 2]);
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
 }
 
 }  // namespace sweepskin::cli

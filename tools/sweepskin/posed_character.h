@@ -58,6 +58,9 @@ class PosedCharacter {
     // Every vertex after pose_at, 6 floats each (position, normal), in the asset's vertex order.
     // On the GPU this reads the output back (allocates and waits).
     const std::vector<float>& vertices();
+    // Grows the box (lo, hi) to hold every vertex after pose_at (as vertices(), on the GPU this
+    // reads back).
+    void extend_bounds(glm::vec3& lo, glm::vec3& hi);
     // The GL buffer to draw: the Deformer's output as is, or the CPU vertices uploaded into
     // `renderer`'s vertex buffer.
     uint32_t vertex_buffer(gpu::Renderer& renderer) const {

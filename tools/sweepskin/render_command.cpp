@@ -103,16 +103,6 @@ Camera parse_camera(const std::string& spec) {
     return c;
 }
 
-struct Box {
-    glm::vec3 lo{INFINITY}, hi{-INFINITY};
-    void add(const std::vector<float>& vertices) {
-        for (size_t v = 0; v + 5 < vertices.size(); v += 6) {
-            const glm::vec3 p(vertices[v], vertices[v + 1], vertices[v + 2]);
-            lo = glm::min(lo, p), hi = glm::max(hi, p);
-        }
-    }
-};
-
 void write_png(const std::string& path, const gpu::Image& image) {
     std::string error;
     if (!write_file_atomically(path, gpu::encode_png(image), &error)) throw CommandError(error);
@@ -151,20 +141,19 @@ void run_render(const RenderArgs& args) {
     PosedCharacter posed(character, args.input, args.pose);
 
     // Frame the character over all frames, so the camera holds still while it moves.
-    Box box;
-    glm::vec3 joint_position(0.0f);
+    glm::vec3 lo(INFINITY), hi(-INFINITY), joint_position(0.0f);
     for (size_t k = 0; k < times.size(); ++k) {
         posed.pose_at(times[k]);
-        box.add(posed.vertices());
+        posed.extend_bounds(lo, hi);
         if (k == 0 && joint >= 0) joint_position = glm::vec3(posed.pose().models[joint][3]);
     }
-    if (!(box.lo.x <= box.hi.x)) throw CommandError(args.input + ": has no vertices to render.");
+    if (!(lo.x <= hi.x)) throw CommandError(args.input + ": has no vertices to render.");
     const float aspect = float(width) / float(height);
     const float distance =
-        gpu::framing_distance(box.lo, box.hi, camera.yaw, camera.pitch, aspect) / camera.zoom;
-    const glm::vec3 target = joint >= 0 ? joint_position : 0.5f * (box.lo + box.hi);
-    const gpu::View view = gpu::orbit_view(target, distance, camera.yaw, camera.pitch, aspect,
-                                           box.lo.y, glm::length(box.hi - box.lo));
+        gpu::framing_distance(lo, hi, camera.yaw, camera.pitch, aspect) / camera.zoom;
+    const glm::vec3 target = joint >= 0 ? joint_position : 0.5f * (lo + hi);
+    const gpu::View view = gpu::orbit_view(target, distance, camera.yaw, camera.pitch, aspect, lo.y,
+                                           glm::length(hi - lo));
     gpu::OffscreenTarget offscreen;
     gpu::Renderer renderer;
     if (!gpu::OffscreenTarget::create(width, height, &offscreen, &error) ||
