@@ -35,6 +35,8 @@ if(SWEEPSKIN_BUILD_GPU)
     message(FATAL_ERROR "SWEEPSKIN_BUILD_GPU needs OpenSubdiv's osdGPU library (libosd-dev).")
   endif()
   find_package(glfw3 3.3 REQUIRED)  # the viewer's window
+  # stb_image_write (PNG pictures) and stb_easy_font (text) from libstb-dev, header-only.
+  find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 endif()
 
 add_subdirectory(runtime)

@@ -37,7 +37,7 @@ add_library(sweepskin_gpu STATIC
   src/renderer.cpp
   ${embedded_sources})
 add_library(sweepskin::gpu ALIAS sweepskin_gpu)
-target_include_directories(sweepskin_gpu PUBLIC include PRIVATE src)
+target_include_directories(sweepskin_gpu PUBLIC include PRIVATE src ${STB_INCLUDE_DIR})
 target_link_libraries(sweepskin_gpu PUBLIC sweepskin::runtime PRIVATE PkgConfig::EPOXY PkgConfig::EGL
                                                                 OpenSubdiv::osdGPU)
 sweepskin_target_defaults(sweepskin_gpu)

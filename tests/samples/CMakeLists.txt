@@ -4,5 +4,5 @@ target_compile_definitions(viewer_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_VIEWER="$<TARGET_FILE:sweepskin-viewer>"
   SWEEPSKIN_LEAK_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/x11_leaks.supp")
-target_include_directories(viewer_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/tools)
+target_include_directories(viewer_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/tools ${STB_INCLUDE_DIR})
 add_dependencies(viewer_test sweepskin sweepskin-viewer)
