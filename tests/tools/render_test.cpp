@@ -123,6 +123,8 @@ TEST_F(Render, BadArgumentsFailWithOneSentenceAndNoFile) {
         {asset + " --overlay bones -o " + out, "--overlay 'bones'"},
         {asset + " --size 10x10000 -o " + out, "--size '10x10000'"},
         {asset + " --camera zoom=0 -o " + out, "--camera 'zoom=0'"},
+        {asset + " --clip walk --frames 0:1:0.001 --contact-sheet " + out,
+         "make a sheet over 16384 pixels"},
         {asset + " --camera joint=elbow -o " + out, "no joint named 'elbow'"},
         {asset + " --mode dqs --backend gpu -o " + out, "no dual quaternion skinning"},
         {asset + " -o " + shell_word((dir_ / "m.sweep" / "x.png").string()), "x.png"},

@@ -1,6 +1,7 @@
 // `sweepskin render`: shaded pictures of a posed character through a headless GL context, one
 // PNG per frame and optionally a labelled contact sheet of all of them.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,7 @@ namespace {
 
 constexpr size_t kMaxFrames = 10000;
 constexpr uint32_t kSheetColumns = 6;
+constexpr uint32_t kMaxSheetSide = 16384;  // pixels
 constexpr float kLabelScale = 2.0f;
 
 struct RenderArgs {
@@ -39,7 +41,8 @@ struct Camera {
 bool ends_with_png(const std::string& path) {
     if (path.size() < 4) return false;
     std::string tail = path.substr(path.size() - 4);
-    std::transform(tail.begin(), tail.end(), tail.begin(), [](char c) { return char(tolower(c)); });
+    std::transform(tail.begin(), tail.end(), tail.begin(),
+                   [](char c) { return char(std::tolower(static_cast<unsigned char>(c))); });
     return tail == ".png";
 }
 
@@ -123,16 +126,18 @@ void run_render(const RenderArgs& args) {
     if (single_file && times.size() != 1)
         throw CommandError("-o " + args.out + " names one picture but --frames gives " +
                            std::to_string(times.size()) + ": give a directory.");
+    const uint32_t columns = std::min<uint32_t>(kSheetColumns, uint32_t(times.size()));
+    const uint32_t rows = uint32_t((times.size() + columns - 1) / columns);
     if (!args.contact_sheet.empty() && !ends_with_png(args.contact_sheet))
         throw CommandError("--contact-sheet " + args.contact_sheet + " must name a .png file.");
-    int32_t joint = -1;
-    if (!camera.joint.empty()) {
-        const auto& names = scene.skeleton.names;
-        const auto found = std::find(names.begin(), names.end(), camera.joint);
-        if (found == names.end())
-            throw CommandError(args.input + ": has no joint named '" + camera.joint + "'.");
-        joint = int32_t(found - names.begin());
-    }
+    if (!args.contact_sheet.empty() &&
+        (uint64_t(rows) * height > kMaxSheetSide || uint64_t(columns) * width > kMaxSheetSide))
+        throw CommandError("--contact-sheet: " + std::to_string(times.size()) + " frames of " +
+                           args.size + " make a sheet over " + std::to_string(kMaxSheetSide) +
+                           " pixels across or down; use fewer frames or a smaller --size.");
+    const int32_t joint = camera.joint.empty() ? -1 : scene.skeleton.find(camera.joint);
+    if (!camera.joint.empty() && joint < 0)
+        throw CommandError(args.input + ": has no joint named '" + camera.joint + "'.");
 
     gpu::Context context;
     std::string error;
@@ -168,8 +173,6 @@ void run_render(const RenderArgs& args) {
             throw CommandError(args.out + ": cannot create the output directory (" +
                                (ec ? ec.message() : "a file is in the way") + ").");
     }
-    const uint32_t columns = std::min<uint32_t>(kSheetColumns, uint32_t(times.size()));
-    const uint32_t rows = uint32_t((times.size() + columns - 1) / columns);
     gpu::Image sheet, frame;
     if (!args.contact_sheet.empty()) {
         sheet.width = columns * width, sheet.height = rows * height;
