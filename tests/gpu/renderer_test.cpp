@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <glm/geometric.hpp>
@@ -167,6 +169,31 @@ TEST(Image, TilesArePastedClippedAndEncoded) {
         for (uint32_t x = 0; x < 3; ++x)
             EXPECT_EQ(sheet.rgba[4 * (y * 3 + x)], x == 2 && y >= 1 ? 200 : 0) << x << "," << y;
     EXPECT_EQ(gpu::encode_png(sheet).substr(1, 3), "PNG");
+}
+
+TEST(Camera, FramingDistanceFitsTheBoxTightly) {
+    const glm::vec3 lo(-0.4f, 0.0f, -0.2f), hi(0.5f, 1.8f, 0.3f);
+    for (const float yaw : {0.0f, 35.0f, 90.0f, -120.0f})
+        for (const float pitch : {-20.0f, 0.0f, 8.0f, 60.0f})
+            for (const float aspect : {0.5f, 1.0f, 2.0f}) {
+                const glm::vec3 center = 0.5f * (lo + hi);
+                const gpu::View v =
+                    gpu::orbit_view(center, gpu::framing_distance(lo, hi, yaw, pitch, aspect), yaw,
+                                    pitch, aspect, lo.y, 1.0f);
+                float widest = 0.0f;
+                for (int corner = 0; corner < 8; ++corner) {
+                    const glm::vec4 clip =
+                        v.projection * v.view *
+                        glm::vec4(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y,
+                                  corner & 4 ? hi.z : lo.z, 1.0f);
+                    ASSERT_GT(clip.w, 0.0f);
+                    widest =
+                        std::max({widest, std::fabs(clip.x / clip.w), std::fabs(clip.y / clip.w)});
+                }
+                // Every corner in view, the outermost within the margin of the edge.
+                EXPECT_LE(widest, 1.0f) << yaw << " " << pitch << " " << aspect;
+                EXPECT_GT(widest, 0.9f) << yaw << " " << pitch << " " << aspect;
+            }
 }
 
 TEST(OffscreenTarget, RefusesSizesOutOfRange) {
