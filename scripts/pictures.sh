@@ -23,22 +23,23 @@ render "${m[@]}" --overlay ellipsoids,skeleton --size 360x480 -o "$images/rest_e
 render "${m[@]}" --overlay base --size 360x480 -o "$images/base_surface.png"
 render "${m[@]}" --mode sweep --overlay heat --size 360x480 -o "$images/displaced_heat.png"
 
-# Bends and twists (the axes of scripts/quality_results.sh): the left elbow seen from above,
-# the left knee from the side, the left forearm twisted 180 degrees at the wrist from the front.
-# The CPU backend, which has all three deformers.
+# Bends and twists as scripts/quality_results.sh measures them: the left elbow (seen from
+# above) and knee bent 120 degrees, the left forearm twisted 180 degrees at the wrist. The CPU
+# backend, which has all three deformers.
 for mode in sweep lbs dqs; do
-  render "${m[@]}" --backend cpu --mode "$mode" --rotate lowerarm.l=0.785,0,-0.619,120 --size 240x240 \
-    --camera yaw=20,pitch=55,zoom=3.5,joint=lowerarm.l -o "$images/elbow_mannequiny_$mode.png"
-  render "${m[@]}" --backend cpu --mode "$mode" --rotate calf.l=-0.265,0,0.964,120 --size 240x240 \
-    --camera yaw=60,pitch=10,zoom=2.2,joint=calf.l -o "$images/knee_mannequiny_$mode.png"
-  render "${m[@]}" --backend cpu --mode "$mode" --rotate hand.l=0,1,0,180 --size 240x240 \
-    --camera yaw=0,pitch=15,zoom=3,joint=hand.l -o "$images/twist_mannequiny_$mode.png"
-  render "${q[@]}" --backend cpu --mode "$mode" --rotate LowerArm.L=0,0,1,-120 --size 240x240 \
-    --camera yaw=20,pitch=55,zoom=3.5,joint=LowerArm.L -o "$images/elbow_quaternius_$mode.png"
-  render "${q[@]}" --backend cpu --mode "$mode" --rotate LowerLeg.L=1,0,0,120 --size 240x240 \
-    --camera yaw=60,pitch=10,zoom=2.2,joint=LowerLeg.L -o "$images/knee_quaternius_$mode.png"
-  render "${q[@]}" --backend cpu --mode "$mode" --rotate Hand.L=0,1,0,180 --size 240x240 \
-    --camera yaw=0,pitch=15,zoom=3,joint=Hand.L -o "$images/twist_quaternius_$mode.png"
+  for character in mannequiny quaternius; do
+    if [ "$character" = mannequiny ]; then
+      base=("${m[@]}") elbow=lowerarm.l knee=calf.l wrist=hand.l
+    else
+      base=("${q[@]}") elbow=LowerArm.L knee=LowerLeg.L wrist=Hand.L
+    fi
+    render "${base[@]}" --backend cpu --mode "$mode" --bend arm_left=120 --size 240x240 \
+      --camera yaw=20,pitch=55,zoom=3.5,joint=$elbow -o "$images/elbow_${character}_$mode.png"
+    render "${base[@]}" --backend cpu --mode "$mode" --bend leg_left=120 --size 240x240 \
+      --camera yaw=60,pitch=10,zoom=2.2,joint=$knee -o "$images/knee_${character}_$mode.png"
+    render "${base[@]}" --backend cpu --mode "$mode" --twist arm_left=180 --size 240x240 \
+      --camera yaw=0,pitch=15,zoom=3,joint=$wrist -o "$images/twist_${character}_$mode.png"
+  done
 done
 
 # The paper's scaling figure: every limb's moving ellipse as baked, 120 %, 80 % and muscular.

@@ -205,11 +205,11 @@ class Viewer {
         options.clip.clear();
         const std::vector<LimbControls> controls = posed_->state().controls;
         const int32_t clip = posed_->clip();
-        const auto rotations = posed_->extra_rotations;
+        const auto motions = posed_->extra_motions;
         make_posed(options);
         posed_->state().controls = controls;
         posed_->set_clip(clip);
-        posed_->extra_rotations = rotations;
+        posed_->extra_motions = motions;
     }
 
     void toggle_overlay(bool* flag, bool needs_sweep) {
@@ -218,21 +218,12 @@ class Viewer {
         *flag = !*flag;
     }
 
-    // The twist controls as extra rotations of each limb's end joint about the lower bone.
+    // The twist controls as extra motions: each limb's wrist or ankle about its lower bone.
     void update_twists() {
-        const Scene& scene = character_.asset.scene;
-        posed_->extra_rotations.clear();
-        for (size_t l = 0; l < twist_degrees_.size(); ++l) {
-            if (twist_degrees_[l] == 0.0f) continue;
-            const int32_t end = character_.asset.limbs[l].joints[2];
-            // The bone from the middle joint, in the end joint's own frame (stored pose).
-            const Transform& rest = scene.skeleton.rest[size_t(end)];
-            glm::vec3 axis = glm::conjugate(rest.rotation) * rest.translation;
-            if (!(glm::length(axis) > 0.0f)) continue;
-            axis = glm::normalize(axis);
-            posed_->extra_rotations.push_back(
-                {end, glm::angleAxis(glm::radians(twist_degrees_[l]), axis)});
-        }
+        posed_->extra_motions.clear();
+        for (size_t l = 0; l < twist_degrees_.size(); ++l)
+            if (twist_degrees_[l] != 0.0f)
+                posed_->extra_motions.push_back({l, cli::LimbMotion::twist, twist_degrees_[l]});
     }
 
     void handle_key(int key) {

@@ -42,6 +42,16 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
             "JOINT=x,y,z,DEG: rotate a joint about an axis of its local frame, after the clip")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    command
+        ->add_option("--bend", o.bends,
+                     "LIMB=DEG: bend a limb's elbow (forward) or knee (backward), after --rotate")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    command
+        ->add_option("--twist", o.twists,
+                     "LIMB=DEG: turn a limb's wrist or ankle about the forearm or shin")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state) {
@@ -97,6 +107,10 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
         for (const std::string& spec : options.scales) apply_scale(asset, spec, state_);
     }
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
+    for (const std::string& b : options.bends)
+        motions_.push_back(parse_limb_motion(asset, b, LimbMotion::bend));
+    for (const std::string& t : options.twists)
+        motions_.push_back(parse_limb_motion(asset, t, LimbMotion::twist));
     std::string error;
     if (backend_ == Backend::gpu &&
         !(character.baked ? gpu::Deformer::create(asset, rig_, &deformer_, &error)
@@ -126,7 +140,8 @@ void PosedCharacter::pose_at(float time) {
     bind_ ? set_bind_pose(scene, pose_) : set_rest_pose(scene, pose_);
     if (clip_ >= 0) sample(scene.clips[size_t(clip_)], time, pose_.locals, pose_.weights);
     for (const JointRotation& r : rotations_) apply_rotation(r, pose_);
-    for (const JointRotation& r : extra_rotations) apply_rotation(r, pose_);
+    for (const LimbMotionSpec& m : motions_) apply_limb_motion(character_.asset, m, pose_);
+    for (const LimbMotionSpec& m : extra_motions) apply_limb_motion(character_.asset, m, pose_);
     update_matrices(scene, pose_);
     if (character_.baked) update_sweep(character_.asset, rig_, pose_, state_);
     deform();

@@ -1,6 +1,7 @@
 // Posing and deforming a character the way `pose`, `render` and the viewer share: the options
-// (--clip, --bind, --mode, --backend, --rotate, --scale, --volume), their checks against the
-// character, and every vertex deformed on the CPU or by gpu::Deformer in the Deformer's layout.
+// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --volume), their checks
+// against the character, and every vertex deformed on the CPU or by gpu::Deformer in the Deformer's
+// layout.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -26,8 +27,9 @@ struct PoseOptions {
     bool bind = false;
     std::string mode = "lbs";  // lbs | dqs | sweep
     std::string backend = "cpu";
-    std::vector<std::string> rotations;  // JOINT=x,y,z,DEG (rotate_option.h)
-    std::vector<std::string> scales;     // LIMB=FACTOR[,muscle=AMOUNT]
+    std::vector<std::string> rotations;      // JOINT=x,y,z,DEG (rotate_option.h)
+    std::vector<std::string> bends, twists;  // LIMB=DEG
+    std::vector<std::string> scales;         // LIMB=FACTOR[,muscle=AMOUNT]
     bool keep_volume = false;
 };
 
@@ -48,7 +50,8 @@ class PosedCharacter {
                    const PoseOptions& options);
 
     // Poses the character at `time` on its clip (or the stored/bind pose without one), then the
-    // --rotate rotations and `extra_rotations` (viewer edits), and deforms every vertex.
+    // --rotate rotations, --bend and --twist motions and `extra_motions` (viewer edits), and
+    // deforms every vertex.
     void pose_at(float time);
     // Switches the deformer (same checks as the constructor).
     void set_mode(DeformMode mode);
@@ -75,8 +78,8 @@ class PosedCharacter {
     const SweepState& state() const { return state_; }
     int32_t clip() const { return clip_; }
     void set_clip(int32_t clip) { clip_ = clip; }
-    // Rotations applied after the options' --rotate (the viewer's twists).
-    std::vector<JointRotation> extra_rotations;
+    // Limb motions applied after the options' (the viewer's twists).
+    std::vector<LimbMotionSpec> extra_motions;
 
   private:
     void check_mode(DeformMode mode) const;
@@ -86,6 +89,7 @@ class PosedCharacter {
     std::string input_;
     bool bind_ = false;
     std::vector<JointRotation> rotations_;  // --rotate, parsed once
+    std::vector<LimbMotionSpec> motions_;   // --bend, then --twist
     DeformMode mode_ = DeformMode::lbs;
     Backend backend_ = Backend::cpu;
     int32_t clip_ = -1;
