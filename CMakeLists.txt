@@ -34,11 +34,17 @@ if(SWEEPSKIN_BUILD_GPU)
   if(NOT TARGET OpenSubdiv::osdGPU)
     message(FATAL_ERROR "SWEEPSKIN_BUILD_GPU needs OpenSubdiv's osdGPU library (libosd-dev).")
   endif()
+  find_package(glfw3 3.3 REQUIRED)  # the viewer's window
+  # stb_image_write (PNG pictures) and stb_easy_font (text) from libstb-dev, header-only.
+  find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 endif()
 
 add_subdirectory(runtime)
 add_subdirectory(baker)
 add_subdirectory(tools/sweepskin)
+if(SWEEPSKIN_BUILD_GPU)
+  add_subdirectory(samples/viewer)
+endif()
 
 if(SWEEPSKIN_BUILD_TESTS)
   enable_testing()

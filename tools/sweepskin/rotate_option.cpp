@@ -48,9 +48,8 @@ void body_axes(const SweepAsset& asset, const ScenePose& pose, glm::vec3* left, 
 
 }  // namespace
 
-void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,
-                       ScenePose& pose) {
-    const Scene& scene = asset.scene;
+LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spec,
+                                 LimbMotion motion) {
     const size_t eq = spec.rfind('=');
     float deg;
     char tail;
@@ -60,21 +59,23 @@ void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMot
         throw CommandError(std::string(option) + " '" + spec +
                            "' is not of the form LIMB=DEGREES.");
     const std::string name = spec.substr(0, eq);
-    const Limb* limb = nullptr;
     std::string names;
-    for (const Limb& l : asset.limbs) {
-        if (l.name == name) limb = &l;
-        names += (names.empty() ? "" : ", ") + l.name;
+    for (size_t l = 0; l < asset.limbs.size(); ++l) {
+        if (asset.limbs[l].name == name) return {l, motion, deg};
+        names += (names.empty() ? "" : ", ") + asset.limbs[l].name;
     }
-    if (!limb)
-        throw CommandError(scene.source + ": has no limb named '" + name + "' (" +
-                           (names.empty() ? "no limbs: bake it first" : "limbs: " + names) + ").");
-    update_matrices(scene, pose);
+    throw CommandError(asset.scene.source + ": has no limb named '" + name + "' (" +
+                       (names.empty() ? "no limbs: bake it first" : "limbs: " + names) + ").");
+}
+
+void apply_limb_motion(const SweepAsset& asset, const LimbMotionSpec& motion, ScenePose& pose) {
+    const Limb* limb = &asset.limbs[motion.limb];
+    update_matrices(asset.scene, pose);
     const glm::vec3 root = position(pose, limb->joints[0]),
                     middle = position(pose, limb->joints[1]), end = position(pose, limb->joints[2]);
     glm::vec3 axis;
     int32_t joint;
-    if (motion == LimbMotion::bend) {
+    if (motion.motion == LimbMotion::bend) {
         glm::vec3 left, up;
         body_axes(asset, pose, &left, &up);
         // Rotating the upper bone's direction d about d x t turns it toward t.
@@ -91,10 +92,16 @@ void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMot
     const glm::mat3 frame(pose.models[joint]);
     const glm::vec3 local_axis = glm::normalize(glm::inverse(frame) * axis);
     Transform& local = pose.locals[joint];
-    local.rotation = glm::normalize(local.rotation * glm::angleAxis(glm::radians(deg), local_axis));
+    local.rotation =
+        glm::normalize(local.rotation * glm::angleAxis(glm::radians(motion.degrees), local_axis));
 }
 
-void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose) {
+void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,
+                       ScenePose& pose) {
+    apply_limb_motion(asset, parse_limb_motion(asset, spec, motion), pose);
+}
+
+JointRotation parse_rotation(const Scene& scene, const std::string& spec) {
     const size_t eq = spec.rfind('=');
     float x, y, z, deg;
     char tail;
@@ -107,9 +114,16 @@ void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose
     const glm::vec3 axis(x, y, z);
     if (!(glm::length(axis) > 0.0f) || !std::isfinite(deg))
         throw CommandError("--rotate '" + spec + "' needs a non-zero axis and a finite angle.");
-    Transform& local = pose.locals[node];
-    local.rotation =
-        glm::normalize(local.rotation * glm::angleAxis(glm::radians(deg), glm::normalize(axis)));
+    return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
+}
+
+void apply_rotation(const JointRotation& rotation, ScenePose& pose) {
+    Transform& local = pose.locals[size_t(rotation.node)];
+    local.rotation = glm::normalize(local.rotation * rotation.rotation);
+}
+
+void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose) {
+    apply_rotation(parse_rotation(scene, spec), pose);
 }
 
 }  // namespace sweepskin::cli

@@ -3,12 +3,26 @@
 // LIMB=DEG`, anatomical motions of a baked limb that need no knowledge of the rig's local axes.
 #pragma once
 
+#include <cstdint>
 #include <string>
+
+#include <glm/gtc/quaternion.hpp>
 
 #include "sweepskin/asset.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::cli {
+
+// A rotation of one joint in its own local frame.
+struct JointRotation {
+    int32_t node = -1;
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+};
+
+// Parses `spec` (JOINT=x,y,z,DEG). Throws CommandError as apply_rotation does.
+JointRotation parse_rotation(const Scene& scene, const std::string& spec);
+// Multiplies the joint's local rotation by it (on the right: the axis is in the joint's frame).
+void apply_rotation(const JointRotation& rotation, ScenePose& pose);
 
 // Parses `spec` and multiplies the joint's local rotation by it (on the right, so the axis is in
 // the joint's own frame). Throws CommandError naming the problem for a malformed spec, an unknown
@@ -20,11 +34,23 @@ enum class LimbMotion {
     twist,  // the end joint (wrist, ankle) turns about the lower bone, right-handed
 };
 
-// Parses `spec` (LIMB=DEGREES, LIMB as `sweepskin inspect` lists the asset's limbs) and applies
-// the motion to the joint's local rotation under the current pose. The body's axes come from the
-// skeleton: left from the right hip (or shoulder) to the left one, up against the legs, forward =
-// left x up (glTF characters face +z with their left at +x). Calls update_matrices first. Throws
+// A motion of one of the asset's limbs by an angle.
+struct LimbMotionSpec {
+    size_t limb = 0;  // index in asset.limbs
+    LimbMotion motion = LimbMotion::bend;
+    float degrees = 0.0f;
+};
+
+// Parses `spec` (LIMB=DEGREES, LIMB as `sweepskin inspect` lists the asset's limbs). Throws
 // CommandError for a malformed spec, an unknown limb or a non-finite angle.
+LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spec,
+                                 LimbMotion motion);
+// Applies the motion to the joint's local rotation under the current pose. The body's axes come
+// from the skeleton: left from the right hip (or shoulder) to the left one, up against the legs,
+// forward = left x up (glTF characters face +z with their left at +x). Calls update_matrices
+// first.
+void apply_limb_motion(const SweepAsset& asset, const LimbMotionSpec& motion, ScenePose& pose);
+// Both of the above.
 void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,
                        ScenePose& pose);
 

@@ -1,0 +1,104 @@
+// Posing and deforming a character the way `pose`, `render` and the viewer share: the options
+// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --volume), their checks
+// against the character, and every vertex deformed on the CPU or by gpu::Deformer in the Deformer's
+// layout.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "character_file.h"
+#include "rotate_option.h"
+#include "sweepskin/gpu/deformer.h"
+#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/scene.h"
+#include "sweepskin/sweep_deformer.h"
+
+namespace sweepskin::cli {
+
+enum class DeformMode : uint8_t { lbs, dqs, sweep };
+enum class Backend : uint8_t { cpu, gpu };
+
+struct PoseOptions {
+    std::string clip;  // name or index; empty: no clip
+    bool bind = false;
+    std::string mode = "lbs";  // lbs | dqs | sweep
+    std::string backend = "cpu";
+    std::vector<std::string> rotations;      // JOINT=x,y,z,DEG (rotate_option.h)
+    std::vector<std::string> bends, twists;  // LIMB=DEG
+    std::vector<std::string> scales;         // LIMB=FACTOR[,muscle=AMOUNT]
+    bool keep_volume = false;
+};
+
+// Registers the options above on `command`, with the values already in `options` as defaults.
+void add_pose_options(CLI::App* command, PoseOptions& options);
+
+// LIMB=F[,muscle=M]: the uniform scale and muscle controls of a sweep limb's moving ellipse. Throws
+// CommandError naming the problem for a malformed spec or an unknown limb.
+void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state);
+
+class PosedCharacter {
+  public:
+    // Checks `options` against the character loaded from `input` (sweep needs a .sweep asset, the
+    // clip must exist, shape controls need the sweep, the GPU has no dual quaternions) and throws
+    // CommandError with one sentence naming the problem. The GPU backend needs a GL 4.3 context
+    // current (gpu::Context) for the object's whole life. `character` must outlive this.
+    PosedCharacter(const Character& character, const std::string& input,
+                   const PoseOptions& options);
+
+    // Poses the character at `time` on its clip (or the stored/bind pose without one), then the
+    // --rotate rotations, --bend and --twist motions and `extra_motions` (viewer edits), and
+    // deforms every vertex.
+    void pose_at(float time);
+    // Switches the deformer (same checks as the constructor).
+    void set_mode(DeformMode mode);
+    DeformMode mode() const { return mode_; }
+    Backend backend() const { return backend_; }
+
+    // Every vertex after pose_at, 6 floats each (position, normal), in the asset's vertex order.
+    // On the GPU this reads the output back (allocates and waits).
+    const std::vector<float>& vertices();
+    // Grows the box (lo, hi) to hold every vertex after pose_at (as vertices(), on the GPU this
+    // reads back).
+    void extend_bounds(glm::vec3& lo, glm::vec3& hi);
+    // The GL buffer to draw: the Deformer's output as is, or the CPU vertices uploaded into
+    // `renderer`'s vertex buffer.
+    uint32_t vertex_buffer(gpu::Renderer& renderer) const {
+        return backend_ == Backend::gpu ? deformer_.output_buffer()
+                                        : renderer.upload_vertices(cpu_vertices_);
+    }
+
+    const SweepAsset& asset() const { return character_.asset; }
+    bool baked() const { return character_.baked; }
+    const ScenePose& pose() const { return pose_; }
+    SweepState& state() { return state_; }  // shape controls: edit, then pose_at
+    const SweepState& state() const { return state_; }
+    int32_t clip() const { return clip_; }
+    void set_clip(int32_t clip) { clip_ = clip; }
+    // Limb motions applied after the options' (the viewer's twists).
+    std::vector<LimbMotionSpec> extra_motions;
+
+  private:
+    void check_mode(DeformMode mode) const;
+    void deform();
+
+    const Character& character_;
+    std::string input_;
+    bool bind_ = false;
+    std::vector<JointRotation> rotations_;  // --rotate, parsed once
+    std::vector<LimbMotionSpec> motions_;   // --bend, then --twist
+    DeformMode mode_ = DeformMode::lbs;
+    Backend backend_ = Backend::cpu;
+    int32_t clip_ = -1;
+    ScenePose pose_;
+    SweepRig rig_;
+    SweepState state_;
+    gpu::Deformer deformer_;
+    std::vector<float> cpu_vertices_;  // or the GPU output read back
+    std::vector<glm::vec3> scratch_positions_, scratch_normals_;
+};
+
+}  // namespace sweepskin::cli
