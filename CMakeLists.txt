@@ -19,6 +19,7 @@ include(cmake/warnings.cmake)
 # Every dependency is a Debian 12 package; nothing is downloaded at configure time.
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)

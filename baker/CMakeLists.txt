@@ -5,10 +5,16 @@ add_library(sweepskin_baker STATIC
   src/cross_section.cpp
   src/displacement.cpp
   src/ellipsoid_fit.cpp
+  src/feature_points.cpp
+  src/limb_joints.cpp
   src/mba.cpp
+  src/rig_file.cpp
+  src/scan_input.cpp
+  src/scan_skeleton.cpp
   src/segment.cpp
   src/skeleton.cpp)
 add_library(sweepskin::baker ALIAS sweepskin_baker)
 target_include_directories(sweepskin_baker PUBLIC include PRIVATE src)
-target_link_libraries(sweepskin_baker PUBLIC sweepskin::runtime PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sweepskin_baker PUBLIC sweepskin::runtime PRIVATE sweepskin::gltf
+                      nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
 sweepskin_target_defaults(sweepskin_baker)

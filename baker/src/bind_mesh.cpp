@@ -31,6 +31,16 @@ std::vector<uint32_t> connected_pieces(const BindMesh& mesh) {
     std::vector<uint32_t> parent(mesh.positions.size());
     std::iota(parent.begin(), parent.end(), 0u);
     for (const auto& t : mesh.triangles) join(parent, t[0], t[1]), join(parent, t[1], t[2]);
+    // A surface without triangles (a point cloud) is one piece.
+    std::vector<char> has_triangles(mesh.surfaces.size(), 0);
+    for (const auto& t : mesh.triangles) has_triangles[mesh.surface[t[0]]] = 1;
+    std::vector<int64_t> first_of(mesh.surfaces.size(), -1);
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        if (has_triangles[mesh.surface[v]]) continue;
+        int64_t& first = first_of[mesh.surface[v]];
+        if (first < 0) first = v;
+        join(parent, uint32_t(first), v);
+    }
     // Vertices split for UV or normal seams sit at the same position in the same surface.
     std::map<std::tuple<uint32_t, float, float, float>, uint32_t> first_at;
     for (uint32_t v = 0; v < mesh.positions.size(); ++v) {

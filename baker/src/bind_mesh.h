@@ -27,7 +27,7 @@ struct BindMesh {
     std::vector<std::pair<uint32_t, uint32_t>> surfaces;  // (instance, primitive) of each surface
     // Per vertex: its connected piece of surface (triangles joined through shared or coincident
     // vertices of one primitive), numbered by first vertex. Shells of a segmented character and
-    // layered clothing are separate pieces.
+    // layered clothing are separate pieces; a primitive without triangles (a point cloud) is one.
     std::vector<uint32_t> piece;
     std::vector<glm::mat4> bind_models;  // per skeleton node
     glm::vec3 min{0.0f}, max{0.0f};

@@ -50,10 +50,11 @@ std::optional<Side> side_of(const std::string& name, std::string* rest) {
 // Words for each role, most specific first ("leg" alone is Mixamo's lower leg, but a mesh node
 // "LegL" next to "LowerLegL" must not win over it).
 const std::vector<const char*>& role_words(Role role) {
-    static const std::vector<const char*> words[] = {{"upperarm", "uparm", "arm"},
+    // The joint-named rigs of scans (sweepskin rig: shoulder_left, hip_left) come last.
+    static const std::vector<const char*> words[] = {{"upperarm", "uparm", "arm", "shoulder"},
                                                      {"lowerarm", "forearm", "elbow"},
                                                      {"hand", "wrist"},
-                                                     {"upperleg", "thigh", "upleg"},
+                                                     {"upperleg", "thigh", "upleg", "hip"},
                                                      {"lowerleg", "calf", "shin", "knee", "leg"},
                                                      {"foot", "ankle"}};
     return words[int(role)];

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "output_file.h"
+#include "scan_file.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/gltf/load.h"
 
@@ -12,8 +13,8 @@ namespace sweepskin::cli {
 namespace {
 
 struct BakeArgs {
-    std::string input, output, report;
-    bool exact = false, lattice_only = false;
+    std::string input, output, report, rig;
+    bool exact = false, lattice_only = false, scan = false;
     baker::BakeOptions options;
 };
 
@@ -29,7 +30,22 @@ void run_bake(const BakeArgs& args) {
     Scene scene;
     std::string error;
     std::vector<std::string> warnings;
-    if (!gltf::load(args.input, &scene, &error, &warnings)) throw CommandError(error);
+    // A skinned character bakes as it is; a scan (any other file, --scan, --rig, or a glTF
+    // file with neither skin nor clips) gets its skeleton and skin from the detected rig first.
+    const bool gltf_file =
+        args.input.size() > 4 && (args.input.substr(args.input.size() - 4) == ".glb" ||
+                                  args.input.substr(args.input.size() - 5) == ".gltf");
+    bool scan = args.scan || !args.rig.empty() || !gltf_file;
+    if (!scan) {
+        if (!gltf::load(args.input, &scene, &error, &warnings)) throw CommandError(error);
+        scan = scene.skins.empty() && scene.clips.empty();  // a static model
+    }
+    if (scan) {
+        progress("rig");
+        const ScanRig rig = load_scan_rig(args.input, args.rig);
+        if (!baker::make_scan_scene(rig.geometry, rig.rig, &scene, &error))
+            throw CommandError(error);
+    }
     for (const std::string& w : warnings)
         std::fprintf(stderr, "%swarning: %s\n", terminal ? "\r\033[K" : "", w.c_str());
 
@@ -66,8 +82,12 @@ void add_bake_command(CLI::App& app) {
     auto a = std::make_shared<BakeArgs>();
     CLI::App* cmd = app.add_subcommand(
         "bake", "Bake a skinned character into a .sweep asset (sweep limbs + lattices)");
-    cmd->add_option("input", a->input, "character file (.glb or .gltf)")->required();
+    cmd->add_option("input", a->input,
+                    "skinned character (.glb/.gltf) or scan (.obj, .ply, .off, unskinned glTF)")
+        ->required();
     cmd->add_option("-o,--out", a->output, "output .sweep file")->required();
+    cmd->add_option("--rig", a->rig, "rig file (sweepskin rig) overriding the detection on a scan");
+    cmd->add_flag("--scan", a->scan, "treat a skinned glTF character as a scan (skin ignored)");
     cmd->add_option("--report", a->report, "write the fit report as JSON");
     auto* exact = cmd->add_flag("--exact", a->exact,
                                 "keep per-vertex residuals: the rest pose is exact (default)");

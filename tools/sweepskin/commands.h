@@ -11,6 +11,7 @@ void add_pose_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_quality_command(CLI::App& app);
+void add_rig_command(CLI::App& app);
 
 // Thrown by a command to end with a one-sentence error on stderr and exit code 1.
 struct CommandError : std::runtime_error {

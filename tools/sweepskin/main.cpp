@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     sweepskin::cli::add_inspect_command(app);
     sweepskin::cli::add_export_command(app);
     sweepskin::cli::add_quality_command(app);
+    sweepskin::cli::add_rig_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,427 @@
+#include "feature_points.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+#include <glm/geometric.hpp>
+
+namespace sweepskin::baker {
+namespace {
+
+constexpr size_t kMaxSamples = 400000;
+constexpr float kCellsPerHeight = 100.0f;
+
+// Occupied cells of a 2D grid and their 8-connected blobs.
+struct Blob {
+    size_t count = 0;  // points
+    float xmin = INFINITY, xmax = -INFINITY, zmin = INFINITY, zmax = -INFINITY;
+    glm::vec2 sum{0.0f};
+    glm::vec2 center() const { return sum / float(count); }
+};
+
+class SliceGrid {
+  public:
+    SliceGrid(float x0, float z0, float cell, int nx, int nz)
+        : x0_(x0), z0_(z0), cell_(cell), nx_(nx), nz_(nz), label_(size_t(nx) * nz, -1) {}
+
+    // Labels the cells that `points` (x, z used) fall in; returns the blobs.
+    std::vector<Blob> label(const std::vector<glm::vec3>& points) {
+        std::fill(label_.begin(), label_.end(), -1);
+        std::vector<int> occupied;
+        for (const glm::vec3& p : points) {
+            const int c = cell_of(p);
+            if (label_[c] == -1) label_[c] = -2, occupied.push_back(c);
+        }
+        int blobs = 0;
+        std::vector<int> stack;
+        for (int start : occupied) {
+            if (label_[start] != -2) continue;
+            label_[start] = blobs;
+            stack.push_back(start);
+            while (!stack.empty()) {
+                const int c = stack.back();
+                stack.pop_back();
+                for (int dz = -1; dz <= 1; ++dz)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int ix = c % nx_ + dx, iz = c / nx_ + dz;
+                        if (ix < 0 || iz < 0 || ix >= nx_ || iz >= nz_) continue;
+                        const int n = iz * nx_ + ix;
+                        if (label_[n] == -2) label_[n] = blobs, stack.push_back(n);
+                    }
+            }
+            ++blobs;
+        }
+        std::vector<Blob> out(static_cast<size_t>(blobs));
+        for (const glm::vec3& p : points) {
+            Blob& b = out[size_t(label_[cell_of(p)])];
+            ++b.count;
+            b.xmin = std::min(b.xmin, p.x), b.xmax = std::max(b.xmax, p.x);
+            b.zmin = std::min(b.zmin, p.z), b.zmax = std::max(b.zmax, p.z);
+            b.sum += glm::vec2(p.x, p.z);
+        }
+        return out;
+    }
+    int blob_at(float x, float z) const { return label_[cell_of({x, 0.0f, z})]; }
+
+  private:
+    int cell_of(const glm::vec3& p) const {
+        const int ix = std::clamp(int((p.x - x0_) / cell_), 0, nx_ - 1);
+        const int iz = std::clamp(int((p.z - z0_) / cell_), 0, nz_ - 1);
+        return iz * nx_ + ix;
+    }
+    float x0_, z0_, cell_;
+    int nx_, nz_;
+    std::vector<int> label_;
+};
+
+// Points in horizontal slices one cell thick.
+struct Slices {
+    std::vector<std::vector<glm::vec3>> points;
+    float y0, thickness;
+    float y_of(size_t k) const { return y0 + float(k) * thickness; }
+    size_t at(float y) const {
+        return size_t(std::clamp(int((y - y0) / thickness), 0, int(points.size()) - 1));
+    }
+};
+
+Slices make_slices(const BodySamples& body) {
+    Slices s{{}, body.min.y, body.cell};
+    s.points.resize(size_t(std::ceil(body.height / body.cell)) + 1);
+    for (const glm::vec3& p : body.points) s.points[s.at(p.y)].push_back(p);
+    return s;
+}
+
+SliceGrid make_grid(const BodySamples& body) {
+    const glm::vec3 ext = body.max - body.min;
+    return SliceGrid(body.min.x, body.min.z, body.cell, int(ext.x / body.cell) + 1,
+                     int(ext.z / body.cell) + 1);
+}
+
+// Blobs holding a real share of the slice (not stray points).
+std::vector<Blob> big_blobs(std::vector<Blob> blobs, size_t total, float share) {
+    blobs.erase(
+        std::remove_if(blobs.begin(), blobs.end(),
+                       [&](const Blob& b) { return float(b.count) < share * float(total); }),
+        blobs.end());
+    std::sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) {
+        return a.count != b.count ? a.count > b.count : a.sum.x < b.sum.x;
+    });
+    return blobs;
+}
+
+// Blobs of the points within `fraction` of the extent from one end of `axis`.
+size_t blobs_at_end(const std::vector<glm::vec3>& samples, int axis, bool low, float fraction) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (const glm::vec3& p : samples) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
+    const float cut = low ? lo + fraction * (hi - lo) : hi - fraction * (hi - lo);
+    std::vector<glm::vec3> end;
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    glm::vec3 mn(INFINITY), mx(-INFINITY);
+    for (const glm::vec3& p : samples)
+        if (low ? p[axis] <= cut : p[axis] >= cut) {
+            end.push_back({p[a], 0.0f, p[b]});
+            mn = glm::min(mn, end.back()), mx = glm::max(mx, end.back());
+        }
+    if (end.empty()) return 0;
+    const float cell = (hi - lo) / kCellsPerHeight;
+    SliceGrid grid(mn.x, mn.z, cell, int((mx.x - mn.x) / cell) + 1, int((mx.z - mn.z) / cell) + 1);
+    return big_blobs(grid.label(end), end.size(), 0.1f).size();
+}
+
+glm::vec3 axis_vector(int axis, float sign) {
+    glm::vec3 v(0.0f);
+    v[axis] = sign;
+    return v;
+}
+
+}  // namespace
+
+glm::vec3 BodyAxes::to_body(const glm::vec3& p) const {
+    return {glm::dot(p, left), glm::dot(p, up), glm::dot(p, forward)};
+}
+
+glm::vec3 BodyAxes::to_scan(const glm::vec3& b) const {
+    return b.x * left + b.y * up + b.z * forward;
+}
+
+std::vector<glm::vec3> surface_samples(const ScanGeometry& scan) {
+    std::vector<glm::vec3> out;
+    const size_t stride = scan.faces.empty() ? (scan.positions.size() - 1) / kMaxSamples + 1 : 1;
+    for (size_t i = 0; i < scan.positions.size(); i += stride) out.push_back(scan.positions[i]);
+    if (scan.faces.empty() || out.size() >= kMaxSamples) return out;
+    // Faces: a regular barycentric pattern of n(n+1)/2 points, n from the face's share of area.
+    double area = 0;
+    for (const auto& f : scan.faces)
+        area += 0.5 * glm::length(glm::cross(scan.positions[f[1]] - scan.positions[f[0]],
+                                             scan.positions[f[2]] - scan.positions[f[0]]));
+    if (!(area > 0)) return out;
+    const double per_point = area / double(kMaxSamples - out.size());
+    for (const auto& f : scan.faces) {
+        const glm::vec3 a = scan.positions[f[0]], b = scan.positions[f[1]],
+                        c = scan.positions[f[2]];
+        const double face = 0.5 * glm::length(glm::cross(b - a, c - a));
+        const int n = std::min(64, int(std::sqrt(2.0 * face / per_point)));
+        for (int i = 1; i < n; ++i)
+            for (int j = 1; i + j < n; ++j) {
+                const float u = float(i) / float(n), v = float(j) / float(n);
+                out.push_back(a + u * (b - a) + v * (c - a));
+            }
+    }
+    return out;
+}
+
+BodyAxes find_axes(const std::vector<glm::vec3>& samples, const glm::vec3* given_up,
+                   std::vector<std::string>* notes) {
+    BodyAxes axes;
+    if (given_up) {
+        axes.up = glm::normalize(*given_up);
+    } else {
+        // Feet below (two blobs), head above (one); hands at both ends of the arm span (one
+        // each); the front-back extent is the smallest and never up.
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        for (const glm::vec3& p : samples) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        const glm::vec3 ext = hi - lo;
+        int best = -1;
+        float best_sign = 1.0f, best_extent = 0.0f;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (ext[axis] <= std::min({ext.x, ext.y, ext.z})) continue;
+            const size_t low = blobs_at_end(samples, axis, true, 0.06f);
+            const size_t high = blobs_at_end(samples, axis, false, 0.06f);
+            const bool feet_low = low >= 2 && high == 1, feet_high = high >= 2 && low == 1;
+            if ((feet_low || feet_high) && (best < 0 || ext[axis] > best_extent))
+                best = axis, best_sign = feet_low ? 1.0f : -1.0f, best_extent = ext[axis];
+        }
+        if (best < 0) {
+            best = int(std::max_element(&ext.x, &ext.x + 3) - &ext.x);
+            if (notes)
+                notes->push_back(
+                    "no axis has two feet at one end and a head at the other; took "
+                    "the longest extent, +" +
+                    std::string(1, char('x' + best)) + ", as up");
+        }
+        axes.up = axis_vector(best, best_sign);
+    }
+    // Lateral: the wider horizontal coordinate axis (arms and legs spread sideways).
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    int lateral = -1;
+    float wide = -1.0f;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (std::abs(axes.up[axis]) > 0.7f) continue;
+        float a = INFINITY, b = -INFINITY;
+        for (const glm::vec3& p : samples) a = std::min(a, p[axis]), b = std::max(b, p[axis]);
+        if (b - a > wide) wide = b - a, lateral = axis;
+    }
+    glm::vec3 side = axis_vector(lateral, 1.0f);
+    side = glm::normalize(side - glm::dot(side, axes.up) * axes.up);
+    glm::vec3 depth = glm::cross(side, axes.up);
+    // Forward: the feet (lowest 4 %) reach farther along it than the shins (10-20 %).
+    float ymin = INFINITY, ymax = -INFINITY;
+    for (const glm::vec3& p : samples)
+        ymin = std::min(ymin, glm::dot(p, axes.up)), ymax = std::max(ymax, glm::dot(p, axes.up));
+    double feet = 0, shins = 0;
+    size_t nf = 0, ns = 0;
+    for (const glm::vec3& p : samples) {
+        const float t = (glm::dot(p, axes.up) - ymin) / (ymax - ymin);
+        if (t < 0.04f) feet += glm::dot(p, depth), ++nf;
+        if (t > 0.1f && t < 0.2f) shins += glm::dot(p, depth), ++ns;
+    }
+    if (nf && ns && feet / double(nf) < shins / double(ns)) depth = -depth;
+    axes.forward = depth;
+    axes.left = glm::cross(axes.up, axes.forward);
+    return axes;
+}
+
+BodySamples to_body(const std::vector<glm::vec3>& samples, const BodyAxes& axes) {
+    BodySamples body;
+    body.points.reserve(samples.size());
+    body.min = glm::vec3(INFINITY), body.max = glm::vec3(-INFINITY);
+    for (const glm::vec3& p : samples) {
+        body.points.push_back(axes.to_body(p));
+        body.min = glm::min(body.min, body.points.back());
+        body.max = glm::max(body.max, body.points.back());
+    }
+    body.height = body.max.y - body.min.y;
+    // A sparse cloud needs coarser cells to stay connected: a few times the mean spacing of
+    // points over a body's surface (about 0.6 height^2).
+    body.cell = std::max(1.0f / kCellsPerHeight, 2.5f * std::sqrt(0.6f / float(samples.size()))) *
+                body.height;
+    return body;
+}
+
+bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAxes& axes,
+                         FeaturePoints* fp, std::string* error) {
+    const Slices slices = make_slices(body);
+    SliceGrid grid = make_grid(body), previous = grid;
+    const float h = body.height;
+    auto given_point = [&](const char* name, glm::vec3* out) {
+        const glm::vec3* p = given.feature(name);
+        if (p) *out = axes.to_body(*p);
+        return p != nullptr;
+    };
+
+    // Crotch: follow the two legs up from the shins until one blob holds both.
+    if (!given_point("crotch", &fp->crotch)) {
+        size_t k = slices.at(body.min.y + 0.15f * h);
+        std::vector<Blob> legs =
+            big_blobs(grid.label(slices.points[k]), slices.points[k].size(), 0.1f);
+        if (legs.size() < 2) {
+            *error = "no two legs found (the body's lower part is not two separate blobs)";
+            return false;
+        }
+        legs.resize(2);
+        if (legs[0].center().x < legs[1].center().x) std::swap(legs[0], legs[1]);
+        bool merged = false;
+        for (++k; k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * h; ++k) {
+            std::swap(previous, grid);
+            const std::vector<Blob> blobs = grid.label(slices.points[k]);
+            int next[2] = {-1, -1};
+            for (int s = 0; s < 2; ++s) {
+                const glm::vec2 c = legs[s].center();
+                next[s] = grid.blob_at(c.x, c.y);
+                if (next[s] < 0) {  // the leg's center is empty (a hollow shell): nearest blob
+                    float best = INFINITY;
+                    for (size_t b = 0; b < blobs.size(); ++b) {
+                        const float d = glm::distance(blobs[b].center(), c);
+                        if (d < best && blobs[b].count > legs[s].count / 4)
+                            best = d, next[s] = int(b);
+                    }
+                }
+            }
+            if (next[0] < 0 || next[1] < 0) break;
+            if (next[0] == next[1]) {
+                const Blob& m = blobs[size_t(next[0])];
+                const float mid = 0.5f * (legs[0].xmin + legs[1].xmax);
+                fp->crotch = {mid, slices.y_of(k), m.center().y};
+                merged = true;
+                break;
+            }
+            legs[0] = blobs[size_t(next[0])], legs[1] = blobs[size_t(next[1])];
+        }
+        if (!merged) {
+            *error = "no crotch found (the two legs never meet below 80 % of the height)";
+            return false;
+        }
+    }
+
+    // Armpits: the torso blob's half-width on each side, from the crotch up, jumps where the
+    // arm joins it.
+    const size_t k0 = slices.at(fp->crotch.y + 0.05f * h);
+    std::vector<float> width[2];
+    std::vector<glm::vec2> centers;
+    std::vector<size_t> ks;
+    for (size_t k = k0; k < slices.points.size(); ++k) {
+        const std::vector<Blob> blobs = grid.label(slices.points[k]);
+        if (blobs.empty()) continue;
+        int torso = grid.blob_at(fp->crotch.x, fp->crotch.z);
+        if (torso < 0) {
+            float best = INFINITY;
+            for (size_t b = 0; b < blobs.size(); ++b) {
+                const float d = std::abs(blobs[b].center().x - fp->crotch.x);
+                if (d < best && blobs[b].count * 10 > slices.points[k].size())
+                    best = d, torso = int(b);
+            }
+        }
+        if (torso < 0) continue;
+        const Blob& t = blobs[size_t(torso)];
+        width[0].push_back(t.xmax - fp->crotch.x);
+        width[1].push_back(fp->crotch.x - t.xmin);
+        centers.push_back(t.center());
+        ks.push_back(k);
+    }
+    if (ks.size() < 2) {
+        *error = "no torso found above the crotch";
+        return false;
+    }
+    size_t armpit_index[2] = {1, 1};
+    for (int s = 0; s < 2; ++s) {
+        const char* armpit_name = s == 0 ? "armpit_left" : "armpit_right";
+        const char* shoulder_name = s == 0 ? "shoulder_left" : "shoulder_right";
+        const float sign = s == 0 ? 1.0f : -1.0f;
+        if (!given_point(armpit_name, &fp->armpit[s])) {
+            size_t jump = 0;
+            for (size_t i = 1; i < width[s].size() && !jump; ++i)
+                if (width[s][i] - width[s][i - 1] > 0.04f * h) jump = i;
+            if (!jump) {
+                *error = std::string("no ") + (s == 0 ? "left" : "right") +
+                         " arm found (the torso never widens suddenly on that side)";
+                return false;
+            }
+            fp->armpit[s] = {fp->crotch.x + sign * width[s][jump - 1], slices.y_of(ks[jump]),
+                             centers[jump - 1].y};
+        }
+        armpit_index[s] = 1;  // the slice of the armpit (a given one too)
+        while (armpit_index[s] + 1 < ks.size() &&
+               slices.y_of(ks[armpit_index[s]]) < fp->armpit[s].y)
+            ++armpit_index[s];
+        if (!given_point(shoulder_name, &fp->shoulder[s])) {
+            // Above the armpit the torso blob holds the arm until its top: the first slice that
+            // is no wider than the torso below the armpit lies above the shoulder. The shoulder
+            // point is the highest point below it in the column of the armpit.
+            const float below = width[s][armpit_index[s] - 1];
+            float limit = body.max.y;
+            for (size_t i = armpit_index[s]; i < width[s].size(); ++i)
+                if (width[s][i] <= below + body.cell) {
+                    limit = slices.y_of(ks[i]) + body.cell;
+                    break;
+                }
+            glm::vec3 top = fp->armpit[s];
+            for (const glm::vec3& p : body.points)
+                if (std::abs(p.x - fp->armpit[s].x) < body.cell && p.y > top.y && p.y < limit)
+                    top = p;
+            fp->shoulder[s] = {fp->armpit[s].x, top.y, top.z};
+        }
+    }
+    return true;
+}
+
+std::vector<glm::vec3> limb_samples(const BodySamples& body, const FeaturePoints& fp, bool arm,
+                                    int side) {
+    const float sign = side == 0 ? 1.0f : -1.0f;
+    auto beyond = [&](const glm::vec3& p) {
+        return arm ? sign * (p.x - fp.armpit[side].x) > 0.0f
+                   : p.y < fp.crotch.y && sign * (p.x - fp.crotch.x) > 0.0f;
+    };
+    // Voxels of the points beyond the cut, flood-filled from those next to the cut.
+    const glm::vec3 ext = body.max - body.min;
+    const int n[3] = {int(ext.x / body.cell) + 1, int(ext.y / body.cell) + 1,
+                      int(ext.z / body.cell) + 1};
+    auto voxel = [&](const glm::vec3& p) {
+        int i[3];
+        for (int a = 0; a < 3; ++a)
+            i[a] = std::clamp(int((p[a] - body.min[a]) / body.cell), 0, n[a] - 1);
+        return (size_t(i[2]) * n[1] + i[1]) * n[0] + i[0];
+    };
+    std::vector<char> state(static_cast<size_t>(n[0]) * n[1] * n[2], 0);  // 1 occupied, 2 reached
+    std::vector<size_t> stack;
+    for (const glm::vec3& p : body.points) {
+        if (!beyond(p)) continue;
+        const size_t v = voxel(p);
+        const bool seed = arm ? sign * (p.x - fp.armpit[side].x) < 2.0f * body.cell &&
+                                    p.y > fp.armpit[side].y - body.cell &&
+                                    p.y < fp.shoulder[side].y + body.cell
+                              : fp.crotch.y - p.y < 2.0f * body.cell;
+        if (seed && state[v] != 2) state[v] = 2, stack.push_back(v);
+        if (!state[v]) state[v] = 1;
+    }
+    while (!stack.empty()) {
+        const size_t v = stack.back();
+        stack.pop_back();
+        const int x = int(v % n[0]), y = int(v / n[0] % n[1]), z = int(v / n[0] / n[1]);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int a = x + dx, b = y + dy, c = z + dz;
+                    if (a < 0 || b < 0 || c < 0 || a >= n[0] || b >= n[1] || c >= n[2]) continue;
+                    const size_t w = (size_t(c) * n[1] + b) * n[0] + a;
+                    if (state[w] == 1) state[w] = 2, stack.push_back(w);
+                }
+    }
+    std::vector<glm::vec3> out;
+    for (const glm::vec3& p : body.points)
+        if (beyond(p) && state[voxel(p)] == 2) out.push_back(p);
+    return out;
+}
+
+}  // namespace sweepskin::baker

@@ -1,0 +1,54 @@
+// Paper §4.1 on a scan: the body's axes and the crotch, armpit and shoulder points from their
+// geometric definitions, found on horizontal slices of points sampled over the surface.
+// Coordinates here are the body's own: x to the character's left, y up, z forward.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "sweepskin/baker/scan.h"
+
+namespace sweepskin::baker {
+
+struct BodyAxes {
+    glm::vec3 left, up, forward;  // unit, in scan coordinates; left = up x forward
+    glm::vec3 to_body(const glm::vec3& p) const;
+    glm::vec3 to_scan(const glm::vec3& b) const;
+};
+
+// Points spread over the surface (vertices plus area-weighted samples of the faces; a point
+// cloud as it is, thinned when huge), in body coordinates once `axes` are known.
+struct BodySamples {
+    std::vector<glm::vec3> points;
+    glm::vec3 min{0.0f}, max{0.0f};
+    float height = 0.0f;  // max.y - min.y
+    float cell = 0.0f;    // the grid spacing of slices and voxels
+};
+
+std::vector<glm::vec3> surface_samples(const ScanGeometry& scan);
+
+// The up axis: the coordinate axis along which one end of the body is two blobs (the feet) and
+// the other one (the head); forward: the way the feet stick out from the shins.
+BodyAxes find_axes(const std::vector<glm::vec3>& samples, const glm::vec3* given_up,
+                   std::vector<std::string>* notes);
+
+BodySamples to_body(const std::vector<glm::vec3>& samples, const BodyAxes& axes);
+
+struct FeaturePoints {
+    glm::vec3 crotch, armpit[2], shoulder[2];  // body coordinates; [0] left, [1] right
+};
+
+// Crotch: where the two legs, followed up from the shins, merge. Armpits: where the torso's
+// cross-section suddenly widens on each side (the arm joins it). Shoulders: the top of the body
+// above each armpit. Given points (body coordinates) are kept and steer what follows them.
+bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAxes& axes,
+                         FeaturePoints* points, std::string* error);
+
+// The samples of one limb: voxels beyond its cut (the plane x = armpit for arms, y = crotch for
+// legs), connected to it, flood-filled from the cut.
+std::vector<glm::vec3> limb_samples(const BodySamples& body, const FeaturePoints& points, bool arm,
+                                    int side);
+
+}  // namespace sweepskin::baker
