@@ -273,6 +273,7 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
         legs.resize(2);
         if (legs[0].center().x < legs[1].center().x) std::swap(legs[0], legs[1]);
         bool merged = false;
+        int merged_run = 0;
         for (++k; k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * h; ++k) {
             std::swap(previous, grid);
             const std::vector<Blob> blobs = grid.label(slices.points[k]);
@@ -291,12 +292,18 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
             }
             if (next[0] < 0 || next[1] < 0) break;
             if (next[0] == next[1]) {
-                const Blob& m = blobs[size_t(next[0])];
-                const float mid = 0.5f * (legs[0].xmin + legs[1].xmax);
-                fp->crotch = {mid, slices.y_of(k), m.center().y};
-                merged = true;
-                break;
+                // Merged for two slices running: a stray point between the thighs of a sparse
+                // cloud joins them for one slice only.
+                if (++merged_run == 1)
+                    fp->crotch = {0.5f * (legs[0].xmin + legs[1].xmax), slices.y_of(k),
+                                  blobs[size_t(next[0])].center().y};
+                if (merged_run == 2) {
+                    merged = true;
+                    break;
+                }
+                continue;
             }
+            merged_run = 0;
             legs[0] = blobs[size_t(next[0])], legs[1] = blobs[size_t(next[1])];
         }
         if (!merged) {

@@ -1,0 +1,439 @@
+// Scans (paper §3, §4.1): the readers, the rig file, the detected feature points and joints
+// against quaternius_men_casual's own skeleton (mesh and point cloud), synthetic bodies at any
+// scale and up axis, bad input, and the bake of a scan through its built skeleton and skin.
+#include "sweepskin/baker/scan.h"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "sweepskin/baker/bake.h"
+#include "sweepskin/gltf/load.h"
+
+namespace sweepskin {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kQuaternius = std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb";
+
+class ScanFiles : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ =
+            fs::temp_directory_path() /
+            ("sweepskin_scan_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string write(const std::string& name, const std::string& bytes) {
+        const std::string path = (dir_ / name).string();
+        std::ofstream(path, std::ios::binary) << bytes;
+        return path;
+    }
+    fs::path dir_;
+};
+
+// A unit square as two triangles (OBJ, OFF: one quad fanned) or as a quad plus a point.
+const char* kObj = "# square\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+const char* kOff = "OFF\n# square\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+const char* kPlyAscii =
+    "ply\nformat ascii 1.0\ncomment square\nelement vertex 4\nproperty float x\nproperty float "
+    "y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 "
+    "0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+
+std::string binary_ply(bool big_endian, size_t drop_bytes = 0) {
+    std::string s = std::string("ply\nformat ") +
+                    (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+                    "z\nproperty uchar red\nend_header\n";
+    const float xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    for (const auto& p : xyz) {
+        for (float f : p) {
+            char b[4];
+            std::memcpy(b, &f, 4);
+            if (big_endian) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+            s.append(b, 4);
+        }
+        s += char(200);
+    }
+    return s.substr(0, s.size() - drop_bytes);
+}
+
+// The binary square with its second vertex's x (1.0f) made a NaN.
+std::string nan_ply() {
+    std::string s = binary_ply(false);
+    const std::string one("\0\0\x80\x3f", 4), nan("\0\0\xc0\x7f", 4);
+    return s.replace(s.find(one), 4, nan);
+}
+
+TEST_F(ScanFiles, ReadsObjPlyAndOffPolygonsAsTriangles) {
+    for (const auto& [name, text] :
+         {std::pair{"s.obj", kObj}, std::pair{"s.off", kOff}, std::pair{"s.ply", kPlyAscii}}) {
+        baker::ScanGeometry scan;
+        std::string error;
+        ASSERT_TRUE(baker::load_scan(write(name, text), &scan, &error)) << error;
+        EXPECT_EQ(scan.positions.size(), 4u) << name;
+        ASSERT_EQ(scan.faces.size(), 2u) << name;
+        EXPECT_EQ(scan.faces[1], (std::array<uint32_t, 3>{0, 2, 3})) << name;
+        EXPECT_EQ(scan.positions[2], glm::vec3(1, 1, 0)) << name;
+    }
+}
+
+TEST_F(ScanFiles, ReadsBinaryPlyPointCloudsOfEitherEndianness) {
+    for (bool big : {false, true}) {
+        baker::ScanGeometry scan;
+        std::string error;
+        ASSERT_TRUE(baker::load_scan(write("c.ply", binary_ply(big)), &scan, &error)) << error;
+        ASSERT_EQ(scan.positions.size(), 4u);
+        EXPECT_TRUE(scan.faces.empty());
+        EXPECT_EQ(scan.positions[3], glm::vec3(0, 1, 0));
+    }
+}
+
+TEST_F(ScanFiles, GltfIsReadAtItsBindPoseWithTheSkinIgnored) {
+    baker::ScanGeometry scan;
+    std::string error;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &scan, &error)) << error;
+    EXPECT_EQ(scan.positions.size(), 12516u);
+    EXPECT_EQ(scan.faces.size(), 6206u);
+    EXPECT_EQ(scan.normals.size(), scan.positions.size());
+}
+
+TEST_F(ScanFiles, BadInputIsOneSentenceNamingTheFile) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"truncated.ply", binary_ply(false, 3)},
+        {"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"},
+        {"short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"},
+        {"nan.ply", nan_ply()},
+        {"index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"},
+        {"empty.obj", ""},
+        {"header.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"},
+        {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n"},
+        {"what.txt", "hello"},
+    };
+    for (const auto& [name, bytes] : cases) {
+        baker::ScanGeometry scan;
+        std::string error;
+        const std::string path = write(name, bytes);
+        EXPECT_FALSE(baker::load_scan(path, &scan, &error)) << name;
+        EXPECT_EQ(error.find(path), 0u) << error;
+        EXPECT_EQ(error.back(), '.') << error;
+        EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 0) << error;
+        EXPECT_TRUE(scan.positions.empty()) << name;
+    }
+    baker::ScanGeometry scan;
+    std::string error;
+    EXPECT_FALSE(baker::load_scan((dir_ / "missing.ply").string(), &scan, &error));
+    EXPECT_NE(error.find("cannot be opened"), std::string::npos) << error;
+}
+
+TEST(RigFile, RoundTripsAndRejectsMalformedFiles) {
+    baker::Rig rig;
+    rig.up = glm::vec3(0, 0, 1);
+    rig.feature_points = {{"crotch", {0, 0, 1}}, {"armpit_left", {1, 0, 2}}};
+    rig.joints = {{"pelvis", "", {0, 0, 1}}, {"hip_left", "pelvis", {0.5f, 0, 1}}};
+    baker::Rig back;
+    std::string error;
+    ASSERT_TRUE(baker::parse_rig(baker::rig_json(rig), "r.json", &back, &error)) << error;
+    EXPECT_EQ(*back.up, *rig.up);
+    ASSERT_NE(back.feature("armpit_left"), nullptr);
+    EXPECT_EQ(*back.feature("armpit_left"), glm::vec3(1, 0, 2));
+    ASSERT_NE(back.joint("hip_left"), nullptr);
+    EXPECT_EQ(back.joint("hip_left")->parent, "pelvis");
+    EXPECT_EQ(back.joint("pelvis")->parent, "");
+    for (const char* bad : {"[1]", "{\"up\":[0,0]}", "{\"up\":[0,0,0]}", "{\"joints\":[{}]}",
+                            "{\"feature_points\":{\"crotch\":[1,\"a\",2]}}", "{",
+                            "{\"joints\":"
+                            "[{\"name\":\"a\",\"position\":[0,0,0]},{\"name\":\"a\",\"position\":"
+                            "[0,0,0]}]}"}) {
+        EXPECT_FALSE(baker::parse_rig(bad, "r.json", &back, &error)) << bad;
+        EXPECT_EQ(error.rfind("r.json: ", 0), 0u) << error;
+    }
+}
+
+// quaternius' own skeleton at its bind pose: the joints its skin gives.
+std::vector<std::pair<std::string, glm::vec3>> quaternius_joints(float* height) {
+    Scene scene;
+    std::string error;
+    EXPECT_TRUE(gltf::load(kQuaternius, &scene, &error)) << error;
+    ScenePose pose = make_pose(scene);
+    set_bind_pose(scene, pose);
+    update_matrices(scene, pose);
+    const std::pair<const char*, const char*> names[] = {
+        {"shoulder", "UpperArm"}, {"elbow", "LowerArm"}, {"wrist", "Hand"},
+        {"hip", "UpperLeg"},      {"knee", "LowerLeg"},  {"ankle", "Foot"}};
+    std::vector<std::pair<std::string, glm::vec3>> out;
+    for (const auto& [ours, theirs] : names)
+        for (const auto& [side, suffix] : {std::pair{"_left", ".L"}, std::pair{"_right", ".R"}}) {
+            const int32_t j = scene.skeleton.find(std::string(theirs) + suffix);
+            EXPECT_GE(j, 0);
+            out.push_back({ours + std::string(side), glm::vec3(pose.models[j][3])});
+        }
+    baker::ScanGeometry scan;
+    EXPECT_TRUE(baker::load_scan(kQuaternius, &scan, &error));
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const glm::vec3& p : scan.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    *height = hi.z - lo.z;  // the file is Z-up
+    return out;
+}
+
+// Points spread over the faces (a deterministic stand-in for a scanner), normals dropped.
+baker::ScanGeometry point_cloud(const baker::ScanGeometry& mesh, size_t count) {
+    baker::ScanGeometry cloud;
+    cloud.source = mesh.source + " (point cloud)";
+    double area = 0;
+    std::vector<double> areas;
+    for (const auto& f : mesh.faces) {
+        const glm::vec3 &a = mesh.positions[f[0]], &b = mesh.positions[f[1]],
+                        &c = mesh.positions[f[2]];
+        areas.push_back(0.5 * glm::length(glm::cross(b - a, c - a)));
+        area += areas.back();
+    }
+    uint32_t seed = 12345;
+    auto random = [&] {
+        seed = seed * 1664525u + 1013904223u;
+        return float(seed >> 8) / 16777216.0f;
+    };
+    double carry = 0;
+    for (size_t i = 0; i < mesh.faces.size(); ++i) {
+        carry += areas[i] / area * double(count);
+        for (; carry >= 1; carry -= 1) {
+            float u = random(), v = random();
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+            const auto& f = mesh.faces[i];
+            const glm::vec3 a = mesh.positions[f[0]];
+            cloud.positions.push_back(a + u * (mesh.positions[f[1]] - a) +
+                                      v * (mesh.positions[f[2]] - a));
+        }
+    }
+    return cloud;
+}
+
+void expect_quaternius_rig(const baker::ScanGeometry& scan) {
+    float height = 0;
+    const auto truth = quaternius_joints(&height);
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    std::string error;
+    ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+    ASSERT_TRUE(rig.up);
+    EXPECT_GT(rig.up->z, 0.99f);
+    for (const char* f :
+         {"crotch", "armpit_left", "armpit_right", "shoulder_left", "shoulder_right"})
+        EXPECT_NE(rig.feature(f), nullptr) << f;
+    // The character's left is +X (its Hand.L).
+    EXPECT_GT(rig.feature("armpit_left")->x, 0.0f);
+    double worst = 0;
+    for (const auto& [name, position] : truth) {
+        const baker::RigJoint* j = rig.joint(name);
+        ASSERT_NE(j, nullptr) << name;
+        const double e = glm::distance(j->position, position) / height;
+        EXPECT_LT(e, 0.03) << name;
+        worst = std::max(worst, e);
+    }
+    ::testing::Test::RecordProperty("worst_joint_error_percent_of_height",
+                                    std::to_string(100 * worst));
+}
+
+TEST(ScanRig, QuaterniusMeshJointsAreWithin3PercentOfItsSkeleton) {
+    baker::ScanGeometry scan;
+    std::string error;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &scan, &error)) << error;
+    expect_quaternius_rig(scan);
+}
+
+TEST(ScanRig, QuaterniusPointCloudJointsAreWithin3PercentOfItsSkeleton) {
+    baker::ScanGeometry mesh;
+    std::string error;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &mesh, &error)) << error;
+    // Scans of 10^5 points and more (denser than the gap between quaternius' thighs).
+    for (size_t count : {100000u, 300000u}) expect_quaternius_rig(point_cloud(mesh, count));
+}
+
+// A T-posed body of open cylinders and boxes, y up, the character's left at +x, facing +z,
+// height about 1.75; `place` maps it into the scan's coordinates.
+baker::ScanGeometry synthetic_body(const std::function<glm::vec3(glm::vec3)>& place) {
+    baker::ScanGeometry s;
+    s.source = "synthetic";
+    auto tube = [&](glm::vec3 a, glm::vec3 b, float r0, float r1) {
+        const glm::vec3 d = glm::normalize(b - a);
+        const glm::vec3 e1 = glm::normalize(
+            glm::cross(d, std::abs(d.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+        const glm::vec3 e2 = glm::cross(d, e1);
+        const int rings = 40, around = 24;
+        const uint32_t first = uint32_t(s.positions.size());
+        for (int i = 0; i <= rings; ++i)
+            for (int k = 0; k < around; ++k) {
+                const float t = float(i) / rings, phi = 6.2831853f * float(k) / around;
+                const float r = r0 + t * (r1 - r0);
+                s.positions.push_back(
+                    place(a + t * (b - a) + r * (std::cos(phi) * e1 + std::sin(phi) * e2)));
+            }
+        for (int i = 0; i < rings; ++i)
+            for (int k = 0; k < around; ++k) {
+                const uint32_t p = first + uint32_t(i * around + k),
+                               q = first + uint32_t(i * around + (k + 1) % around);
+                s.faces.push_back({p, q, q + around});
+                s.faces.push_back({p, q + around, p + around});
+            }
+    };
+    tube({0, 0.85f, 0}, {0, 1.5f, 0}, 0.16f, 0.17f);  // torso
+    tube({0, 1.5f, 0}, {0, 1.75f, 0}, 0.1f, 0.1f);    // head
+    for (float side : {1.0f, -1.0f}) {
+        tube({side * 0.09f, 0.9f, 0}, {side * 0.09f, 0.06f, 0}, 0.08f, 0.05f);           // leg
+        tube({side * 0.09f, 0.03f, -0.05f}, {side * 0.09f, 0.03f, 0.2f}, 0.04f, 0.04f);  // foot
+        tube({side * 0.12f, 1.4f, 0}, {side * 0.72f, 1.4f, 0}, 0.055f, 0.035f);          // arm
+        tube({side * 0.72f, 1.4f, 0}, {side * 0.9f, 1.4f, 0}, 0.05f, 0.05f);             // hand
+    }
+    return s;
+}
+
+TEST(ScanRig, SyntheticBodyAtAnyScaleAndUpAxis) {
+    const std::function<glm::vec3(glm::vec3)> placements[] = {
+        [](glm::vec3 p) { return p; },
+        [](glm::vec3 p) { return 1000.0f * glm::vec3(p.x, -p.z, p.y); },  // Z-up, millimetres
+        [](glm::vec3 p) { return glm::vec3(-p.z, p.x, -p.y) * 0.01f; },   // -Z up, tiny
+    };
+    for (const auto& place : placements) {
+        const baker::ScanGeometry scan = synthetic_body(place);
+        baker::Rig rig;
+        std::vector<std::string> notes;
+        std::string error;
+        ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+        const float scale = glm::length(place(glm::vec3(1, 0, 0)) - place(glm::vec3(0)));
+        EXPECT_LT(glm::distance(*rig.up, glm::normalize(place(glm::vec3(0, 1, 0)) - place({}))),
+                  1e-5f);
+        const std::pair<const char*, glm::vec3> expected[] = {{"shoulder_left", {0.16f, 1.4f, 0}},
+                                                              {"wrist_right", {-0.72f, 1.4f, 0}},
+                                                              {"hip_left", {0.09f, 0.94f, 0}},
+                                                              {"ankle_right", {-0.09f, 0.04f, 0}},
+                                                              {"knee_left", {0.09f, 0.5f, 0}}};
+        for (const auto& [name, body] : expected) {
+            ASSERT_NE(rig.joint(name), nullptr) << name;
+            EXPECT_LT(glm::distance(rig.joint(name)->position, place(body)), 0.06f * 1.75f * scale)
+                << name;
+        }
+    }
+}
+
+TEST(ScanRig, GivenPointsAndJointsWinOverDetection) {
+    const baker::ScanGeometry scan = synthetic_body([](glm::vec3 p) { return p; });
+    baker::Rig given;
+    given.joints = {{"elbow_left", "", {0.4f, 1.41f, 0.01f}}};
+    given.feature_points = {{"crotch", {0, 0.8f, 0}}};
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    std::string error;
+    ASSERT_TRUE(baker::detect_rig(scan, given, &rig, &notes, &error)) << error;
+    EXPECT_EQ(rig.joint("elbow_left")->position, glm::vec3(0.4f, 1.41f, 0.01f));
+    EXPECT_EQ(rig.joint("elbow_left")->parent, "shoulder_left");
+    EXPECT_EQ(*rig.feature("crotch"), glm::vec3(0, 0.8f, 0));
+}
+
+TEST(ScanRig, ShapesWithoutLimbsAreOneSentence) {
+    baker::ScanGeometry ball;
+    ball.source = "ball.ply";
+    for (int i = 0; i < 20000; ++i) {
+        const float z = 2.0f * float(i) / 20000 - 1.0f, phi = 2.39996f * float(i);
+        const float r = std::sqrt(1 - z * z);
+        ball.positions.push_back({r * std::cos(phi), r * std::sin(phi), z});
+    }
+    baker::ScanGeometry flat = ball;
+    for (glm::vec3& p : flat.positions) p.z = 0;
+    baker::ScanGeometry dot;
+    dot.source = "dot.ply";
+    dot.positions.assign(10, glm::vec3(1, 2, 3));
+    for (const baker::ScanGeometry* scan : {&ball, &flat, &dot}) {
+        baker::Rig rig;
+        std::vector<std::string> notes;
+        std::string error;
+        EXPECT_FALSE(baker::detect_rig(*scan, baker::Rig(), &rig, &notes, &error));
+        EXPECT_EQ(error.rfind(scan->source + ": ", 0), 0u) << error;
+        EXPECT_EQ(error.back(), '.') << error;
+    }
+}
+
+TEST(ScanScene, RigWithoutALimbJointIsRefused) {
+    const baker::ScanGeometry scan = synthetic_body([](glm::vec3 p) { return p; });
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    std::string error;
+    ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+    rig.joints.erase(std::remove_if(rig.joints.begin(), rig.joints.end(),
+                                    [](const baker::RigJoint& j) { return j.name == "knee_left"; }),
+                     rig.joints.end());
+    Scene scene;
+    EXPECT_FALSE(baker::make_scan_scene(scan, rig, &scene, &error));
+    EXPECT_NE(error.find("knee_left"), std::string::npos) << error;
+}
+
+// Bakes the scan through its detected rig; every limb is modelled.
+baker::BakeReport bake_scan(const baker::ScanGeometry& scan, SweepAsset* asset, Scene* scene) {
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    std::string error;
+    EXPECT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+    EXPECT_TRUE(baker::make_scan_scene(scan, rig, scene, &error)) << error;
+    baker::BakeReport report;
+    EXPECT_TRUE(baker::bake(*scene, baker::BakeOptions(), asset, &report, &error)) << error;
+    EXPECT_EQ(asset->limbs.size(), 4u);
+    for (const baker::LimbReport& l : report.limbs) {
+        EXPECT_TRUE(l.modelled) << l.name << ": " << l.problem;
+        EXPECT_LT(l.with_residuals.max, 1e-5 * report.height) << l.name;
+    }
+    return report;
+}
+
+TEST(ScanBake, QuaterniusAsAScanBakesFourLimbsWhoseJointsBendTheNaturalWay) {
+    baker::ScanGeometry scan;
+    std::string error;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &scan, &error)) << error;
+    SweepAsset asset;
+    Scene scene;
+    const baker::BakeReport report = bake_scan(scan, &asset, &scene);
+    for (const baker::LimbReport& l : report.limbs) {
+        EXPECT_GT(l.vertices, 300u) << l.name;
+        EXPECT_LT(l.lattice_only.rms / l.length, 0.005) << l.name;
+    }
+    // +X of the elbow and knee frames: a positive turn brings the forearm forward (quaternius
+    // faces -Y) and the shin backward.
+    ScenePose pose = make_pose(scene);
+    set_bind_pose(scene, pose);
+    for (const char* joint : {"elbow_left", "knee_right"}) {
+        const int32_t j = scene.skeleton.find(joint);
+        pose.locals[j].rotation =
+            pose.locals[j].rotation * glm::angleAxis(1.0f, glm::vec3(1, 0, 0));
+    }
+    update_matrices(scene, pose);
+    ScenePose bind = make_pose(scene);
+    set_bind_pose(scene, bind);
+    update_matrices(scene, bind);
+    auto moved = [&](const char* joint) {
+        const int32_t j = scene.skeleton.find(joint);
+        return glm::vec3(pose.models[j][3]) - glm::vec3(bind.models[j][3]);
+    };
+    EXPECT_LT(moved("wrist_left").y, -0.5f * asset.limbs[0].rest_length[1]);
+    EXPECT_GT(moved("ankle_right").y, 0.5f * asset.limbs[3].rest_length[1]);
+}
+
+TEST(ScanBake, PointCloudBakesOneLayerPerLimb) {
+    baker::ScanGeometry mesh;
+    std::string error;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &mesh, &error)) << error;
+    SweepAsset asset;
+    Scene scene;
+    bake_scan(point_cloud(mesh, 60000), &asset, &scene);
+    EXPECT_TRUE(scene.meshes[0].primitives[0].indices.empty());
+    for (const Limb& l : asset.limbs) EXPECT_EQ(l.layers.size(), 1u) << l.name;
+}
+
+}  // namespace
+}  // namespace sweepskin
