@@ -14,6 +14,11 @@ endfunction()
 add_library(sweepskin_test_support STATIC support/synthetic_character.cpp)
 target_include_directories(sweepskin_test_support PUBLIC support)
 target_link_libraries(sweepskin_test_support PUBLIC sweepskin::runtime)
+# Point clouds sampled from meshes, for the scan tests of the baker and the tool.
+add_library(sweepskin_scan_support STATIC support/scan_samples.cpp)
+target_include_directories(sweepskin_scan_support PUBLIC support)
+target_link_libraries(sweepskin_scan_support PUBLIC sweepskin::baker)
+sweepskin_target_defaults(sweepskin_scan_support)
 sweepskin_target_defaults(sweepskin_test_support)
 
 add_subdirectory(runtime)

@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "scan_samples.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/gltf/load.h"
 
@@ -20,6 +21,7 @@ namespace sweepskin {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::point_cloud;
 
 const std::string kQuaternius = std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb";
 
@@ -183,38 +185,6 @@ std::vector<std::pair<std::string, glm::vec3>> quaternius_joints(float* height) 
     for (const glm::vec3& p : scan.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     *height = hi.z - lo.z;  // the file is Z-up
     return out;
-}
-
-// Points spread over the faces (a deterministic stand-in for a scanner), normals dropped.
-baker::ScanGeometry point_cloud(const baker::ScanGeometry& mesh, size_t count) {
-    baker::ScanGeometry cloud;
-    cloud.source = mesh.source + " (point cloud)";
-    double area = 0;
-    std::vector<double> areas;
-    for (const auto& f : mesh.faces) {
-        const glm::vec3 &a = mesh.positions[f[0]], &b = mesh.positions[f[1]],
-                        &c = mesh.positions[f[2]];
-        areas.push_back(0.5 * glm::length(glm::cross(b - a, c - a)));
-        area += areas.back();
-    }
-    uint32_t seed = 12345;
-    auto random = [&] {
-        seed = seed * 1664525u + 1013904223u;
-        return float(seed >> 8) / 16777216.0f;
-    };
-    double carry = 0;
-    for (size_t i = 0; i < mesh.faces.size(); ++i) {
-        carry += areas[i] / area * double(count);
-        for (; carry >= 1; carry -= 1) {
-            float u = random(), v = random();
-            if (u + v > 1) u = 1 - u, v = 1 - v;
-            const auto& f = mesh.faces[i];
-            const glm::vec3 a = mesh.positions[f[0]];
-            cloud.positions.push_back(a + u * (mesh.positions[f[1]] - a) +
-                                      v * (mesh.positions[f[2]] - a));
-        }
-    }
-    return cloud;
 }
 
 void expect_quaternius_rig(const baker::ScanGeometry& scan) {
@@ -434,6 +404,25 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimb) {
     EXPECT_TRUE(scene.meshes[0].primitives[0].indices.empty());
     for (const Limb& l : asset.limbs) EXPECT_EQ(l.layers.size(), 1u) << l.name;
 }
+
+// Characters the detection was not tuned on, the skin ignored: RobotExpressive is a robot of
+// rigid shells with a big head and long forearms; CesiumMan's arms hang lower.
+class UnseenScan : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(UnseenScan, BakesFourLimbs) {
+    baker::ScanGeometry scan;
+    std::string error;
+    ASSERT_TRUE(
+        baker::load_scan(std::string(SWEEPSKIN_TEST_DATA) + "/" + GetParam(), &scan, &error))
+        << error;
+    SweepAsset asset;
+    Scene scene;
+    bake_scan(scan, &asset, &scene);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, UnseenScan,
+                         ::testing::Values("RobotExpressive.glb", "mannequiny.glb",
+                                           "CesiumMan.glb"));
 
 }  // namespace
 }  // namespace sweepskin

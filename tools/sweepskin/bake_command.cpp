@@ -1,4 +1,5 @@
 // `sweepskin bake`: a character to a `.sweep` asset, with a report of the fit.
+#include <chrono>
 #include <cstdio>
 
 #include <unistd.h>
@@ -40,12 +41,15 @@ void run_bake(const BakeArgs& args) {
         if (!gltf::load(args.input, &scene, &error, &warnings)) throw CommandError(error);
         scan = scene.skins.empty() && scene.clips.empty();  // a static model
     }
+    const auto rig_start = std::chrono::steady_clock::now();
     if (scan) {
         progress("rig");
         const ScanRig rig = load_scan_rig(args.input, args.rig);
         if (!baker::make_scan_scene(rig.geometry, rig.rig, &scene, &error))
             throw CommandError(error);
     }
+    const double rig_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - rig_start).count();
     for (const std::string& w : warnings)
         std::fprintf(stderr, "%swarning: %s\n", terminal ? "\r\033[K" : "", w.c_str());
 
@@ -58,6 +62,8 @@ void run_bake(const BakeArgs& args) {
         if (terminal) std::fprintf(stderr, "\r\033[K");
         throw CommandError(error);
     }
+    // A scan's reading, feature points, joints and skin come first.
+    if (scan) report.stage_seconds.insert(report.stage_seconds.begin(), {"scan_rig", rig_seconds});
     progress("writing");
     const std::vector<uint8_t> bytes = serialize_asset(asset);
     report.section_bytes = asset_section_sizes(bytes);

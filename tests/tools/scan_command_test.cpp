@@ -1,0 +1,139 @@
+// `sweepskin rig` and `sweepskin bake` on scans: the rig file's schema, a corrected rig baked
+// back, point clouds, poses of the result, and bad input failing with one sentence and no output.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "process.h"
+#include "scan_samples.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sweepskin::testing::shell_word;
+using sweepskin::testing::sweepskin;
+
+const std::string kQuaternius = std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb";
+
+class ScanCommand : public sweepskin::testing::TempDirTest {
+  protected:
+    std::string path(const char* name) const { return (dir_ / name).string(); }
+    nlohmann::json read_json(const std::string& p) const {
+        nlohmann::json j;
+        std::ifstream(p) >> j;
+        return j;
+    }
+    void ok(const std::string& args) {
+        std::string log;
+        ASSERT_EQ(sweepskin(args, &log), 0) << args << "\n" << log;
+    }
+    // Fails with one sentence on stderr and writes nothing at `output`.
+    void fails(const std::string& args, const std::string& output, const std::string& expect) {
+        std::string log;
+        EXPECT_EQ(sweepskin(args, &log), 1) << args << "\n" << log;
+        EXPECT_NE(log.find(expect), std::string::npos) << log;
+        EXPECT_FALSE(fs::exists(output)) << output;
+        // Progress lines aside, one line: the error.
+        size_t errors = 0;
+        std::istringstream lines(log);
+        for (std::string line; std::getline(lines, line);)
+            if (line.rfind("bake: ", 0) != 0) {
+                ++errors;
+                EXPECT_EQ(line.back(), '.') << line;
+            }
+        EXPECT_EQ(errors, 1u) << log;
+    }
+};
+
+TEST_F(ScanCommand, RigFileHasTheDocumentedSchema) {
+    ok("rig " + shell_word(kQuaternius) + " -o " + shell_word(path("rig.json")));
+    const nlohmann::json rig = read_json(path("rig.json"));
+    EXPECT_TRUE(rig["units"].is_string());
+    EXPECT_EQ(rig["up"], nlohmann::json({0.0, 0.0, 1.0}));
+    for (const char* f :
+         {"crotch", "armpit_left", "armpit_right", "shoulder_left", "shoulder_right"})
+        EXPECT_EQ(rig["feature_points"][f].size(), 3u) << f;
+    std::vector<std::string> names;
+    for (const auto& j : rig["joints"]) {
+        names.push_back(j["name"]);
+        EXPECT_EQ(j["position"].size(), 3u);
+        EXPECT_TRUE(j["parent"].is_null() || j["parent"].is_string());
+    }
+    for (const char* side : {"_left", "_right"})
+        for (const char* joint : {"shoulder", "elbow", "wrist", "hip", "knee", "ankle"})
+            EXPECT_NE(std::find(names.begin(), names.end(), std::string(joint) + side), names.end())
+                << joint << side;
+}
+
+TEST_F(ScanCommand, CorrectedRigBakesAndPoses) {
+    ok("rig " + shell_word(kQuaternius) + " -o " + shell_word(path("rig.json")));
+    nlohmann::json rig = read_json(path("rig.json"));
+    // The user moves the left elbow and keeps only the joints they care about.
+    nlohmann::json joints = nlohmann::json::array();
+    for (auto j : rig["joints"])
+        if (j["name"] == "elbow_left") {
+            j["position"][0] = 0.0034;
+            joints.push_back(j);
+        }
+    rig["joints"] = joints;
+    std::ofstream(path("fixed.json")) << rig.dump();
+    ok("rig " + shell_word(kQuaternius) + " --rig " + shell_word(path("fixed.json")) + " -o " +
+       shell_word(path("again.json")));
+    for (const auto& j : read_json(path("again.json"))["joints"])
+        if (j["name"] == "elbow_left") {
+            EXPECT_FLOAT_EQ(j["position"][0].get<float>(), 0.0034f);
+        }
+    ok("bake " + shell_word(kQuaternius) + " --rig " + shell_word(path("fixed.json")) + " -o " +
+       shell_word(path("q.sweep")) + " --report " + shell_word(path("report.json")));
+    const nlohmann::json report = read_json(path("report.json"));
+    ASSERT_EQ(report["limbs"].size(), 4u);
+    for (const auto& l : report["limbs"]) EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
+    EXPECT_EQ(report["limbs"][0]["joints"][1], "elbow_left");
+    EXPECT_TRUE(report["stage_seconds"].contains("scan_rig"));
+    ok("inspect " + shell_word(path("q.sweep")));
+    ok("pose " + shell_word(path("q.sweep")) +
+       " --mode sweep --rotate elbow_left=1,0,0,80 --rotate knee_right=1,0,0,60 --out " +
+       shell_word(path("pose.json")));
+    EXPECT_EQ(read_json(path("pose.json"))["meshes"][0]["positions"].size(), 3u * 12516u);
+}
+
+TEST_F(ScanCommand, PointCloudBakes) {
+    sweepskin::baker::ScanGeometry mesh;
+    std::string error;
+    ASSERT_TRUE(sweepskin::baker::load_scan(kQuaternius, &mesh, &error)) << error;
+    ASSERT_TRUE(sweepskin::testing::write_ply(path("cloud.ply"),
+                                              sweepskin::testing::point_cloud(mesh, 100000)));
+    ok("bake " + shell_word(path("cloud.ply")) + " -o " + shell_word(path("c.sweep")) +
+       " --report " + shell_word(path("report.json")));
+    for (const auto& l : read_json(path("report.json"))["limbs"])
+        EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
+    ok("pose " + shell_word(path("c.sweep")) + " --mode sweep --rotate knee_left=1,0,0,90 --out " +
+       shell_word(path("pose.json")));
+}
+
+TEST_F(ScanCommand, BadInputFailsWithOneSentenceAndNoOutput) {
+    std::ofstream(path("broken.ply"))
+        << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float "
+           "x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
+    fails("bake " + shell_word(path("broken.ply")) + " -o " + shell_word(path("out.sweep")),
+          path("out.sweep"), "broken.ply: is truncated");
+    std::ofstream ball(path("ball.off"));
+    ball << "OFF\n2000 0 0\n";
+    for (int i = 0; i < 2000; ++i) {
+        const float z = 2.0f * float(i) / 2000 - 1.0f, r = std::sqrt(1 - z * z);
+        ball << r * std::cos(2.39996f * float(i)) << " " << r * std::sin(2.39996f * float(i)) << " "
+             << z << "\n";
+    }
+    ball.close();
+    fails("rig " + shell_word(path("ball.off")) + " -o " + shell_word(path("rig.json")),
+          path("rig.json"), "ball.off: no two legs found");
+    std::ofstream(path("bad.json")) << "{\"up\": [0, 0]}";
+    fails("bake " + shell_word(kQuaternius) + " --rig " + shell_word(path("bad.json")) + " -o " +
+              shell_word(path("out.sweep")),
+          path("out.sweep"), "bad.json: \"up\" is not an array of three numbers");
+}
+
+}  // namespace
