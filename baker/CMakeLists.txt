@@ -8,6 +8,7 @@ add_library(sweepskin_baker STATIC
   src/feature_points.cpp
   src/limb_joints.cpp
   src/mba.cpp
+  src/reconstruction.cpp
   src/rig_file.cpp
   src/scan_input.cpp
   src/scan_skeleton.cpp

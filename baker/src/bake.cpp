@@ -14,6 +14,7 @@
 #include "displacement.h"
 #include "ellipsoid_fit.h"
 #include "mba.h"
+#include "reconstruction.h"
 #include "segment.h"
 #include "skeleton.h"
 
@@ -280,6 +281,7 @@ bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, Bak
         *error = scene.source + ": no limb could be modelled.";
         return false;
     }
+    add_reconstruction(out, options.surface_rows, options.surface_columns);
     out.metadata = metadata_json(*report, options);
     *asset = std::move(out);
     return true;

@@ -16,6 +16,7 @@
 #include "scan_samples.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/gltf/load.h"
+#include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin {
 namespace {
@@ -394,15 +395,39 @@ TEST(ScanBake, QuaterniusAsAScanBakesFourLimbsWhoseJointsBendTheNaturalWay) {
     EXPECT_GT(moved("ankle_right").y, 0.5f * asset.limbs[3].rest_length[1]);
 }
 
-TEST(ScanBake, PointCloudBakesOneLayerPerLimb) {
+TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     baker::ScanGeometry mesh;
     std::string error;
     ASSERT_TRUE(baker::load_scan(kQuaternius, &mesh, &error)) << error;
     SweepAsset asset;
     Scene scene;
     bake_scan(point_cloud(mesh, 60000), &asset, &scene);
-    EXPECT_TRUE(scene.meshes[0].primitives[0].indices.empty());
     for (const Limb& l : asset.limbs) EXPECT_EQ(l.layers.size(), 1u) << l.name;
+    // The points stay points; the limbs' displaced surfaces are a second, triangle primitive
+    // of 96 x 48 quads per limb whose vertices the sweep puts on the surface at bind.
+    const std::vector<Primitive>& prims = asset.scene.meshes[0].primitives;
+    ASSERT_EQ(prims.size(), 2u);
+    EXPECT_TRUE(prims[0].indices.empty());
+    EXPECT_EQ(prims[1].positions.size(), 4u * 97u * 49u);
+    EXPECT_EQ(prims[1].indices.size(), 4u * 96u * 48u * 6u);
+    const SweepRig rig = make_sweep_rig(asset);
+    ScenePose pose = make_pose(asset.scene);
+    set_bind_pose(asset.scene, pose);
+    update_matrices(asset.scene, pose);
+    SweepState state = make_sweep_state(asset);
+    update_sweep(asset, rig, pose, state);
+    const size_t n = prims[1].positions.size();
+    std::vector<glm::vec3> sp(n), sn(n), p(n), nn(n);
+    ASSERT_TRUE(
+        deform_primitive_sweep(asset, rig, pose, state, 0, 1, sp, sn, {&p[0].x}, {&nn[0].x}));
+    float worst = 0;
+    for (size_t i = 0; i < n; ++i)
+        worst = std::max(worst, glm::distance(p[i], prims[1].positions[i]));
+    EXPECT_LT(worst, 1e-5f * asset.height);
+    // Serialized and loaded back, the asset is the same.
+    SweepAsset back;
+    ASSERT_TRUE(deserialize_asset(serialize_asset(asset), "cloud.sweep", &back, &error)) << error;
+    EXPECT_EQ(back.scene.meshes[0].primitives.size(), 2u);
 }
 
 // Characters the detection was not tuned on, the skin ignored: RobotExpressive is a robot of

@@ -110,8 +110,20 @@ TEST_F(ScanCommand, PointCloudBakes) {
        " --report " + shell_word(path("report.json")));
     for (const auto& l : read_json(path("report.json"))["limbs"])
         EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
+    // Posed, the points and the reconstruction surface as glTF: valid for the Khronos validator.
     ok("pose " + shell_word(path("c.sweep")) + " --mode sweep --rotate knee_left=1,0,0,90 --out " +
-       shell_word(path("pose.json")));
+       shell_word(path("pose.glb")));
+    ASSERT_TRUE(fs::exists(fs::path(SWEEPSKIN_REFERENCE_DIR) / "node_modules" / "gltf-validator"))
+        << "the Khronos glTF validator is not installed: run `npm ci --prefix tests/reference`";
+    std::string log;
+    EXPECT_EQ(
+        sweepskin::testing::run(
+            "node " + shell_word(std::string(SWEEPSKIN_REFERENCE_DIR) + "/validate_gltf.mjs") +
+                " " + shell_word(path("pose.glb")),
+            &log),
+        0)
+        << log;
+    EXPECT_NE(log.find(": 0 errors, 0 warnings"), std::string::npos) << log;
 }
 
 TEST_F(ScanCommand, BadInputFailsWithOneSentenceAndNoOutput) {

@@ -110,6 +110,15 @@ void add_bake_command(CLI::App& app) {
            "adaptive levels stop once every vertex is within this fraction of the limb length")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option(
+           "--surface-rows", a->options.surface_rows,
+           "a point cloud's limbs are output as a surface grid of this many rows (0: none)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 4096));
+    cmd->add_option("--surface-columns", a->options.surface_columns,
+                    "columns around each limb of that surface grid")
+        ->capture_default_str()
+        ->check(CLI::Range(3, 4096));
     cmd->add_flag("--strict", a->options.strict,
                   "fail if a limb cannot be modelled instead of skinning it");
     cmd->callback([a] { run_bake(*a); });

@@ -109,13 +109,12 @@ std::string posed_json(const Scene& scene, const std::vector<PosedPrimitive>& po
     return out;
 }
 
-// The posed meshes as a .glb for any viewer (primitives without triangles are left out).
+// The posed meshes as a .glb for any viewer (primitives without triangles as points).
 std::string posed_glb(const Scene& scene, const std::vector<PosedPrimitive>& posed) {
     std::vector<gltf::MeshView> views;
     for (const PosedPrimitive& p : posed) {
         const MeshInstance& inst = scene.instances[p.instance];
         const Primitive& prim = scene.meshes[inst.mesh].primitives[p.primitive];
-        if (prim.indices.empty()) continue;
         const std::string& node = scene.skeleton.names[inst.node];
         views.push_back(
             {(node.empty() ? "node" + std::to_string(scene.source_nodes[inst.node]) : node) + "_" +

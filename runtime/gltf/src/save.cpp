@@ -17,7 +17,7 @@ std::string mesh_problem(const MeshView& m) {
     if (m.positions.empty()) return "has no vertices";
     if (m.normals.size != m.positions.size) return "has not one normal per vertex";
     if (!m.uvs.empty() && m.uvs.size != m.positions.size) return "has not one UV per vertex";
-    if (m.indices.empty() || m.indices.size % 3) return "has no whole triangles";
+    if (m.indices.size % 3) return "has no whole triangles";
     for (const glm::vec3& p : m.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             return "has a position that is not finite";
@@ -80,7 +80,7 @@ bool save_glb(const std::vector<MeshView>& meshes, const std::string& generator,
             return false;
         }
         tinygltf::Primitive primitive;
-        primitive.mode = TINYGLTF_MODE_TRIANGLES;
+        primitive.mode = m.indices.empty() ? TINYGLTF_MODE_POINTS : TINYGLTF_MODE_TRIANGLES;
         primitive.material = 0;
         const int position = add(m.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
                                  TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -95,8 +95,9 @@ bool save_glb(const std::vector<MeshView>& meshes, const std::string& generator,
             primitive.attributes["TEXCOORD_0"] =
                 add(m.uvs, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2,
                     TINYGLTF_TARGET_ARRAY_BUFFER);
-        primitive.indices = add(m.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                                TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+        if (!m.indices.empty())
+            primitive.indices = add(m.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                                    TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
 
         tinygltf::Mesh mesh;
         mesh.name = m.name;

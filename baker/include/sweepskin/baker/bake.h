@@ -23,6 +23,9 @@ struct BakeOptions {
     float tolerance = 0.004f;
     bool residuals = true;  // keep per-vertex residuals so the rest pose is exact
     bool strict = false;    // fail when a limb cannot be modelled instead of skinning it
+    // A point cloud's limbs get their reconstruction (base sweep + lattice) as a triangle grid of
+    // rows along x columns around each limb (0 rows: none).
+    uint32_t surface_rows = 96, surface_columns = 48;
     std::function<void(const char* stage)> progress;  // optional: called as each stage starts
 };
 

@@ -17,11 +17,11 @@ struct MeshView {
     Span<const glm::vec3> positions;  // at least one, finite
     Span<const glm::vec3> normals;    // one per position, unit length
     Span<const glm::vec2> uvs;        // empty, or one per position (TEXCOORD_0)
-    Span<const uint32_t> indices;     // triangles: at least one, each index < positions.size
+    Span<const uint32_t> indices;     // triangles, each index < positions.size; empty: points
 };
 
-// A scene of one node per mesh at the origin, each mesh a single triangle primitive with one
-// shared matte, double-sided material, POSITION bounds included. On a mesh that breaks the
+// A scene of one node per mesh at the origin, each mesh a single triangle (or point) primitive with
+// one shared matte, double-sided material, POSITION bounds included. On a mesh that breaks the
 // contract above returns false and sets `error` to one sentence naming the mesh.
 bool save_glb(const std::vector<MeshView>& meshes, const std::string& generator,
               std::vector<uint8_t>* bytes, std::string* error);
