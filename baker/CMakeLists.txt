@@ -9,6 +9,7 @@ add_library(sweepskin_baker STATIC
   src/limb_joints.cpp
   src/mba.cpp
   src/reconstruction.cpp
+  src/retarget.cpp
   src/rig_file.cpp
   src/scan_input.cpp
   src/scan_skeleton.cpp

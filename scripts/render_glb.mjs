@@ -1,8 +1,10 @@
 // A tiny offline rasterizer for pictures in the docs until sweepskin has a renderer: front views
 // (+z towards the camera, orthographic) of the triangles in .glb files, flat-shaded, z-buffered.
 //
-//   node scripts/render_glb.mjs OUT.png HEIGHT PANEL [PANEL...]
+//   node scripts/render_glb.mjs [--z-up] OUT.png HEIGHT PANEL [PANEL...]
 //
+// --z-up views a Z-up file (a scan's own coordinates) from -y instead. Point primitives (a point
+// cloud's torso) are drawn as dots.
 // A PANEL is FILE.glb[=RRGGBB], or several joined by commas drawn together; panels stand side by
 // side at one scale. Node transforms are ignored: `sweepskin export` writes its meshes at the
 // origin, and a skinned mesh's stored positions are its bind pose.
@@ -40,6 +42,12 @@ function triangles(file, color) {
     for (const mesh of gltf.meshes)
         for (const primitive of mesh.primitives) {
             const p = read(primitive.attributes.POSITION);
+            if (zUp)
+                for (let i = 0; i < p.length; i += 3) [p[i + 1], p[i + 2]] = [p[i + 2], -p[i + 1]];
+            if (primitive.mode === 0) {
+                for (let i = 0; i < p.length; i += 3) out.push({ v: [p.slice(i, i + 3)], color });
+                continue;
+            }
             const indices = primitive.indices === undefined ? [...Array(p.length / 3).keys()]
                                                             : read(primitive.indices);
             for (let t = 0; t + 2 < indices.length; t += 3) {
@@ -50,7 +58,8 @@ function triangles(file, color) {
     return out;
 }
 
-const [out, height, ...panelArgs] = process.argv.slice(2);
+const args = process.argv.slice(2), zUp = args[0] === '--z-up';
+const [out, height, ...panelArgs] = zUp ? args.slice(1) : args;
 const panels = panelArgs.map((panel) => panel.split(',').flatMap((item) => {
     const [file, hex = 'cccccc'] = item.split('=');
     return triangles(file, [0, 2, 4].map((i) => parseInt(hex.slice(i, i + 2), 16)));
@@ -70,6 +79,13 @@ panels.forEach((tris, panel) => {
     for (const { v, color } of tris) {
         const s = v.map(([x, y, z]) =>
             [panel * panelW + margin + (x - lo[0]) * scale, H - margin - (y - lo[1]) * scale, z]);
+        if (v.length === 1) {  // a point: one pixel, half shaded
+            const x = Math.floor(s[0][0]), y = Math.floor(s[0][1]), at = y * W + x;
+            if (x < 0 || y < 0 || x >= W || y >= H || s[0][2] <= depth[at]) continue;
+            depth[at] = s[0][2];
+            for (let c = 0; c < 3; ++c) rgb[3 * at + c] = Math.round(color[c] * 0.6);
+            continue;
+        }
         const area = edge(s[0], s[1], s[2]);
         if (area === 0) continue;
         const a = [0, 1, 2].map((k) => v[1][k] - v[0][k]), b = [0, 1, 2].map((k) => v[2][k] - v[0][k]);

@@ -383,14 +383,14 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
     return true;
 }
 
-std::vector<glm::vec3> limb_samples(const BodySamples& body, const FeaturePoints& fp, bool arm,
-                                    int side) {
+std::vector<char> in_limb(const BodySamples& body, const FeaturePoints& fp, bool arm, int side,
+                          const std::vector<glm::vec3>& points) {
     const float sign = side == 0 ? 1.0f : -1.0f;
     auto beyond = [&](const glm::vec3& p) {
         return arm ? sign * (p.x - fp.armpit[side].x) > 0.0f
                    : p.y < fp.crotch.y && sign * (p.x - fp.crotch.x) > 0.0f;
     };
-    // Voxels of the points beyond the cut, flood-filled from those next to the cut.
+    // Voxels of the samples beyond the cut, flood-filled from those next to the cut.
     const glm::vec3 ext = body.max - body.min;
     const int n[3] = {int(ext.x / body.cell) + 1, int(ext.y / body.cell) + 1,
                       int(ext.z / body.cell) + 1};
@@ -425,10 +425,43 @@ std::vector<glm::vec3> limb_samples(const BodySamples& body, const FeaturePoints
                     if (state[w] == 1) state[w] = 2, stack.push_back(w);
                 }
     }
-    std::vector<glm::vec3> out;
-    for (const glm::vec3& p : body.points)
-        if (beyond(p) && state[voxel(p)] == 2) out.push_back(p);
+    std::vector<char> out(points.size(), 0);
+    for (size_t i = 0; i < points.size(); ++i)
+        out[i] = beyond(points[i]) && state[voxel(points[i])] == 2;
     return out;
+}
+
+std::vector<glm::vec3> limb_samples(const BodySamples& body, const FeaturePoints& fp, bool arm,
+                                    int side) {
+    const std::vector<char> in = in_limb(body, fp, arm, side, body.points);
+    std::vector<glm::vec3> out;
+    for (size_t i = 0; i < in.size(); ++i)
+        if (in[i]) out.push_back(body.points[i]);
+    return out;
+}
+
+bool rig_body(const Rig& rig, BodyAxes* axes, FeaturePoints* fp, std::string* error) {
+    const char* names[5] = {"crotch", "armpit_left", "armpit_right", "shoulder_left",
+                            "shoulder_right"};
+    const glm::vec3* p[5];
+    for (int i = 0; i < 5; ++i)
+        if (!(p[i] = rig.feature(names[i]))) {
+            *error = std::string("the rig has no feature point \"") + names[i] + "\"";
+            return false;
+        }
+    const glm::vec3 across = *p[3] - *p[4];
+    if (!rig.up || !(glm::length(across) > 0) ||
+        !(glm::length(glm::cross(across, *rig.up)) > 1e-6f * glm::length(across))) {
+        *error = "the rig has no up axis, or its shoulder points coincide or lie along it";
+        return false;
+    }
+    axes->up = glm::normalize(*rig.up);
+    axes->forward = glm::normalize(glm::cross(across, axes->up));
+    axes->left = glm::cross(axes->up, axes->forward);
+    fp->crotch = axes->to_body(*p[0]);
+    for (int s = 0; s < 2; ++s)
+        fp->armpit[s] = axes->to_body(*p[1 + s]), fp->shoulder[s] = axes->to_body(*p[3 + s]);
+    return true;
 }
 
 }  // namespace sweepskin::baker

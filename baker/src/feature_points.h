@@ -46,9 +46,16 @@ struct FeaturePoints {
 bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAxes& axes,
                          FeaturePoints* points, std::string* error);
 
-// The samples of one limb: voxels beyond its cut (the plane x = armpit for arms, y = crotch for
-// legs), connected to it, flood-filled from the cut.
+// Which of `points` (body coordinates) lie in one limb: beyond its cut (the plane x = armpit for
+// arms; below the crotch on its side for legs) in the voxels of the samples connected to the
+// cut. limb_samples: the samples themselves that do.
+std::vector<char> in_limb(const BodySamples& body, const FeaturePoints& points, bool arm, int side,
+                          const std::vector<glm::vec3>& query);
 std::vector<glm::vec3> limb_samples(const BodySamples& body, const FeaturePoints& points, bool arm,
                                     int side);
+
+// The axes and feature points a rig holds (up as given, left from the right shoulder point to
+// the left one); false with the reason when it lacks them.
+bool rig_body(const Rig& rig, BodyAxes* axes, FeaturePoints* points, std::string* error);
 
 }  // namespace sweepskin::baker

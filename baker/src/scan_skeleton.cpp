@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "feature_points.h"
 #include "sweepskin/baker/scan.h"
 
 namespace sweepskin::baker {
@@ -75,19 +76,14 @@ bool make_scan_scene(const ScanGeometry& scan, const Rig& rig, Scene* scene, std
                         throw BadRig{"joint \"" + name + "\" is not the child of \"" +
                                      chain[k - 1] + side + "\""};
                 }
-        // Body axes from the rig: up as given (or from hips to shoulders), left from the right
-        // shoulder to the left one; elbows bend forward, knees backward.
-        auto p = [&](const std::string& name) { return at[size_t(out.skeleton.find(name))]; };
-        const glm::vec3 left_dir = p("shoulder_left") - p("shoulder_right");
-        glm::vec3 up = rig.up ? *rig.up
-                              : 0.5f * (p("shoulder_left") + p("shoulder_right") - p("hip_left") -
-                                        p("hip_right"));
-        if (!(glm::length(left_dir) > 0) || !(glm::length(up) > 0))
-            throw BadRig{"the shoulders coincide or sit level with the hips"};
-        up = glm::normalize(up);
-        const glm::vec3 forward = glm::normalize(glm::cross(left_dir, up));
-        const glm::vec3 left = glm::cross(up, forward);
-
+        // Body axes and the limb cuts from the rig's up and feature points; elbows bend
+        // forward, knees backward.
+        BodyAxes axes;
+        FeaturePoints fp;
+        std::string why;
+        if (!rig_body(rig, &axes, &fp, &why)) throw BadRig{why};
+        const glm::vec3 up = axes.up, forward = axes.forward, left = axes.left;
+        const float span = glm::distance(fp.shoulder[0], fp.shoulder[1]);
         // Frames: +Y towards the first child (or the parent's direction for leaves).
         std::vector<glm::quat> rotation(n);
         std::vector<glm::mat4> model(n);
@@ -97,7 +93,7 @@ bool make_scan_scene(const ScanGeometry& scan, const Rig& rig, Scene* scene, std
                 if (out.skeleton.parents[c] == int32_t(i)) child = int32_t(c);
             const int32_t parent = out.skeleton.parents[i];
             glm::vec3 along = child >= 0 ? at[child] - at[i] : glm::vec3(0.0f);
-            if (glm::length(along) < 1e-6f * glm::length(left_dir))
+            if (glm::length(along) < 1e-6f * span)
                 along = parent >= 0 ? rotation[parent] * glm::vec3(0, 1, 0) : up;
             const std::string& name = out.skeleton.names[i];
             const bool arm = name.rfind("shoulder", 0) == 0 || name.rfind("elbow", 0) == 0 ||
@@ -124,12 +120,36 @@ bool make_scan_scene(const ScanGeometry& scan, const Rig& rig, Scene* scene, std
         }
         out.skins.push_back(skin);
 
-        // Skin weights: each bone (parent -> child) pulls its vertices to the parent joint with
-        // 1 / (d^2 + e^2)^2; the four strongest joints keep their share.
-        glm::vec3 lo(INFINITY), hi(-INFINITY);
-        for (const glm::vec3& q : scan.positions) lo = glm::min(lo, q), hi = glm::max(hi, q);
-        const float height = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-        const float e2 = 1e-4f * height * height;
+        // Skin weights (paper §4.1: torso, arms and legs apart): each bone (parent -> child)
+        // pulls the vertices of its part to the parent joint with 1 / (d^2 + e^2)^2. Across a
+        // limb's cut, within two root radii of its root joint, the limb's first bone and the
+        // torso bone ending at the root pull on both sides, fading with the distance to the
+        // root, so the skin blends there; the four strongest joints keep their share.
+        const BodySamples body = to_body(surface_samples(scan), axes);
+        std::vector<glm::vec3> vertices(scan.positions.size());
+        for (size_t v = 0; v < vertices.size(); ++v) vertices[v] = axes.to_body(scan.positions[v]);
+        std::vector<uint8_t> part(vertices.size(), 0);  // 0 torso, 1 + limb (limbs[] order)
+        const char* roots[4] = {"shoulder_left", "shoulder_right", "hip_left", "hip_right"};
+        float radius[4];
+        for (int l = 0; l < 4; ++l) {
+            const std::vector<char> in = in_limb(body, fp, l < 2, l % 2, vertices);
+            for (size_t v = 0; v < vertices.size(); ++v)
+                if (in[v] && !part[v]) part[v] = uint8_t(1 + l);
+            radius[l] =
+                l < 2 ? 0.5f * glm::distance(fp.armpit[l], fp.shoulder[l])
+                      : glm::distance(axes.to_body(at[out.skeleton.find(roots[l])]), fp.crotch);
+        }
+        // Each joint's part, and the limb whose root it is.
+        int32_t root_index[4];
+        for (int l = 0; l < 4; ++l) root_index[l] = out.skeleton.find(roots[l]);
+        std::vector<int> joint_part(n, 0), root_of(n, -1);
+        for (size_t i = 0; i < n; ++i)
+            for (int l = 0; l < 4; ++l) {
+                if (int32_t(i) == root_index[l]) root_of[i] = l;
+                for (int32_t a = int32_t(i); a >= 0; a = out.skeleton.parents[a])
+                    if (a == root_index[l]) joint_part[i] = 1 + l;
+            }
+        const float e2 = 1e-4f * body.height * body.height;
         Primitive prim;
         prim.positions = scan.positions;
         prim.influences = kInfluences;
@@ -138,12 +158,24 @@ bool make_scan_scene(const ScanGeometry& scan, const Rig& rig, Scene* scene, std
         std::vector<float> pull(n);
         std::vector<uint16_t> order(n);
         for (size_t v = 0; v < prim.positions.size(); ++v) {
+            const glm::vec3& q = prim.positions[v];
             std::fill(pull.begin(), pull.end(), 0.0f);
             for (size_t c = 1; c < n; ++c) {
                 const int32_t j = out.skeleton.parents[c];
-                const float d = glm::distance(prim.positions[v],
-                                              closest_on_segment(prim.positions[v], at[j], at[c]));
-                pull[j] = std::max(pull[j], 1.0f / ((d * d + e2) * (d * d + e2)));
+                float share = joint_part[j] == part[v] ? 1.0f : 0.0f;
+                int l = -1;  // the limb whose cut this bone pulls across
+                if (part[v] == 0 && root_of[j] >= 0) l = root_of[j];
+                if (part[v] > 0 && joint_part[j] == 0 && int32_t(c) == root_index[part[v] - 1])
+                    l = part[v] - 1;
+                if (l >= 0) {
+                    const float t =
+                        std::clamp(1.0f - glm::distance(q, at[root_index[l]]) / (2.0f * radius[l]),
+                                   0.0f, 1.0f);
+                    share = t * t;
+                }
+                if (share == 0.0f) continue;
+                const float d = glm::distance(q, closest_on_segment(q, at[j], at[c]));
+                pull[j] = std::max(pull[j], share / ((d * d + e2) * (d * d + e2)));
             }
             for (size_t i = 0; i < n; ++i) order[i] = uint16_t(i);
             std::partial_sort(order.begin(), order.begin() + std::min<size_t>(kInfluences, n),

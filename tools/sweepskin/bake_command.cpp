@@ -8,13 +8,14 @@
 #include "output_file.h"
 #include "scan_file.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/baker/retarget.h"
 #include "sweepskin/gltf/load.h"
 
 namespace sweepskin::cli {
 namespace {
 
 struct BakeArgs {
-    std::string input, output, report, rig;
+    std::string input, output, report, rig, clips_from;
     bool exact = false, lattice_only = false, scan = false;
     baker::BakeOptions options;
 };
@@ -47,6 +48,12 @@ void run_bake(const BakeArgs& args) {
         const ScanRig rig = load_scan_rig(args.input, args.rig);
         if (!baker::make_scan_scene(rig.geometry, rig.rig, &scene, &error))
             throw CommandError(error);
+    }
+    if (!args.clips_from.empty()) {
+        progress("retarget");
+        Scene source;
+        if (!gltf::load(args.clips_from, &source, &error)) throw CommandError(error);
+        if (!baker::retarget_clips(source, &scene, 30.0f, &error)) throw CommandError(error);
     }
     const double rig_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - rig_start).count();
@@ -94,6 +101,9 @@ void add_bake_command(CLI::App& app) {
     cmd->add_option("-o,--out", a->output, "output .sweep file")->required();
     cmd->add_option("--rig", a->rig, "rig file (sweepskin rig) overriding the detection on a scan");
     cmd->add_flag("--scan", a->scan, "treat a skinned glTF character as a scan (skin ignored)");
+    cmd->add_option("--clips-from", a->clips_from,
+                    "add the clips of this humanoid (.glb/.gltf), retargeted by limb "
+                    "correspondence at 30 keys per second");
     cmd->add_option("--report", a->report, "write the fit report as JSON");
     auto* exact = cmd->add_flag("--exact", a->exact,
                                 "keep per-vertex residuals: the rest pose is exact (default)");
