@@ -15,6 +15,7 @@
 
 #include "scan_samples.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/baker/retarget.h"
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/sweep_deformer.h"
 
@@ -448,6 +449,54 @@ TEST_P(UnseenScan, BakesFourLimbs) {
 INSTANTIATE_TEST_SUITE_P(Fixtures, UnseenScan,
                          ::testing::Values("RobotExpressive.glb", "mannequiny.glb",
                                            "CesiumMan.glb"));
+
+// mannequiny's walk on quaternius treated as a scan: every clip arrives, and through the walk
+// each foot is ahead when the source's same foot is, by the legs' length ratio.
+TEST(Retarget, WalkFollowsTheSourceFootForFoot) {
+    baker::ScanGeometry scan;
+    std::string error;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &scan, &error)) << error;
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+    Scene target, source;
+    ASSERT_TRUE(baker::make_scan_scene(scan, rig, &target, &error)) << error;
+    ASSERT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/mannequiny.glb", &source, &error))
+        << error;
+    ASSERT_TRUE(baker::retarget_clips(source, &target, 30.0f, &error)) << error;
+    ASSERT_EQ(target.clips.size(), source.clips.size());
+    const int32_t walk = target.find_clip("walk");
+    ASSERT_GE(walk, 0);
+    EXPECT_EQ(target.clips[walk].duration, source.clips[source.find_clip("walk")].duration);
+    ScenePose sp = make_pose(source), tp = make_pose(target);
+    auto ahead = [](const Scene& scene, ScenePose& pose, const Clip& clip, float t, const char* l,
+                    const char* r, const glm::vec3& forward) {
+        set_bind_pose(scene, pose);
+        sample(clip, t, pose.locals, pose.weights);
+        update_matrices(scene, pose);
+        const glm::vec3 d = glm::vec3(pose.models[scene.skeleton.find(l)][3]) -
+                            glm::vec3(pose.models[scene.skeleton.find(r)][3]);
+        return glm::dot(d, forward);
+    };
+    const Clip& src_walk = source.clips[source.find_clip("walk")];
+    float biggest = 0;
+    for (float t = src_walk.start; t <= src_walk.start + src_walk.duration; t += 0.1f) {
+        const float s = ahead(source, sp, src_walk, t, "foot.l", "foot.r", {0, 0, 1});
+        const float d =
+            ahead(target, tp, target.clips[walk], t, "ankle_left", "ankle_right", {0, -1, 0});
+        biggest = std::max(biggest, std::abs(s));
+        if (std::abs(s) > 0.1f) {
+            EXPECT_GT(s * d, 0.0f) << "t = " << t;
+        }
+        for (const char* j : {"elbow_left", "knee_right"}) {
+            const int32_t n = target.skeleton.find(j);
+            EXPECT_NEAR(glm::distance(glm::vec3(tp.models[n][3]),
+                                      glm::vec3(tp.models[target.skeleton.parents[n]][3])),
+                        glm::length(target.skeleton.rest[n].translation), 1e-3f * 0.0187f);
+        }
+    }
+    EXPECT_GT(biggest, 0.2f);  // the source strides
+}
 
 }  // namespace
 }  // namespace sweepskin

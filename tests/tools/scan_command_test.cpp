@@ -100,6 +100,31 @@ TEST_F(ScanCommand, CorrectedRigBakesAndPoses) {
     EXPECT_EQ(read_json(path("pose.json"))["meshes"][0]["positions"].size(), 3u * 12516u);
 }
 
+TEST_F(ScanCommand, PoseFileIsManyRotatesAndClipsComeRetargeted) {
+    ok("bake " + shell_word(kQuaternius) + " --scan --clips-from " +
+       shell_word(std::string(SWEEPSKIN_TEST_DATA) + "/mannequiny.glb") + " -o " +
+       shell_word(path("q.sweep")));
+    std::ofstream(path("pose.json"))
+        << R"({"rotations": [{"joint": "elbow_left", "axis": [1, 0, 0], "degrees": 90},
+                             {"joint": "knee_right", "axis": [1, 0, 0], "degrees": 45},
+                             {"joint": "elbow_left", "axis": [0, 1, 0], "degrees": 30}]})";
+    const std::string asset = shell_word(path("q.sweep")) + " --mode sweep";
+    ok("pose " + asset + " --pose-file " + shell_word(path("pose.json")) + " -o " +
+       shell_word(path("a.json")));
+    ok("pose " + asset +
+       " --rotate elbow_left=1,0,0,90 --rotate knee_right=1,0,0,45 --rotate elbow_left=0,1,0,30 "
+       "-o " +
+       shell_word(path("b.json")));
+    EXPECT_EQ(read_json(path("a.json")), read_json(path("b.json")));
+    ok("pose " + asset + " --clip walk --time 0.5 -o " + shell_word(path("walk.json")));
+    EXPECT_NE(read_json(path("walk.json")), read_json(path("a.json")));
+    std::ofstream(path("bad.json"))
+        << R"({"rotations": [{"joint": "elbow_left", "axis": [1, 0]}]})";
+    fails("pose " + asset + " --pose-file " + shell_word(path("bad.json")) + " -o " +
+              shell_word(path("c.json")),
+          path("c.json"), "bad.json: rotation 0 is not");
+}
+
 TEST_F(ScanCommand, PointCloudBakes) {
     sweepskin::baker::ScanGeometry mesh;
     std::string error;

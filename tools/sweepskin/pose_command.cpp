@@ -24,6 +24,7 @@ struct PoseOptions {
     bool bind = false;
     std::string mode = "lbs";
     std::vector<std::string> rotations;
+    std::string pose_file;
     std::vector<std::string> scales;
     bool keep_volume = false;
     std::string out;
@@ -153,6 +154,7 @@ void run_pose(const PoseOptions& o) {
             throw CommandError("--time must be a finite number of seconds.");
         sample(scene.clips[clip], float(o.time), pose.locals, pose.weights);
     }
+    if (!o.pose_file.empty()) apply_pose_file(scene, o.pose_file, pose);
     for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
     update_matrices(scene, pose);
 
@@ -214,6 +216,9 @@ void add_pose_command(CLI::App& app) {
            "JOINT=x,y,z,DEG: rotate a joint about an axis of its local frame, after the clip")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--pose-file", o->pose_file,
+                    "JSON {\"rotations\": [{\"joint\", \"axis\", \"degrees\"}...]}: many "
+                    "--rotate at once, after the clip and before any --rotate");
     cmd->add_option("--out,-o", o->out,
                     "output file: JSON, or a .glb of the posed meshes (default: JSON on stdout)");
     cmd->callback([o] { run_pose(*o); });

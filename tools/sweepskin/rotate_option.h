@@ -13,4 +13,8 @@ namespace sweepskin::cli {
 // joint, a zero axis or a non-finite angle. Call update_matrices afterwards.
 void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose);
 
+// `--pose-file POSE.json`: {"rotations": [{"joint": NAME, "axis": [x, y, z], "degrees": D}, ...]},
+// each entry applied in order as one --rotate. Throws CommandError naming the file and entry.
+void apply_pose_file(const Scene& scene, const std::string& path, ScenePose& pose);
+
 }  // namespace sweepskin::cli
