@@ -387,7 +387,7 @@ std::vector<char> in_limb(const BodySamples& body, const FeaturePoints& fp, bool
                           const std::vector<glm::vec3>& points) {
     const float sign = side == 0 ? 1.0f : -1.0f;
     auto beyond = [&](const glm::vec3& p) {
-        return arm ? sign * (p.x - fp.armpit[side].x) > 0.0f
+        return arm ? sign * (p.x - fp.armpit[side].x) > 0.0f && p.y > fp.crotch.y
                    : p.y < fp.crotch.y && sign * (p.x - fp.crotch.x) > 0.0f;
     };
     // Voxels of the samples beyond the cut, flood-filled from those next to the cut.

@@ -46,8 +46,9 @@ struct FeaturePoints {
 bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAxes& axes,
                          FeaturePoints* points, std::string* error);
 
-// Which of `points` (body coordinates) lie in one limb: beyond its cut (the plane x = armpit for
-// arms; below the crotch on its side for legs) in the voxels of the samples connected to the
+// Which of `points` (body coordinates) lie in one limb: beyond its cut (the plane x = armpit and
+// above the crotch for arms, so a hand near a thigh stays apart; below the crotch on its side for
+// legs) in the voxels of the samples connected to the
 // cut. limb_samples: the samples themselves that do.
 std::vector<char> in_limb(const BodySamples& body, const FeaturePoints& points, bool arm, int side,
                           const std::vector<glm::vec3>& query);

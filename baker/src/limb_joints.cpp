@@ -29,14 +29,16 @@ float percentile(std::vector<float>& v, float q) {
     return v[k];
 }
 
-// Sections of `points` in kBins slabs along `dir` from `origin` over `length`.
+// Sections of `points` in kBins slabs along `dir` from `origin` over `length`, of the points
+// within `reach` of the axis.
 std::vector<Section> profile(const std::vector<glm::vec3>& points, const glm::vec3& origin,
                              const glm::vec3& dir, const glm::vec3& e1, const glm::vec3& e2,
-                             float length) {
-    std::vector<std::vector<float>> a(kBins), b(kBins), t(kBins);
+                             float length, float reach) {
+    std::vector<std::vector<float>> a(kBins), b(kBins);
     for (const glm::vec3& p : points) {
         const float along = glm::dot(p - origin, dir) / length;
-        if (along < 0 || along >= 1) continue;
+        if (along < 0 || along >= 1 || glm::length(p - origin - along * length * dir) > reach)
+            continue;
         const int k = int(along * kBins);
         a[k].push_back(glm::dot(p - origin, e1));
         b[k].push_back(glm::dot(p - origin, e2));
@@ -93,7 +95,8 @@ Chain arm_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp, int 
     glm::vec3 e1 = glm::vec3(0, 1, 0) - dir.y * dir;
     e1 = glm::normalize(e1);
     const glm::vec3 e2 = glm::cross(dir, e1);
-    const std::vector<Section> s = profile(pts, root, dir, e1, e2, length);
+    // An arm is far thinner than long: what lies farther from its axis is torso or hip.
+    const std::vector<Section> s = profile(pts, root, dir, e1, e2, length, 0.2f * length);
     // Shoulder: the middle of the cut; wrist: the narrowest section between forearm and hand;
     // elbow: halfway between them, moved to the narrowest section nearby.
     const int kw = narrowest(s, 0.45f, 0.85f);
@@ -109,8 +112,8 @@ Chain leg_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp,
                 const BodySamples& body) {
     const glm::vec3 root(fp.crotch.x, fp.crotch.y, fp.crotch.z);
     const float length = fp.crotch.y - body.min.y;
-    const std::vector<Section> s =
-        profile(pts, root, glm::vec3(0, -1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), length);
+    const std::vector<Section> s = profile(pts, root, glm::vec3(0, -1, 0), glm::vec3(1, 0, 0),
+                                           glm::vec3(0, 0, 1), length, INFINITY);
     std::vector<float> depth;
     for (int k = int(0.55f * kBins); k < int(0.8f * kBins); ++k) depth.push_back(s[k].b);
     const float shin = percentile(depth, 0.5f);
