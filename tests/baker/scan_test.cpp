@@ -4,6 +4,7 @@
 #include "sweepskin/baker/scan.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -211,8 +212,8 @@ void expect_quaternius_rig(const baker::ScanGeometry& scan) {
         EXPECT_LT(e, 0.03) << name;
         worst = std::max(worst, e);
     }
-    ::testing::Test::RecordProperty("worst_joint_error_percent_of_height",
-                                    std::to_string(100 * worst));
+    std::printf("%s: %zu points, worst joint %.2f %% of the height off the skeleton\n",
+                scan.source.c_str(), scan.positions.size(), 100 * worst);
 }
 
 TEST(ScanRig, QuaterniusMeshJointsAreWithin3PercentOfItsSkeleton) {
