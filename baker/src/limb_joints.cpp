@@ -110,7 +110,7 @@ Chain arm_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp, int 
 // the upper thigh, the knee 46 % of the way from hip to ankle (human proportions).
 Chain leg_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp,
                 const BodySamples& body) {
-    const glm::vec3 root(fp.crotch.x, fp.crotch.y, fp.crotch.z);
+    const glm::vec3 root = fp.crotch;
     const float length = fp.crotch.y - body.min.y;
     const std::vector<Section> s = profile(pts, root, glm::vec3(0, -1, 0), glm::vec3(1, 0, 0),
                                            glm::vec3(0, 0, 1), length, INFINITY);
