@@ -282,6 +282,7 @@ bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, Bak
         return false;
     }
     add_reconstruction(out, options.surface_rows, options.surface_columns);
+    clock.lap("reconstruction");
     out.metadata = metadata_json(*report, options);
     *asset = std::move(out);
     return true;

@@ -18,6 +18,7 @@
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/baker/retarget.h"
 #include "sweepskin/gltf/load.h"
+#include "sweepskin/lattice_evaluator.h"
 #include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin {
@@ -425,6 +426,34 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     float worst = 0;
     for (size_t i = 0; i < n; ++i)
         worst = std::max(worst, glm::distance(p[i], prims[1].positions[i]));
+    EXPECT_LT(worst, 1e-5f * asset.height);
+    // The grid's displacements are the lattice's function as OpenSubdiv's patches evaluate it
+    // (DESIGN §5): the arm's surface from OpenSubdiv is the grid.
+    const Limb& arm = asset.limbs[0];
+    const DisplacementLayer& layer = arm.layers[0];
+    LatticePoints at;
+    std::vector<glm::vec3> expected;
+    glm::mat4 bind[3];
+    for (int k = 0; k < 3; ++k) bind[k] = pose.models[arm.joints[k]];
+    const LimbPose rest = pose_limb(arm, bind, bind);
+    for (const LimbVertex& v : arm.vertices)
+        if (v.vertex >= prims[0].positions.size()) {
+            at.u.push_back(v.u), at.v.push_back(v.v);
+            expected.push_back(prims[1].positions[v.vertex - prims[0].positions.size()]);
+        }
+    ASSERT_EQ(expected.size(), 97u * 49u);
+    const auto patches =
+        LatticeEvaluator::create(layer.lattice.columns, layer.lattice.cells, at, &error);
+    ASSERT_TRUE(patches) << error;
+    std::vector<float> d(at.u.size());
+    ASSERT_TRUE(patches->evaluate(layer.lattice, d));
+    worst = 0;
+    for (size_t i = 0; i < d.size(); ++i) {
+        const float s = layer.s_of(at.v[i]);
+        worst = std::max(worst,
+                         glm::distance(sweep_point(arm, section_at(arm, rest, s), s, at.u[i], d[i]),
+                                       expected[i]));
+    }
     EXPECT_LT(worst, 1e-5f * asset.height);
     // Serialized and loaded back, the asset is the same.
     SweepAsset back;
