@@ -194,7 +194,7 @@ BodyAxes find_axes(const std::vector<glm::vec3>& samples, const glm::vec3* given
                 best = axis, best_sign = feet_low ? 1.0f : -1.0f, best_extent = ext[axis];
         }
         if (best < 0) {
-            best = int(std::max_element(&ext.x, &ext.x + 3) - &ext.x);
+            best = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
             if (notes)
                 notes->push_back(
                     "no axis has two feet at one end and a head at the other; took "
@@ -253,7 +253,7 @@ BodySamples to_body(const std::vector<glm::vec3>& samples, const BodyAxes& axes)
 bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAxes& axes,
                          FeaturePoints* fp, std::string* error) {
     const Slices slices = make_slices(body);
-    SliceGrid grid = make_grid(body), previous = grid;
+    SliceGrid grid = make_grid(body);
     const float h = body.height;
     auto given_point = [&](const char* name, glm::vec3* out) {
         const glm::vec3* p = given.feature(name);
@@ -275,7 +275,6 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
         bool merged = false;
         int merged_run = 0;
         for (++k; k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * h; ++k) {
-            std::swap(previous, grid);
             const std::vector<Blob> blobs = grid.label(slices.points[k]);
             int next[2] = {-1, -1};
             for (int s = 0; s < 2; ++s) {

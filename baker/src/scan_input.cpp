@@ -71,7 +71,8 @@ class PlyReader {
                     const Property& prop = e.properties[p];
                     if (prop.is_list) {
                         const uint64_t n = uint64_t(value(prop.count_type));
-                        if (n > 1024) throw Failure{"a PLY list holds " + std::to_string(n)};
+                        if (n > 1024)
+                            throw Failure{"has a PLY face of " + std::to_string(n) + " corners"};
                         for (uint64_t k = 0; k < n; ++k) list.push_back(int64_t(value(prop.type)));
                     } else {
                         values[p] = value(prop.type);
