@@ -420,9 +420,8 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     SweepState state = make_sweep_state(asset);
     update_sweep(asset, rig, pose, state);
     const size_t n = prims[1].positions.size();
-    std::vector<glm::vec3> sp(n), sn(n), p(n), nn(n);
-    ASSERT_TRUE(
-        deform_primitive_sweep(asset, rig, pose, state, 0, 1, sp, sn, {&p[0].x}, {&nn[0].x}));
+    std::vector<glm::vec3> p(n), nn(n);
+    ASSERT_TRUE(deform_primitive_sweep(asset, rig, pose, state, 0, 1, {&p[0].x}, {&nn[0].x}));
     float worst = 0;
     for (size_t i = 0; i < n; ++i)
         worst = std::max(worst, glm::distance(p[i], prims[1].positions[i]));

@@ -43,7 +43,7 @@ Frame deform(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose
             sp.resize(n), sn.resize(n);
             const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
             EXPECT_TRUE(state
-                            ? deform_primitive_sweep(asset, rig, pose, *state, i, p, sp, sn, op, on)
+                            ? deform_primitive_sweep(asset, rig, pose, *state, i, p, op, on)
                             : deform_primitive(asset.scene, pose, i, p, sp, sn, op, on));
             first += n;
         }
@@ -178,7 +178,7 @@ TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
     }
 }
 
-TEST(SweepDeformer, ScaleControlsMoveTheSurfaceAlongTheRays) {
+TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
@@ -187,8 +187,9 @@ TEST(SweepDeformer, ScaleControlsMoveTheSurfaceAlongTheRays) {
     const std::vector<size_t> ids = mid_forearm(deform(asset, rig, p.pose, &p.state), arm);
     const std::vector<float> r0 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     p.state.controls[0].scale = 1.2f;
+    update_sweep(asset, rig, p.pose, p.state);  // which reads the controls
     const std::vector<float> r1 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
-    // The bump is a displacement, so the surface grows by 20 % of the ellipse, not of the bump.
+    // Each section grows by 20 % about its ellipse's center, near the bone on this forearm.
     for (size_t i = 0; i < r0.size(); ++i) {
         EXPECT_GT(r1[i], 1.15f * r0[i]);
         EXPECT_LT(r1[i], 1.25f * r0[i]);
@@ -196,6 +197,7 @@ TEST(SweepDeformer, ScaleControlsMoveTheSurfaceAlongTheRays) {
     // The other limbs are untouched.
     p.state.controls[0].scale = 1.0f;
     p.state.controls[1].scale = 0.8f;
+    update_sweep(asset, rig, p.pose, p.state);
     const std::vector<float> r2 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     EXPECT_EQ(r2, r0);
 }
@@ -216,6 +218,48 @@ TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     EXPECT_GT(p.state.bulge[0], 0.3f);
     EXPECT_LT(p.state.bulge[0], 2.0f);
     EXPECT_EQ(p.state.bulge[1], 0.0f);  // the straight right arm needs none
+}
+
+// The volume the left arm's triangles enclose (welded and closed), measured on the output.
+double arm_volume(const Scene& scene, const SweepAsset& asset, const Frame& f) {
+    std::vector<bool> on_arm(f.positions.size(), false);
+    for (const LimbVertex& v : asset.limbs[0].vertices) on_arm[v.vertex] = true;
+    const std::vector<uint32_t> weld = weld_positions(f.positions);
+    std::vector<Triangle> triangles;
+    uint32_t first = 0;
+    for (const MeshInstance& inst : scene.instances)
+        for (const Primitive& prim : scene.meshes[inst.mesh].primitives) {
+            for (size_t k = 0; k + 2 < prim.indices.size(); k += 3) {
+                const Triangle t = {first + prim.indices[k], first + prim.indices[k + 1],
+                                    first + prim.indices[k + 2]};
+                if (on_arm[t[0]] && on_arm[t[1]] && on_arm[t[2]])
+                    triangles.push_back({weld[t[0]], weld[t[1]], weld[t[2]]});
+            }
+            first += uint32_t(prim.positions.size());
+        }
+    return enclosed_volume(f.positions, {}, close_surface(triangles), glm::vec3(0.0f))[0];
+}
+
+TEST(SweepDeformer, VolumeOptionKeepsTheLimbsVolume) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    // The target is the bind pose's volume with the same controls.
+    Posed rest = bind_pose(asset, rig);
+    rest.state.controls[0].scale = 1.1f;
+    update_sweep(asset, rig, rest.pose, rest.state);
+    const double v0 = arm_volume(scene, asset, deform(asset, rig, rest.pose, &rest.state));
+    for (float degrees : {30.0f, 60.0f, 90.0f, 120.0f, 150.0f}) {
+        Posed p = bind_pose(asset, rig);
+        p.state.keep_volume = true;
+        p.state.controls[0].scale = 1.1f;
+        rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
+        update_matrices(scene, p.pose);
+        update_sweep(asset, rig, p.pose, p.state);
+        EXPECT_GT(p.state.bulge[0], 0.0f) << degrees;
+        const double v = arm_volume(scene, asset, deform(asset, rig, p.pose, &p.state));
+        EXPECT_NEAR(v / v0, 1.0, 0.005) << degrees;
+    }
 }
 
 // Jobs over vertex ranges on several threads give exactly what one call per primitive gives,

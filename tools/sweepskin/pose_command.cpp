@@ -23,7 +23,7 @@ struct PoseOptions {
     double time = 0.0;
     bool bind = false;
     std::string mode = "lbs";
-    std::vector<std::string> rotations;
+    std::vector<std::string> rotations, bends, twists;
     std::string pose_file;
     std::vector<std::string> scales;
     bool keep_volume = false;
@@ -156,6 +156,8 @@ void run_pose(const PoseOptions& o) {
     }
     if (!o.pose_file.empty()) apply_pose_file(scene, o.pose_file, pose);
     for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
+    for (const std::string& b : o.bends) apply_limb_motion(asset, b, LimbMotion::bend, pose);
+    for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
     update_matrices(scene, pose);
 
     std::vector<PosedPrimitive> posed;
@@ -165,9 +167,9 @@ void run_pose(const PoseOptions& o) {
         state.keep_volume = o.keep_volume;
         for (const std::string& spec : o.scales) apply_scale(asset, spec, state);
         update_sweep(asset, rig, pose, state);
-        posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3> sp,
-                                           Span<glm::vec3> sn, VertexOutput op, VertexOutput on) {
-            return deform_primitive_sweep(asset, rig, pose, state, i, p, sp, sn, op, on);
+        posed = pose_primitives(scene, [&](size_t i, size_t p, Span<glm::vec3>, Span<glm::vec3>,
+                                           VertexOutput op, VertexOutput on) {
+            return deform_primitive_sweep(asset, rig, pose, state, i, p, op, on);
         });
     } else {
         const Skinning skinning = o.mode == "dqs" ? Skinning::dual_quaternion : Skinning::linear;
@@ -219,6 +221,14 @@ void add_pose_command(CLI::App& app) {
     cmd->add_option("--pose-file", o->pose_file,
                     "JSON {\"rotations\": [{\"joint\", \"axis\", \"degrees\"}...]}: many "
                     "--rotate at once, after the clip and before any --rotate");
+    cmd->add_option("--bend", o->bends,
+                    "LIMB=DEG: bend a limb's elbow (forward) or knee (backward), after --rotate")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--twist", o->twists,
+                    "LIMB=DEG: turn a limb's wrist or ankle about the forearm or shin")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("--out,-o", o->out,
                     "output file: JSON, or a .glb of the posed meshes (default: JSON on stdout)");
     cmd->callback([o] { run_pose(*o); });

@@ -20,6 +20,11 @@ struct VertexOutput {
     size_t stride = 3 * sizeof(float);
 };
 
+// Vertices [begin, end) of a primitive.
+struct VertexRange {
+    uint32_t begin, end;
+};
+
 // out = sum_k w_k * M[j_k] * in for positions; normals use the blended matrix's cofactor (the
 // inverse transpose up to scale) and are renormalized, so non-uniform scale and mirroring keep
 // them perpendicular and outward. Validate once, then run per frame: run() never allocates or
@@ -34,7 +39,7 @@ struct SkinningJob {
     Span<const float> joint_weights;     // vertex_count * influences
     size_t vertex_count = 0;
     VertexInput in_positions;
-    VertexInput in_normals;    // optional (data may be null, then out_normals must be too)
+    VertexInput in_normals;  // optional (data may be null, then out_normals must be too)
     VertexOutput out_positions;
     VertexOutput out_normals;  // optional; may alias in_normals only if strides match
 
