@@ -311,29 +311,27 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
         }
     }
 
-    // Armpits: the torso blob's half-width on each side, from the crotch up, jumps where the
-    // arm joins it.
+    // Armpits: the torso's half-width on each side, from the crotch up, jumps where the arm
+    // joins it. The torso is every blob overlapping its extent in the slice below (a sparse
+    // cloud can break its ring into pieces), starting from those across the crotch.
     const size_t k0 = slices.at(fp->crotch.y + 0.05f * h);
     std::vector<float> width[2];
     std::vector<glm::vec2> centers;
     std::vector<size_t> ks;
+    float lo = fp->crotch.x, hi = fp->crotch.x;
     for (size_t k = k0; k < slices.points.size(); ++k) {
-        const std::vector<Blob> blobs = grid.label(slices.points[k]);
-        if (blobs.empty()) continue;
-        int torso = grid.blob_at(fp->crotch.x, fp->crotch.z);
-        if (torso < 0) {
-            float best = INFINITY;
-            for (size_t b = 0; b < blobs.size(); ++b) {
-                const float d = std::abs(blobs[b].center().x - fp->crotch.x);
-                if (d < best && blobs[b].count * 10 > slices.points[k].size())
-                    best = d, torso = int(b);
+        Blob torso;
+        for (const Blob& b : grid.label(slices.points[k]))
+            if (b.count * 50 >= slices.points[k].size() && b.xmax >= lo && b.xmin <= hi) {
+                torso.count += b.count, torso.sum += b.sum;
+                torso.xmin = std::min(torso.xmin, b.xmin),
+                torso.xmax = std::max(torso.xmax, b.xmax);
             }
-        }
-        if (torso < 0) continue;
-        const Blob& t = blobs[size_t(torso)];
-        width[0].push_back(t.xmax - fp->crotch.x);
-        width[1].push_back(fp->crotch.x - t.xmin);
-        centers.push_back(t.center());
+        if (!torso.count) continue;
+        lo = torso.xmin, hi = torso.xmax;
+        width[0].push_back(torso.xmax - fp->crotch.x);
+        width[1].push_back(fp->crotch.x - torso.xmin);
+        centers.push_back(torso.center());
         ks.push_back(k);
     }
     if (ks.size() < 2) {
@@ -347,8 +345,9 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
         const float sign = s == 0 ? 1.0f : -1.0f;
         if (!given_point(armpit_name, &fp->armpit[s])) {
             size_t jump = 0;
-            for (size_t i = 1; i < width[s].size() && !jump; ++i)
-                if (width[s][i] - width[s][i - 1] > 0.04f * h) jump = i;
+            // Wider by 4 % of the height at once, and still in the next slice.
+            for (size_t i = 1; i + 1 < width[s].size() && !jump; ++i)
+                if (std::min(width[s][i], width[s][i + 1]) - width[s][i - 1] > 0.04f * h) jump = i;
             if (!jump) {
                 *error = std::string("no ") + (s == 0 ? "left" : "right") +
                          " arm found (the torso never widens suddenly on that side)";
@@ -362,13 +361,14 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
                slices.y_of(ks[armpit_index[s]]) < fp->armpit[s].y)
             ++armpit_index[s];
         if (!given_point(shoulder_name, &fp->shoulder[s])) {
-            // Above the armpit the torso blob holds the arm until its top: the first slice that
-            // is no wider than the torso below the armpit lies above the shoulder. The shoulder
+            // Above the armpit the torso holds the arm until its top: the first slice no wider
+            // than the torso below the armpit, or narrower at once by 4 % of the height (a head
+            // wider than the torso above a T-posed arm), lies above the shoulder. The shoulder
             // point is the highest point below it in the column of the armpit.
             const float below = width[s][armpit_index[s] - 1];
             float limit = body.max.y;
             for (size_t i = armpit_index[s]; i < width[s].size(); ++i)
-                if (width[s][i] <= below + body.cell) {
+                if (width[s][i] <= below + body.cell || width[s][i] < width[s][i - 1] - 0.04f * h) {
                     limit = slices.y_of(ks[i]) + body.cell;
                     break;
                 }
