@@ -203,18 +203,28 @@ BodyAxes find_axes(const std::vector<glm::vec3>& samples, const glm::vec3* given
         }
         axes.up = axis_vector(best, best_sign);
     }
-    // Lateral: the wider horizontal coordinate axis (arms and legs spread sideways).
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    int lateral = -1;
-    float wide = -1.0f;
-    for (int axis = 0; axis < 3; ++axis) {
-        if (std::abs(axes.up[axis]) > 0.7f) continue;
-        float a = INFINITY, b = -INFINITY;
-        for (const glm::vec3& p : samples) a = std::min(a, p[axis]), b = std::max(b, p[axis]);
-        if (b - a > wide) wide = b - a, lateral = axis;
+    // Lateral: the horizontal direction of most spread (arms and legs spread sideways), taken
+    // as the coordinate axis within 10 degrees of it, so axis-aligned scans stay aligned.
+    const glm::vec3 h1 = glm::normalize(glm::cross(axes.up, std::abs(axes.up.x) < 0.9f
+                                                                ? glm::vec3(1, 0, 0)
+                                                                : glm::vec3(0, 1, 0))),
+                    h2 = glm::cross(axes.up, h1);
+    glm::dvec2 mean(0.0);
+    for (const glm::vec3& p : samples) mean += glm::dvec2(glm::dot(p, h1), glm::dot(p, h2));
+    mean /= double(samples.size());
+    double c11 = 0, c12 = 0, c22 = 0;
+    for (const glm::vec3& p : samples) {
+        const glm::dvec2 q = glm::dvec2(glm::dot(p, h1), glm::dot(p, h2)) - mean;
+        c11 += q.x * q.x, c12 += q.x * q.y, c22 += q.y * q.y;
     }
-    glm::vec3 side = axis_vector(lateral, 1.0f);
-    side = glm::normalize(side - glm::dot(side, axes.up) * axes.up);
+    const float angle = 0.5f * float(std::atan2(2.0 * c12, c11 - c22));
+    glm::vec3 side = std::cos(angle) * h1 + std::sin(angle) * h2;
+    for (int axis = 0; axis < 3; ++axis) {
+        glm::vec3 a = axis_vector(axis, 1.0f);
+        a -= glm::dot(a, axes.up) * axes.up;
+        if (glm::length(a) > 0.5f && std::abs(glm::dot(glm::normalize(a), side)) > 0.985f)
+            side = glm::normalize(a);
+    }
     glm::vec3 depth = glm::cross(side, axes.up);
     // Forward: the feet (lowest 4 %) reach farther along it than the shins (10-20 %).
     float ymin = INFINITY, ymax = -INFINITY;

@@ -275,6 +275,9 @@ TEST(ScanRig, SyntheticBodyAtAnyScaleAndUpAxis) {
         [](glm::vec3 p) { return p; },
         [](glm::vec3 p) { return 1000.0f * glm::vec3(p.x, -p.z, p.y); },  // Z-up, millimetres
         [](glm::vec3 p) { return glm::vec3(-p.z, p.x, -p.y) * 0.01f; },   // -Z up, tiny
+        [](glm::vec3 p) {  // turned 30 degrees about its up axis, off the coordinate axes
+            return glm::angleAxis(0.5236f, glm::vec3(0, 1, 0)) * p + glm::vec3(3, -1, 2);
+        },
     };
     for (const auto& place : placements) {
         const baker::ScanGeometry scan = synthetic_body(place);
