@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces the README's scan results: the detected joints against quaternius_men_casual's own
 # skeleton (mesh and point clouds), bakes of scans never tuned on, the time of 10^5- and
-# 10^6-point clouds, and the pictures in docs/images (scan_*.png) of the scans in many poses and
-# playing mannequiny's walk and run retargeted. Needs a build (scripts/setup.sh) and Node.
+# 10^6-point clouds, and the pictures in docs/images (scan_*.png): the built skeletons, and the
+# scans in many poses, playing mannequiny's walk and run retargeted. Needs a build
+# (scripts/setup.sh) and Node.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=build/tools/sweepskin/sweepskin
@@ -57,6 +58,15 @@ panels() {  # ASSET: bind, --rotate, pose file, walk at 0.1 and 0.6 s, run at 0.
   echo "$out/$a-bind.glb $out/$a-rotate.glb $out/$a-file.glb $out/$a-walk1.glb $out/$a-walk2.glb $out/$a-run.glb"
 }
 mkdir -p docs/images
+# The built skeleton and the limbs' base surfaces (paper Fig. 2): quaternius' mesh and its cloud.
+for a in quaternius_men_casual cloud100000; do
+  for what in base skeleton; do
+    "$tool" export "$out/$a.sweep" --what $what -o "$out/$a-$what.glb" >/dev/null
+  done
+done
+$render docs/images/scan_rig.png 300 \
+  "$out/quaternius_men_casual-base.glb=5b9bd5,$out/quaternius_men_casual-skeleton.glb=e0603a" \
+  "$out/cloud100000-base.glb=5b9bd5,$out/cloud100000-skeleton.glb=e0603a"
 $render docs/images/scan_quaternius.png 300 $(panels quaternius_men_casual)
 $render docs/images/scan_robot.png 300 $(panels RobotExpressive)
 $render docs/images/scan_cloud.png 300 $(panels cloud100000)
