@@ -14,11 +14,13 @@ endif()
 add_library(sweepskin_cli STATIC character_drawing.cpp character_file.cpp output_file.cpp
                                  posed_character.cpp rotate_option.cpp)
 target_include_directories(sweepskin_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sweepskin_cli PUBLIC sweepskin::gltf sweepskin::gpu CLI11::CLI11)
+target_link_libraries(sweepskin_cli PUBLIC sweepskin::gltf sweepskin::gpu CLI11::CLI11
+                                    PRIVATE nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin_cli)
 
 add_executable(sweepskin main.cpp bake_command.cpp export_command.cpp inspect_command.cpp
-               pose_command.cpp quality_command.cpp render_command.cpp)
+               pose_command.cpp quality_command.cpp render_command.cpp rig_command.cpp
+               scan_file.cpp)
 target_link_libraries(sweepskin PRIVATE sweepskin_cli sweepskin::baker sweepskin_quality
                                         nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin)

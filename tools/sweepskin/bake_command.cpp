@@ -1,19 +1,22 @@
 // `sweepskin bake`: a character to a `.sweep` asset, with a report of the fit.
+#include <chrono>
 #include <cstdio>
 
 #include <unistd.h>
 
 #include "commands.h"
 #include "output_file.h"
+#include "scan_file.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/baker/retarget.h"
 #include "sweepskin/gltf/load.h"
 
 namespace sweepskin::cli {
 namespace {
 
 struct BakeArgs {
-    std::string input, output, report;
-    bool exact = false, lattice_only = false;
+    std::string input, output, report, rig, clips_from;
+    bool exact = false, lattice_only = false, scan = false;
     baker::BakeOptions options;
 };
 
@@ -29,7 +32,31 @@ void run_bake(const BakeArgs& args) {
     Scene scene;
     std::string error;
     std::vector<std::string> warnings;
-    if (!gltf::load(args.input, &scene, &error, &warnings)) throw CommandError(error);
+    // A skinned character bakes as it is; a scan (any other file, --scan, --rig, or a glTF
+    // file with neither skin nor clips) gets its skeleton and skin from the detected rig first.
+    const bool gltf_file =
+        args.input.size() > 4 && (args.input.substr(args.input.size() - 4) == ".glb" ||
+                                  args.input.substr(args.input.size() - 5) == ".gltf");
+    bool scan = args.scan || !args.rig.empty() || !gltf_file;
+    if (!scan) {
+        if (!gltf::load(args.input, &scene, &error, &warnings)) throw CommandError(error);
+        scan = scene.skins.empty() && scene.clips.empty();  // a static model
+    }
+    const auto rig_start = std::chrono::steady_clock::now();
+    if (scan) {
+        progress("rig");
+        const ScanRig rig = load_scan_rig(args.input, args.rig);
+        if (!baker::make_scan_scene(rig.geometry, rig.rig, &scene, &error))
+            throw CommandError(error);
+    }
+    if (!args.clips_from.empty()) {
+        progress("retarget");
+        Scene source;
+        if (!gltf::load(args.clips_from, &source, &error)) throw CommandError(error);
+        if (!baker::retarget_clips(source, &scene, 30.0f, &error)) throw CommandError(error);
+    }
+    const double rig_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - rig_start).count();
     for (const std::string& w : warnings)
         std::fprintf(stderr, "%swarning: %s\n", terminal ? "\r\033[K" : "", w.c_str());
 
@@ -42,6 +69,8 @@ void run_bake(const BakeArgs& args) {
         if (terminal) std::fprintf(stderr, "\r\033[K");
         throw CommandError(error);
     }
+    // A scan's reading, feature points, joints and skin come first.
+    if (scan) report.stage_seconds.insert(report.stage_seconds.begin(), {"scan_rig", rig_seconds});
     progress("writing");
     const std::vector<uint8_t> bytes = serialize_asset(asset);
     report.section_bytes = asset_section_sizes(bytes);
@@ -66,8 +95,15 @@ void add_bake_command(CLI::App& app) {
     auto a = std::make_shared<BakeArgs>();
     CLI::App* cmd = app.add_subcommand(
         "bake", "Bake a skinned character into a .sweep asset (sweep limbs + lattices)");
-    cmd->add_option("input", a->input, "character file (.glb or .gltf)")->required();
+    cmd->add_option("input", a->input,
+                    "skinned character (.glb/.gltf) or scan (.obj, .ply, .off, unskinned glTF)")
+        ->required();
     cmd->add_option("-o,--out", a->output, "output .sweep file")->required();
+    cmd->add_option("--rig", a->rig, "rig file (sweepskin rig) overriding the detection on a scan");
+    cmd->add_flag("--scan", a->scan, "treat a skinned glTF character as a scan (skin ignored)");
+    cmd->add_option("--clips-from", a->clips_from,
+                    "add the clips of this humanoid (.glb/.gltf), retargeted by limb "
+                    "correspondence at 30 keys per second");
     cmd->add_option("--report", a->report, "write the fit report as JSON");
     auto* exact = cmd->add_flag("--exact", a->exact,
                                 "keep per-vertex residuals: the rest pose is exact (default)");
@@ -84,6 +120,15 @@ void add_bake_command(CLI::App& app) {
            "adaptive levels stop once every vertex is within this fraction of the limb length")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option(
+           "--surface-rows", a->options.surface_rows,
+           "a point cloud's limbs are output as a surface grid of this many rows (0: none)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 4096));
+    cmd->add_option("--surface-columns", a->options.surface_columns,
+                    "columns around each limb of that surface grid")
+        ->capture_default_str()
+        ->check(CLI::Range(3, 4096));
     cmd->add_flag("--strict", a->options.strict,
                   "fail if a limb cannot be modelled instead of skinning it");
     cmd->callback([a] { run_bake(*a); });

@@ -36,6 +36,9 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     command->add_flag("--volume", o.keep_volume,
                       "sweep: bulge bent elbows and knees so each limb keeps its volume");
+    command->add_option("--pose-file", o.pose_file,
+                        "POSE.json: {\"rotations\": [{\"joint\": NAME, \"axis\": [x, y, z], "
+                        "\"degrees\": D}, ...]}, each applied as one --rotate, before --rotate");
     command
         ->add_option(
             "--rotate", o.rotations,
@@ -106,6 +109,7 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
         state_.keep_volume = options.keep_volume;
         for (const std::string& spec : options.scales) apply_scale(asset, spec, state_);
     }
+    if (!options.pose_file.empty()) rotations_ = read_pose_file(scene, options.pose_file);
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
     for (const std::string& b : options.bends)
         motions_.push_back(parse_limb_motion(asset, b, LimbMotion::bend));

@@ -27,6 +27,7 @@ struct PoseOptions {
     bool bind = false;
     std::string mode = "lbs";  // lbs | dqs | sweep
     std::string backend = "cpu";
+    std::string pose_file;                   // many rotations (rotate_option.h), before --rotate
     std::vector<std::string> rotations;      // JOINT=x,y,z,DEG (rotate_option.h)
     std::vector<std::string> bends, twists;  // LIMB=DEG
     std::vector<std::string> scales;         // LIMB=FACTOR[,muscle=AMOUNT]
@@ -88,7 +89,7 @@ class PosedCharacter {
     const Character& character_;
     std::string input_;
     bool bind_ = false;
-    std::vector<JointRotation> rotations_;  // --rotate, parsed once
+    std::vector<JointRotation> rotations_;  // --pose-file, then --rotate, parsed once
     std::vector<LimbMotionSpec> motions_;   // --bend, then --twist
     DeformMode mode_ = DeformMode::lbs;
     Backend backend_ = Backend::cpu;

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
 #include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 
@@ -44,6 +46,17 @@ void body_axes(const SweepAsset& asset, const ScenePose& pose, glm::vec3* left, 
     glm::vec3 u = glm::length(down) > 0.0f ? -glm::normalize(down) : glm::vec3(0, 1, 0);
     u -= glm::dot(u, *left) * *left;
     *up = glm::length(u) > 1e-6f ? glm::normalize(u) : glm::vec3(0, 1, 0);
+}
+
+// The rotation of `joint` by `deg` about `axis` of its frame; `what` names it in messages (the
+// --rotate spec or the pose file's entry).
+JointRotation joint_rotation(const Scene& scene, const std::string& joint, const glm::vec3& axis,
+                             float deg, const std::string& what) {
+    const int32_t node = find_joint(scene.skeleton, joint);
+    if (node < 0) throw CommandError(scene.source + ": has no joint named '" + joint + "'.");
+    if (!(glm::length(axis) > 0.0f) || !std::isfinite(glm::length(axis)) || !std::isfinite(deg))
+        throw CommandError(what + " needs a non-zero axis and a finite angle.");
+    return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
 }
 
 }  // namespace
@@ -108,13 +121,7 @@ JointRotation parse_rotation(const Scene& scene, const std::string& spec) {
     if (eq == std::string::npos ||
         std::sscanf(spec.c_str() + eq + 1, "%f,%f,%f,%f%c", &x, &y, &z, &deg, &tail) != 4)
         throw CommandError("--rotate '" + spec + "' is not of the form JOINT=x,y,z,DEGREES.");
-    const std::string joint = spec.substr(0, eq);
-    const int32_t node = find_joint(scene.skeleton, joint);
-    if (node < 0) throw CommandError(scene.source + ": has no joint named '" + joint + "'.");
-    const glm::vec3 axis(x, y, z);
-    if (!(glm::length(axis) > 0.0f) || !std::isfinite(deg))
-        throw CommandError("--rotate '" + spec + "' needs a non-zero axis and a finite angle.");
-    return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
+    return joint_rotation(scene, spec.substr(0, eq), {x, y, z}, deg, "--rotate '" + spec + "'");
 }
 
 void apply_rotation(const JointRotation& rotation, ScenePose& pose) {
@@ -124,6 +131,37 @@ void apply_rotation(const JointRotation& rotation, ScenePose& pose) {
 
 void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose) {
     apply_rotation(parse_rotation(scene, spec), pose);
+}
+
+std::vector<JointRotation> read_pose_file(const Scene& scene, const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw CommandError(path + ": cannot be opened.");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw CommandError(path + ": is not valid JSON (" + e.what() + ").");
+    }
+    if (!j.is_object() || !j.contains("rotations") || !j["rotations"].is_array())
+        throw CommandError(path + ": has no \"rotations\" array.");
+    std::vector<JointRotation> rotations;
+    for (size_t i = 0; i < j["rotations"].size(); ++i) {
+        const nlohmann::json& r = j["rotations"][i];
+        const std::string what = path + ": rotation " + std::to_string(i);
+        if (!r.is_object() || !r.contains("joint") || !r["joint"].is_string() ||
+            !r.contains("axis") || !r["axis"].is_array() || r["axis"].size() != 3 ||
+            !r.contains("degrees") || !r["degrees"].is_number())
+            throw CommandError(what +
+                               " is not {\"joint\": NAME, \"axis\": [x, y, z], \"degrees\": D}.");
+        glm::vec3 axis;
+        for (int k = 0; k < 3; ++k) {
+            if (!r["axis"][k].is_number()) throw CommandError(what + " has a non-numeric axis.");
+            axis[k] = r["axis"][k].get<float>();
+        }
+        rotations.push_back(joint_rotation(scene, r["joint"].get<std::string>(), axis,
+                                           r["degrees"].get<float>(), what));
+    }
+    return rotations;
 }
 
 }  // namespace sweepskin::cli

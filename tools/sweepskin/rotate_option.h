@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -28,6 +29,10 @@ void apply_rotation(const JointRotation& rotation, ScenePose& pose);
 // the joint's own frame). Throws CommandError naming the problem for a malformed spec, an unknown
 // joint, a zero axis or a non-finite angle. Call update_matrices afterwards.
 void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose);
+
+// `--pose-file POSE.json`: {"rotations": [{"joint": NAME, "axis": [x, y, z], "degrees": D}, ...]},
+// each entry to be applied in order as one --rotate. Throws CommandError naming the file and entry.
+std::vector<JointRotation> read_pose_file(const Scene& scene, const std::string& path);
 
 enum class LimbMotion {
     bend,   // the middle joint flexes: an elbow bends forward, a knee backward
