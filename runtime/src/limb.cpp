@@ -122,11 +122,13 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
         const glm::vec3 inner = glm::normalize(p.dir[1] - p.dir[0]);
         p.hinge = p.joint[1] + inner * (offset / std::cos(0.5f * p.bend_angle));
         p.fan_half_length = offset * tangent;
+        p.hinge_inside = offset < limb.hinge_offset * scale;
     } else {
         p.bend_angle = 0.0f;
         p.bend_axis = p.frame_x[0];
         p.hinge = p.joint[1];
         p.fan_half_length = 0.0f;
+        p.hinge_inside = false;
     }
     p.frame_x[1] = perpendicular_unit(swing * p.frame_x[0], p.dir[1], p.frame_x[0]);
     // Twist of the lower bone: its own x axis against the swing-carried one, about the bone.

@@ -92,22 +92,21 @@ struct Lanes {
 
 // Lanes for vertices[0..3]; a tail block repeats its last vertex in the spare lanes.
 inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* const vertex[4]) {
-    __m128 rows[kRows][4], vq[4], vn[4];
+    __m128 rows[4][4], vq[4], vn[4];
     for (size_t i = 0; i < 4; ++i) {
         const SweepRig::BoundVertex& v = *vertex[i];
         const float* a = &table[v.section & ~SweepRig::kLowerBone].x.x;
         const __m128 w = _mm_set1_ps(v.weight);
-        for (int r = 0; r < kRows; ++r) {
+        for (int r = 0; r < 4; ++r) {
             const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 4 * (kRows + r));
             rows[r][i] = madd(w, _mm_sub_ps(rb, ra), ra);
         }
         vq[i] = _mm_loadu_ps(v.q), vn[i] = _mm_loadu_ps(v.normal);
     }
     // Lanes: rows[0] -> x.xyz, stretch0; rows[1] -> y.xyz, stretch_x; rows[2] -> normal.xyz,
-    // stretch_y; rows[3] -> origin.xyz; rows[4] -> contact; vq -> q.xyz, weight; vn -> normal.xyz,
+    // stretch_y; rows[3] -> origin.xyz, contact_gap; vq -> q.xyz, weight; vn -> normal.xyz,
     // section.
-    for (int r = 0; r < kRows; ++r)
-        _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
+    for (int r = 0; r < 4; ++r) _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
     _MM_TRANSPOSE4_PS(vq[0], vq[1], vq[2], vq[3]);
     _MM_TRANSPOSE4_PS(vn[0], vn[1], vn[2], vn[3]);
     Lanes l;
@@ -123,14 +122,21 @@ inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* 
            madd(q.z, across.y, madd(q.y, l.y.y, madd(q.x, l.x.y, l.origin.y))),
            madd(q.z, across.z, madd(q.y, l.y.z, madd(q.x, l.x.z, l.origin.z)))};
     l.n = cofactor_normal4(l.x, l.y, across, {vn[0], vn[1], vn[2]});
-    // Pressed against the bisector plane: onto it, facing along its normal. The lower bone's
-    // vertices (kLowerBone: the sign bit of the section's bits in vn[3]) keep to its other side.
-    const __m128 side = _mm_and_ps(vn[3], _mm_set1_ps(-0.0f));
-    const Soa3 contact = {_mm_xor_ps(rows[4][0], side), _mm_xor_ps(rows[4][1], side),
-                          _mm_xor_ps(rows[4][2], side)};
-    const __m128 depth = _mm_add_ps(dot(contact, l.p), _mm_xor_ps(rows[4][3], side)),
-                 n2 = dot(contact, contact);
+    // Pressed against the bisector plane: onto it, facing along its normal. A limb's sections
+    // share one plane (row 4, zero while no flesh can cross it), so it needs no interpolation.
+    // The lower bone's vertices (kLowerBone: the sign bit of the section's bits in vn[3]) keep
+    // to its other side.
+    __m128 c[4];
+    for (size_t i = 0; i < 4; ++i)
+        c[i] = _mm_loadu_ps(&table[vertex[i]->section & ~SweepRig::kLowerBone].contact.x);
     const __m128 zero = _mm_setzero_ps();
+    const __m128 any = _mm_or_ps(_mm_or_ps(c[0], c[1]), _mm_or_ps(c[2], c[3]));
+    if (_mm_movemask_ps(_mm_cmpneq_ps(any, zero)) == 0) return l;
+    _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
+    const __m128 side = _mm_and_ps(vn[3], _mm_set1_ps(-0.0f));
+    const Soa3 contact = {_mm_xor_ps(c[0], side), _mm_xor_ps(c[1], side), _mm_xor_ps(c[2], side)};
+    const __m128 depth = _mm_add_ps(dot(contact, l.p), _mm_xor_ps(c[3], side)),
+                 n2 = dot(contact, contact);
     const __m128 pressed = _mm_and_ps(_mm_cmpgt_ps(depth, zero), _mm_cmpgt_ps(n2, zero));
     if (_mm_movemask_ps(pressed) != 0) {
         // Onto the plane, then contact_gap (rows[3][3]) further back.

@@ -96,10 +96,10 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
     // facing the lower bone: the upper bone's flesh stays behind it, the lower bone's in front.
     // The two sides stop a little short of it, so that they touch without crossing.
-    glm::vec4 contact(0.0f);  // a straight limb's binds nothing
+    glm::vec4 contact(0.0f);  // binds nothing: with the hinge outside no plane crosses another
     float gap = 0.0f;
     const glm::vec3 sum = pose.dir[0] + pose.dir[1];
-    if (pose.bend_angle > 0.0f && glm::length(sum) > 1e-6f) {
+    if (pose.hinge_inside && glm::length(sum) > 1e-6f) {
         const glm::vec3 n = glm::normalize(sum);
         contact = glm::vec4(n, -glm::dot(n, pose.hinge));
         gap = kContactGap * limb.hinge_offset;

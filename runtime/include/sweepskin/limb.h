@@ -107,6 +107,9 @@ struct LimbPose {
     glm::vec3 bend_axis;    // unit, dir[0] x dir[1] (or frame_x[0] when straight)
     glm::vec3 hinge;        // a point of the hinge line
     float fan_half_length;  // hinge_offset * tan(bend_angle / 2), in posed units
+    // The fan did not fit on the bones and its hinge moved in, inside the limb: flesh behind the
+    // hinge line would cross over to the other bone's side.
+    bool hinge_inside;
     // Twist of the lower bone and of the end joint about the lower bone, relative to the frame
     // carried across the bend; spread along the lower bone so its end turns by all of it.
     float twist;

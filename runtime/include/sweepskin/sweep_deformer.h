@@ -46,7 +46,8 @@ constexpr uint32_t kSectionsPerLimb = 64;
 // the two bones' flesh together, p is kept on its bone's side of the joint's bisector plane,
 // side (contact.xyz . p + contact.w) <= 0 with side 1 for the upper bone and -1 for the lower
 // one; a point past it is moved onto it and contact_gap further back (so that the two sides touch
-// without crossing), its normal along side contact.
+// without crossing), its normal along side contact. All sections of a limb hold the same plane,
+// zero where no flesh can cross it (LimbPose::hinge_inside false).
 struct SectionTransform {
     glm::vec3 x;
     float stretch0;
