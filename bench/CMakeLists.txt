@@ -3,3 +3,8 @@ add_executable(sweepskin_bench skinning_bench.cpp sweep_bench.cpp)
 target_link_libraries(sweepskin_bench PRIVATE sweepskin::gltf sweepskin::baker benchmark::benchmark)
 target_compile_definitions(sweepskin_bench PRIVATE SWEEPSKIN_BENCH_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 sweepskin_target_defaults(sweepskin_bench)
+# The tests' synthetic humanoid (nearly all limbs) when the tests are built.
+if(TARGET sweepskin_test_support)
+  target_link_libraries(sweepskin_bench PRIVATE sweepskin_test_support)
+  target_compile_definitions(sweepskin_bench PRIVATE SWEEPSKIN_BENCH_SYNTHETIC)
+endif()

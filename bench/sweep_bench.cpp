@@ -1,9 +1,12 @@
 // Per-frame CPU cost of the sweep deformer against linear blend and dual quaternion skinning on
-// the same baked character: one frame of mannequiny's walk per character (sample the clip, joint
-// matrices, for the sweep its section table, then every primitive deformed), for one character
-// and for crowds sharing one asset (10 and 100 characters: about 100k and 1M vertices), on one
-// thread (CPU time) and split across all hardware threads by character (wall-clock time).
-// scripts/bench_table.sh prints the medians as a table with the ratios to LBS.
+// the same baked character: one frame per character (sample the clip, joint matrices, for the
+// sweep its section table, then every primitive deformed), for one character and for crowds
+// sharing one asset, on one thread (CPU time) and split across all hardware threads by character
+// (wall-clock time). Two characters: mannequiny playing its walk (10,366 vertices, 18 % on limbs;
+// crowds of 10 and 100: about 100k and 1M vertices), and the tests' synthetic humanoid, nearly all
+// limbs, bending its elbows and knees (crowds of 25 and 250: about 100k and 1M vertices), which
+// shows the sweep's own per-vertex cost. scripts/bench_table.sh prints the medians as a table with
+// the ratios to LBS.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,36 +17,63 @@
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/sweep_deformer.h"
 
+#if defined(SWEEPSKIN_BENCH_SYNTHETIC)
+#include <glm/gtc/quaternion.hpp>
+
+#include "synthetic_character.h"
+#endif
+
 namespace {
 
 using sweepskin::bench::FramePool;
 
 enum class Mode { linear, dual_quaternion, sweep };
 
-// The baked asset, loaded once and shared read-only by every character.
+// The baked asset, loaded once and shared read-only by every character: it plays `walk`, or
+// without one bends the `bent` joints back and forth.
 struct Asset {
     sweepskin::SweepAsset asset;
     sweepskin::SweepRig rig;
     const sweepskin::Clip* walk = nullptr;
+    std::vector<int32_t> bent;
     size_t vertices = 0;
 };
 
+Asset* bake(const sweepskin::Scene& scene) {
+    auto* a = new Asset;
+    std::string error;
+    sweepskin::baker::BakeReport report;
+    if (!sweepskin::baker::bake(scene, {}, &a->asset, &report, &error)) return nullptr;
+    a->rig = sweepskin::make_sweep_rig(a->asset);
+    a->vertices = sweepskin::vertex_count(a->asset.scene);
+    return a;
+}
+
 const Asset* mannequiny() {
-    static const Asset* shared = [] {
-        auto* a = new Asset;
+    static Asset* shared = [] {
         sweepskin::Scene scene;
         std::string error;
-        sweepskin::baker::BakeReport report;
-        if (!sweepskin::gltf::load(SWEEPSKIN_BENCH_DATA "/mannequiny.glb", &scene, &error) ||
-            !sweepskin::baker::bake(scene, {}, &a->asset, &report, &error))
-            return static_cast<Asset*>(nullptr);
-        a->rig = sweepskin::make_sweep_rig(a->asset);
-        a->walk = &a->asset.scene.clips[size_t(a->asset.scene.find_clip("walk"))];
-        a->vertices = sweepskin::vertex_count(a->asset.scene);
+        Asset* a = sweepskin::gltf::load(SWEEPSKIN_BENCH_DATA "/mannequiny.glb", &scene, &error)
+                       ? bake(scene)
+                       : nullptr;
+        if (a) a->walk = &a->asset.scene.clips[size_t(a->asset.scene.find_clip("walk"))];
         return a;
     }();
     return shared;
 }
+
+#if defined(SWEEPSKIN_BENCH_SYNTHETIC)
+const Asset* synthetic() {
+    static Asset* shared = [] {
+        Asset* a = bake(sweepskin::testing::make_character());
+        if (a)
+            for (const auto& limb : sweepskin::testing::blender_names().limbs)
+                a->bent.push_back(a->asset.scene.skeleton.find(limb[1]));
+        return a;
+    }();
+    return shared;
+}
+#endif
 
 // One character's per-frame state and output buffers (all its primitives, one after another).
 struct Character {
@@ -67,14 +97,23 @@ std::vector<Character> make_crowd(const Asset& a, size_t count, Mode mode) {
         c.state = sweepskin::make_sweep_state(a.asset);
         c.scratch_p.resize(largest), c.scratch_n.resize(largest);
         c.positions.resize(a.vertices), c.normals.resize(a.vertices);
-        c.time = a.walk->start + a.walk->duration * float(i) / float(count);  // out of step
+        c.time = a.walk ? a.walk->start + a.walk->duration * float(i) / float(count)  // out of step
+                        : float(i);
     }
     return crowd;
 }
 
 void frame(const Asset& a, Character& c, Mode mode) {
     const sweepskin::Scene& scene = a.asset.scene;
-    sweepskin::sample(*a.walk, c.time, c.pose.locals, c.pose.weights);
+    if (a.walk) {
+        sweepskin::sample(*a.walk, c.time, c.pose.locals, c.pose.weights);
+    } else {  // elbows and knees between 0 and 120 degrees
+        sweepskin::set_bind_pose(scene, c.pose);
+        const float degrees = 60.0f * (1.0f - std::cos(c.time));
+        for (int32_t joint : a.bent)
+            c.pose.locals[joint].rotation *=
+                glm::angleAxis(glm::radians(degrees), glm::vec3(0.0f, 0.0f, 1.0f));
+    }
     sweepskin::update_matrices(scene, c.pose);
     if (mode == Mode::sweep) sweepskin::update_sweep(a.asset, a.rig, c.pose, c.state);
     size_t first = 0;
@@ -92,13 +131,12 @@ void frame(const Asset& a, Character& c, Mode mode) {
             first += n;
         }
     c.time += 1.0f / 60.0f;
-    if (c.time > a.walk->start + a.walk->duration) c.time = a.walk->start;
+    if (a.walk && c.time > a.walk->start + a.walk->duration) c.time = a.walk->start;
 }
 
-void crowd_frames(benchmark::State& state, Mode mode, bool all_threads) {
-    const Asset* a = mannequiny();
+void crowd_frames(benchmark::State& state, const Asset* a, Mode mode, bool all_threads) {
     if (!a) {
-        state.SkipWithError("cannot load or bake mannequiny.glb");
+        state.SkipWithError("cannot load or bake the character");
         return;
     }
     std::vector<Character> crowd = make_crowd(*a, size_t(state.range(0)), mode);
@@ -121,45 +159,37 @@ void crowd_frames(benchmark::State& state, Mode mode, bool all_threads) {
                            benchmark::Counter::kIsRate);
 }
 
-void BM_MannequinyCrowd_LinearBlend(benchmark::State& s) {
-    crowd_frames(s, Mode::linear, false);
-}
-void BM_MannequinyCrowd_DualQuaternion(benchmark::State& s) {
-    crowd_frames(s, Mode::dual_quaternion, false);
-}
-void BM_MannequinyCrowd_Sweep(benchmark::State& s) {
-    crowd_frames(s, Mode::sweep, false);
-}
-void BM_MannequinyCrowdAllThreads_LinearBlend(benchmark::State& s) {
-    crowd_frames(s, Mode::linear, true);
-}
-void BM_MannequinyCrowdAllThreads_DualQuaternion(benchmark::State& s) {
-    crowd_frames(s, Mode::dual_quaternion, true);
-}
-void BM_MannequinyCrowdAllThreads_Sweep(benchmark::State& s) {
-    crowd_frames(s, Mode::sweep, true);
-}
-BENCHMARK(BM_MannequinyCrowd_LinearBlend)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_MannequinyCrowd_DualQuaternion)
-    ->Arg(1)
-    ->Arg(10)
-    ->Arg(100)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_MannequinyCrowd_Sweep)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_MannequinyCrowdAllThreads_LinearBlend)
-    ->Arg(10)
-    ->Arg(100)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
-BENCHMARK(BM_MannequinyCrowdAllThreads_DualQuaternion)
-    ->Arg(10)
-    ->Arg(100)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
-BENCHMARK(BM_MannequinyCrowdAllThreads_Sweep)
-    ->Arg(10)
-    ->Arg(100)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+// BM_<character>Crowd[AllThreads]_<deformer>/<characters>, registered for every character,
+// deformer and threading.
+const bool registered = [] {
+    struct Crowds {
+        const char* name;
+        const Asset* (*asset)();
+        int small, large;  // crowd sizes of about 100k and 1M vertices
+    };
+    const Crowds characters[] = {
+        {"Mannequiny", mannequiny, 10, 100},
+#if defined(SWEEPSKIN_BENCH_SYNTHETIC)
+        {"Synthetic", synthetic, 25, 250},
+#endif
+    };
+    const std::pair<const char*, Mode> modes[] = {{"LinearBlend", Mode::linear},
+                                                  {"DualQuaternion", Mode::dual_quaternion},
+                                                  {"Sweep", Mode::sweep}};
+    for (const Crowds& c : characters)
+        for (const auto& [mode_name, mode] : modes)
+            for (const bool all_threads : {false, true}) {
+                const std::string name = std::string("BM_") + c.name +
+                                         (all_threads ? "CrowdAllThreads_" : "Crowd_") + mode_name;
+                auto* b = benchmark::RegisterBenchmark(
+                    name.c_str(), [asset = c.asset, mode = mode, all_threads](benchmark::State& s) {
+                        crowd_frames(s, asset(), mode, all_threads);
+                    });
+                if (!all_threads) b->Arg(1);
+                b->Arg(c.small)->Arg(c.large)->Unit(benchmark::kMicrosecond);
+                if (all_threads) b->UseRealTime();
+            }
+    return true;
+}();
 
 }  // namespace
