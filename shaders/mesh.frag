@@ -9,6 +9,7 @@ in float v_heat;
 uniform vec3 u_color;
 uniform float u_opacity;
 uniform int u_shading;  // 0 lit, 1 lit heat map, 2 flat
+uniform bool u_face_eye;  // points: no facing, so light the side toward the eye
 
 out vec4 o_color;
 
@@ -30,8 +31,9 @@ void main() {
     vec3 base = u_color;
     if (u_shading == 1 && v_heat >= 0.0) base = heat_color(v_heat);
     vec3 n = normalize(v_normal_view);
-    if (!gl_FrontFacing) n = -n;  // open meshes and cut caps show their inside lit too
     const vec3 to_eye = normalize(-v_position_view);
+    if (u_face_eye ? dot(n, to_eye) < 0.0 : !gl_FrontFacing)
+        n = -n;  // open meshes and cut caps show their inside lit too
     const vec3 key = normalize(vec3(-0.55, 0.65, 0.55));
     const vec3 fill = normalize(vec3(0.75, 0.15, 0.45));
     const vec3 rim = normalize(vec3(0.3, 0.5, -0.8));

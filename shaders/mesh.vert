@@ -8,6 +8,7 @@ layout(location = 2) in float a_heat;  // 0..1 displacement magnitude, negative 
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
+uniform mat4 u_model;  // the character's coordinates to the world's (a rotation)
 // Identity, or for the ground shadow the projection onto the ground plane along the light.
 uniform mat4 u_flatten;
 
@@ -16,9 +17,9 @@ out vec3 v_normal_view;
 out float v_heat;
 
 void main() {
-    const vec4 view_position = u_view * (u_flatten * vec4(a_position, 1.0));
+    const vec4 view_position = u_view * (u_flatten * (u_model * vec4(a_position, 1.0)));
     v_position_view = view_position.xyz;
-    v_normal_view = mat3(u_view) * a_normal;
+    v_normal_view = mat3(u_view) * (mat3(u_model) * a_normal);
     v_heat = a_heat;
     gl_Position = u_projection * view_position;
 }

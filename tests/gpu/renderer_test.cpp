@@ -1,7 +1,8 @@
 // gpu::Renderer and OffscreenTarget on baked mannequiny: pictures have the requested size, show
 // the character (pixels that differ from the same frame drawn without it), change with the
 // pose, and do not depend on the backend (the CPU runtime's vertices uploaded, or the GPU
-// Deformer's output drawn as is). Without an OpenGL 4.3 context every test skips and says why.
+// Deformer's output drawn as is), also for primitives drawn as points. Without an OpenGL 4.3
+// context every test skips and says why.
 #include "sweepskin/gpu/renderer.h"
 
 #include <gtest/gtest.h>
@@ -162,6 +163,26 @@ TEST_F(RendererTest, CpuAndGpuBackendsDrawTheSamePicture) {
     }
 }
 
+TEST_F(RendererTest, PrimitivesWithoutTrianglesAreDrawnAsPoints) {
+    // mannequiny's vertices without its triangles: a point cloud sampled on its surface, as a
+    // point-cloud bake's torso is. Without the dots the picture would be the backdrop alone.
+    for (Mesh& mesh : character_.asset.scene.meshes)
+        for (Primitive& primitive : mesh.primitives) primitive.indices.clear();
+    std::string error;
+    ASSERT_TRUE(gpu::Renderer::create(character_.asset.scene, &renderer_, &error)) << error;
+    gpu::Deformer deformer;
+    ASSERT_TRUE(gpu::Deformer::create(character_.asset, character_.rig, &deformer, &error))
+        << error;
+    const gpu::Image backdrop = draw(0), cpu = draw_cpu(0.3f);
+    const size_t shown = differing_pixels(cpu, backdrop, 8);
+    std::printf("points (and their shadow) cover %zu of %u pixels\n", shown, kWidth * kHeight);
+    EXPECT_GT(shown, size_t(kWidth * kHeight) / 20);
+    ASSERT_TRUE(deformer.update(character_.pose, character_.state, gpu::Mode::sweep));
+    const size_t differing = differing_pixels(cpu, draw(deformer.output_buffer()), 2);
+    std::printf("CPU and GPU points: %zu pixels differ by more than 2/255\n", differing);
+    EXPECT_LE(differing, size_t(kWidth * kHeight) / 1000);
+}
+
 TEST(Image, TilesArePastedClippedAndEncoded) {
     gpu::Image tile{2, 2, std::vector<uint8_t>(16, 200)}, sheet{3, 3, std::vector<uint8_t>(36, 0)};
     gpu::paste(tile, 2, 1, sheet);  // one column fits
@@ -194,6 +215,18 @@ TEST(Camera, FramingDistanceFitsTheBoxTightly) {
                 EXPECT_LE(widest, 1.0f) << yaw << " " << pitch << " " << aspect;
                 EXPECT_GT(widest, 0.9f) << yaw << " " << pitch << " " << aspect;
             }
+}
+
+TEST(Camera, UpRotationTurnsTheUpAxisOntoY) {
+    for (const glm::vec3 up : {glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(0, 0, -1),
+                               glm::vec3(1, 0, 0), glm::vec3(0, -1, 0)}) {
+        const glm::mat4 r = gpu::up_rotation(up);
+        EXPECT_LT(glm::length(glm::vec3(r * glm::vec4(up, 0.0f)) - glm::vec3(0, 1, 0)), 1e-6f)
+            << up.x << " " << up.y << " " << up.z;
+    }
+    // A z-up scan facing -y (Blender's front) faces +z, glTF's front, after it.
+    const glm::vec3 front(gpu::up_rotation(glm::vec3(0, 0, 1)) * glm::vec4(0, -1, 0, 0));
+    EXPECT_LT(glm::length(front - glm::vec3(0, 0, 1)), 1e-6f);
 }
 
 TEST(OffscreenTarget, RefusesSizesOutOfRange) {

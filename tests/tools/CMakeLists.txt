@@ -28,6 +28,7 @@ add_dependencies(pose_test sweepskin)
 
 # sweepskin render: picture sizes and contents, backends, frames, contact sheets, errors.
 sweepskin_add_test(render_test render_test.cpp)
+target_link_libraries(render_test PRIVATE sweepskin_scan_support)
 target_compile_definitions(render_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>")
 target_include_directories(render_test PRIVATE ${STB_INCLUDE_DIR})
 add_dependencies(render_test sweepskin)

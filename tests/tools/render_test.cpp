@@ -1,7 +1,8 @@
 // `sweepskin render` end to end on baked mannequiny: pictures of the requested size that show
 // the character, differ between poses, agree between the CPU and GPU backends; frame
-// directories and contact sheets; overlays; and bad arguments failing with one sentence, a
-// non-zero exit and no file. Skips, saying why, where no OpenGL 4.3 context can be created.
+// directories and contact sheets; overlays; a point-cloud scan (points, z up); and bad
+// arguments failing with one sentence, a non-zero exit and no file. Skips, saying why, where no
+// OpenGL 4.3 context can be created.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "picture.h"
 #include "process.h"
+#include "scan_samples.h"
 
 namespace {
 
@@ -109,6 +111,42 @@ TEST_F(Render, OverlaysChangeThePicture) {
     EXPECT_GT(differing_pixels(plain, close, 8), size_t(120 * 180) / 4);
 }
 
+// Rows of the picture that show some of the character.
+int character_rows(const Picture& p) {
+    int rows = 0;
+    for (int y = 0; y < p.height; ++y) {
+        Picture row{p.width, 1, {}};
+        row.rgb.assign(p.rgb.begin() + 3 * y * p.width, p.rgb.begin() + 3 * (y + 1) * p.width);
+        rows += character_pixels(row) > 0;
+    }
+    return rows;
+}
+
+TEST_F(Render, PointCloudScanIsDrawnUprightOnBothBackends) {
+    // A point-cloud bake: the torso is points (no triangles), the limbs reconstructed surfaces,
+    // all in the cloud's own z-up coordinates.
+    sweepskin::baker::ScanGeometry mesh;
+    std::string error;
+    ASSERT_TRUE(sweepskin::baker::load_scan(SWEEPSKIN_TEST_DATA "/quaternius_men_casual.glb", &mesh,
+                                            &error))
+        << error;
+    const std::string cloud = (dir_ / "cloud.ply").string();
+    ASSERT_TRUE(
+        sweepskin::testing::write_ply(cloud, sweepskin::testing::point_cloud(mesh, 100000)));
+    asset_ = (dir_ / "cloud.sweep").string();
+    std::string log;
+    ASSERT_EQ(sweepskin("bake " + shell_word(cloud) + " -o " + shell_word(asset_), &log), 0) << log;
+    const std::string args = "--bind --mode sweep --size 120x180 --camera up=z";
+    const Picture cpu = render_png(args + " --backend cpu"), gpu = render_png(args);
+    const size_t shown = character_pixels(cpu);
+    EXPECT_GT(shown, size_t(120 * 180) / 20) << "character pixels: " << shown;
+    EXPECT_LE(differing_pixels(cpu, gpu, 2), size_t(120 * 180) / 1000);
+    // Seen as if y were up, the scan lies on its back: far fewer rows.
+    const int upright = character_rows(cpu),
+              lying = character_rows(render_png("--bind --mode sweep --size 120x180"));
+    EXPECT_GT(upright, 2 * lying) << upright << " rows upright, " << lying << " lying";
+}
+
 TEST_F(Render, BadArgumentsFailWithOneSentenceAndNoFile) {
     const std::string out = shell_word((dir_ / "bad.png").string());
     const std::string asset = shell_word(asset_);
@@ -123,6 +161,7 @@ TEST_F(Render, BadArgumentsFailWithOneSentenceAndNoFile) {
         {asset + " --overlay bones -o " + out, "--overlay 'bones'"},
         {asset + " --size 10x10000 -o " + out, "--size '10x10000'"},
         {asset + " --camera zoom=0 -o " + out, "--camera 'zoom=0'"},
+        {asset + " --camera up=w -o " + out, "up=AXIS (x, y or z, signed)"},
         {asset + " --clip walk --frames 0:1:0.001 --contact-sheet " + out,
          "make a sheet over 16384 pixels"},
         {asset + " --camera joint=elbow -o " + out, "no joint named 'elbow'"},

@@ -35,8 +35,19 @@ struct RenderArgs {
 
 struct Camera {
     float yaw = 20.0f, pitch = 8.0f, zoom = 1.0f;
-    std::string joint;  // empty: the character's bounding box
+    std::string joint;               // empty: the character's bounding box
+    glm::vec3 up{0.0f, 1.0f, 0.0f};  // the character's up axis (a scan's own, e.g. +z)
 };
+
+// x, y, z with an optional sign: the unit vector along that axis, or false.
+bool parse_axis(const std::string& text, glm::vec3* axis) {
+    const bool negative = !text.empty() && text[0] == '-';
+    const std::string name = text.substr(!text.empty() && (text[0] == '-' || text[0] == '+'));
+    if (name.size() != 1 || name[0] < 'x' || name[0] > 'z') return false;
+    *axis = glm::vec3(0.0f);
+    (*axis)[name[0] - 'x'] = negative ? -1.0f : 1.0f;
+    return true;
+}
 
 bool ends_with_png(const std::string& path) {
     if (path.size() < 4) return false;
@@ -74,7 +85,7 @@ void parse_size(const std::string& spec, uint32_t* width, uint32_t* height) {
     *width = w, *height = h;
 }
 
-// yaw=DEG,pitch=DEG,zoom=F,joint=NAME in any order, each optional.
+// yaw=DEG,pitch=DEG,zoom=F,joint=NAME,up=AXIS in any order, each optional.
 Camera parse_camera(const std::string& spec) {
     Camera c;
     size_t begin = 0;
@@ -89,6 +100,7 @@ Camera parse_camera(const std::string& spec) {
             c.joint = value;
             continue;
         }
+        if (key == "up" && parse_axis(value, &c.up)) continue;
         float number;
         char tail;
         float* field = key == "yaw"     ? &c.yaw
@@ -100,7 +112,7 @@ Camera parse_camera(const std::string& spec) {
             (field == &c.pitch && std::fabs(number) >= 90.0f))
             throw CommandError("--camera '" + spec +
                                "' is not a list of yaw=DEGREES, pitch=DEGREES (within +-90), "
-                               "zoom=FACTOR (> 0) and joint=NAME.");
+                               "zoom=FACTOR (> 0), joint=NAME and up=AXIS (x, y or z, signed).");
         *field = number;
     }
     return c;
@@ -153,12 +165,19 @@ void run_render(const RenderArgs& args) {
         if (k == 0 && joint >= 0) joint_position = glm::vec3(posed.pose().models[joint][3]);
     }
     if (!(lo.x <= hi.x)) throw CommandError(args.input + ": has no vertices to render.");
+    // Into the world, where y is up: the rotation only permutes and flips axes, so the box
+    // stays one.
+    const glm::mat4 model = gpu::up_rotation(camera.up);
+    const glm::vec3 a(model * glm::vec4(lo, 1.0f)), b(model * glm::vec4(hi, 1.0f));
+    lo = glm::min(a, b), hi = glm::max(a, b);
+    joint_position = glm::vec3(model * glm::vec4(joint_position, 1.0f));
     const float aspect = float(width) / float(height);
     const float distance =
         gpu::framing_distance(lo, hi, camera.yaw, camera.pitch, aspect) / camera.zoom;
     const glm::vec3 target = joint >= 0 ? joint_position : 0.5f * (lo + hi);
-    const gpu::View view = gpu::orbit_view(target, distance, camera.yaw, camera.pitch, aspect, lo.y,
-                                           glm::length(hi - lo));
+    gpu::View view = gpu::orbit_view(target, distance, camera.yaw, camera.pitch, aspect, lo.y,
+                                     glm::length(hi - lo));
+    view.model = model;
     gpu::OffscreenTarget offscreen;
     gpu::Renderer renderer;
     if (!gpu::OffscreenTarget::create(width, height, &offscreen, &error) ||
@@ -229,8 +248,9 @@ void add_render_command(CLI::App& app) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("--size", a->size, "picture size WIDTHxHEIGHT")->capture_default_str();
     cmd->add_option("--camera", a->camera,
-                    "yaw=DEG,pitch=DEG,zoom=F,joint=NAME: orbit and zoom (default yaw=20, "
-                    "pitch=8; zoom on a joint for a close-up)");
+                    "yaw=DEG,pitch=DEG,zoom=F,joint=NAME,up=AXIS: orbit and zoom (default "
+                    "yaw=20, pitch=8; zoom on a joint for a close-up); up=z for a scan in its "
+                    "own z-up coordinates (default y, glTF's)");
     cmd->add_option("--contact-sheet", a->contact_sheet,
                     "also write all frames, labelled, side by side into this .png");
     cmd->add_option("-o,--out", a->out,

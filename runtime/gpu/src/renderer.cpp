@@ -10,6 +10,7 @@
 
 #include <epoxy/gl.h>
 #include <glm/geometric.hpp>
+#include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -37,6 +38,9 @@ constexpr float kFieldOfViewDegrees = 30.0f;  // vertical
 // Toward the light that casts the ground shadow: high, a little left and in front.
 const glm::vec3 kShadowLight = glm::normalize(glm::vec3(-0.35f, 1.0f, 0.3f));
 constexpr size_t kTextBytes = 64 * 1024;  // stb_easy_font quads: about 270 bytes per glyph
+// Point primitives' dots: wide enough that a sampled surface reads as closed at the density of
+// a 10^5-point body, and as wide relative to the picture at any size.
+constexpr float kPointPixelsPerHeight = 1.0f / 200.0f, kMinPointPixels = 2.0f;
 
 bool fail(std::string* error, const std::string& sentence) {
     if (error) *error = sentence;
@@ -91,6 +95,16 @@ View orbit_view(const glm::vec3& target, float distance, float yaw_degrees, floa
     v.ground_center = glm::vec3(target.x, ground_height, target.z);
     v.ground_radius = ground_radius;
     return v;
+}
+
+glm::mat4 up_rotation(const glm::vec3& up) {
+    const glm::vec3 y(0, 1, 0);
+    const glm::vec3 axis = glm::cross(up, y);
+    const float sine = glm::length(axis), cosine = glm::dot(up, y);
+    if (sine < 1e-6f)  // along y already, or upside down: turn over about x
+        return cosine > 0.0f ? glm::mat4(1.0f)
+                             : glm::rotate(glm::mat4(1.0f), glm::pi<float>(), glm::vec3(1, 0, 0));
+    return glm::rotate(glm::mat4(1.0f), std::atan2(sine, cosine), axis / sine);
 }
 
 float framing_distance(const glm::vec3& lo, const glm::vec3& hi, float yaw_degrees,
@@ -272,6 +286,8 @@ Renderer& Renderer::operator=(Renderer&& other) noexcept {
         overlay_indices_ = std::exchange(other.overlay_indices_, 0);
         text_vertices_ = std::exchange(other.text_vertices_, 0);
         character_index_count_ = other.character_index_count_;
+        point_firsts_ = std::move(other.point_firsts_);
+        point_counts_ = std::move(other.point_counts_);
         vertex_count_ = other.vertex_count_;
         overlay_vertex_capacity_ = std::exchange(other.overlay_vertex_capacity_, 0);
         overlay_index_capacity_ = std::exchange(other.overlay_index_capacity_, 0);
@@ -313,12 +329,17 @@ bool Renderer::create(const Scene& scene, Renderer* out, std::string* error) {
         r.text_program_ = compile_draw("text", shaders::kTextVertex, shaders::kTextFragment, error);
     if (!r.text_program_) return false;
 
-    // Every primitive's triangles, offset to its first vertex in the Deformer's order.
+    // Every primitive's triangles, offset to its first vertex in the Deformer's order; the
+    // vertices of those without any are points.
     std::vector<uint32_t> indices;
     uint32_t first = 0;
     for (const MeshInstance& inst : scene.instances)
         for (const Primitive& prim : scene.meshes[inst.mesh].primitives) {
             for (uint32_t index : prim.indices) indices.push_back(first + index);
+            if (prim.indices.empty() && !prim.positions.empty()) {
+                r.point_firsts_.push_back(int32_t(first));
+                r.point_counts_.push_back(int32_t(prim.positions.size()));
+            }
             first += uint32_t(prim.positions.size());
         }
     r.vertex_count_ = first;
@@ -414,15 +435,28 @@ void Renderer::bind_program(uint32_t program, const Material& material, int shad
     glUniformMatrix4fv(uniform(program, "u_view"), 1, GL_FALSE, glm::value_ptr(view_.view));
     glUniformMatrix4fv(uniform(program, "u_projection"), 1, GL_FALSE,
                        glm::value_ptr(view_.projection));
+    glUniformMatrix4fv(uniform(program, "u_model"), 1, GL_FALSE, glm::value_ptr(view_.model));
     glUniformMatrix4fv(uniform(program, "u_flatten"), 1, GL_FALSE, glm::value_ptr(glm::mat4(1.0f)));
     glUniform3fv(uniform(program, "u_color"), 1, glm::value_ptr(material.color));
     glUniform1f(uniform(program, "u_opacity"), material.opacity);
     glUniform1i(uniform(program, "u_shading"), shading);
 }
 
+void Renderer::draw_points() const {
+    if (point_counts_.empty()) return;
+    glPointSize(
+        std::max(kMinPointPixels, std::round(float(viewport_height_) * kPointPixelsPerHeight)));
+    // A dot has no front or back: its normal is turned toward the eye in the fragment shader.
+    const GLint facing = uniform(mesh_program_, "u_face_eye");
+    glUniform1i(facing, 1);
+    glMultiDrawArrays(GL_POINTS, point_firsts_.data(), point_counts_.data(),
+                      GLsizei(point_counts_.size()));
+    glUniform1i(facing, 0);
+}
+
 void Renderer::draw_triangles(uint32_t vertex_buffer, uint32_t index_buffer, size_t index_count,
-                              const Material& material, bool use_heat) {
-    if (!index_count || !vertex_buffer) return;
+                              const Material& material, bool use_heat, bool points) {
+    if (!vertex_buffer || (!index_count && !(points && !point_counts_.empty()))) return;
     glBindVertexArray(vertex_array_);
     glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(kOutputStride));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer);
@@ -434,7 +468,9 @@ void Renderer::draw_triangles(uint32_t vertex_buffer, uint32_t index_buffer, siz
         glVertexAttrib1f(2, -1.0f);
     }
     const auto draw = [&] {
-        glDrawElements(GL_TRIANGLES, GLsizei(index_count), GL_UNSIGNED_INT, nullptr);
+        if (index_count)
+            glDrawElements(GL_TRIANGLES, GLsizei(index_count), GL_UNSIGNED_INT, nullptr);
+        if (points) draw_points();
     };
     if (material.opacity >= 1.0f) {
         draw();
@@ -469,7 +505,9 @@ void Renderer::draw_shadow(uint32_t vertex_buffer) {
     glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(kOutputStride));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, character_indices_);
     glDisableVertexAttribArray(2);
-    glDrawElements(GL_TRIANGLES, GLsizei(character_index_count_), GL_UNSIGNED_INT, nullptr);
+    if (character_index_count_)
+        glDrawElements(GL_TRIANGLES, GLsizei(character_index_count_), GL_UNSIGNED_INT, nullptr);
+    draw_points();
     glBindVertexArray(0);
     glUseProgram(0);
     glDisable(GL_BLEND);
@@ -480,7 +518,7 @@ void Renderer::draw_character(uint32_t vertex_buffer, const Material& material) 
     bind_program(mesh_program_, material, material.heat ? kHeat : kLit);
     glEnable(GL_DEPTH_TEST);
     draw_triangles(vertex_buffer, character_indices_, character_index_count_, material,
-                   material.heat);
+                   material.heat, true);
 }
 
 void Renderer::draw_mesh(const TriangleMesh& mesh, const Material& material, bool on_top) {
@@ -501,7 +539,8 @@ void Renderer::draw_mesh(const TriangleMesh& mesh, const Material& material, boo
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     bind_program(mesh_program_, material, kLit);
     on_top ? glDisable(GL_DEPTH_TEST) : glEnable(GL_DEPTH_TEST);
-    draw_triangles(overlay_vertices_, overlay_indices_, mesh.indices.size(), material, false);
+    draw_triangles(overlay_vertices_, overlay_indices_, mesh.indices.size(), material, false,
+                   false);
 }
 
 void Renderer::draw_text(float x, float y, const char* text, float scale, const glm::vec3& color) {

@@ -26,9 +26,12 @@
 
 namespace sweepskin::gpu {
 
-// Where the camera is and what it sees; the ground plane is horizontal (glTF's y is up).
+// Where the camera is and what it sees; the ground plane is horizontal (the world's y is up).
 struct View {
     glm::mat4 view{1.0f}, projection{1.0f};
+    // The character's (and overlays') coordinates to the world: identity for glTF's y up, a
+    // rotation for a scan kept in its own coordinates (up_rotation).
+    glm::mat4 model{1.0f};
     float ground_height = 0.0f;
     glm::vec3 ground_center{0.0f};  // the ground fades out around this point
     float ground_radius = 1.0f;
@@ -40,6 +43,10 @@ struct View {
 // `ground_radius` around the point below the target.
 View orbit_view(const glm::vec3& target, float distance, float yaw_degrees, float pitch_degrees,
                 float aspect, float ground_height, float ground_radius);
+
+// The rotation that turns `up` (a unit vector) onto the world's +y by the shortest way: for a
+// z-up scan, (x, y, z) -> (x, z, -y), so one facing -y (Blender's front) faces +z as glTF does.
+glm::mat4 up_rotation(const glm::vec3& up);
 
 // The distance from the center of the box (lo, hi) at which orbit_view, aimed at that center
 // from yaw and pitch, shows the whole box with a small margin.
@@ -109,8 +116,9 @@ class Renderer {
     ~Renderer();
 
     // Compiles the draw programs and uploads the triangles of every primitive of `scene` (the
-    // character). On failure (no GL 4.3 context current, a shader the driver rejects) returns
-    // false with one sentence in `error`.
+    // character); a primitive without triangles (a point cloud, as gltf::save writes points) is
+    // drawn as dots a few pixels wide, more in larger viewports. On failure (no GL 4.3 context
+    // current, a shader the driver rejects) returns false with one sentence in `error`.
     static bool create(const Scene& scene, Renderer* out, std::string* error);
 
     // Copies the character's vertices, 6 floats each (position, normal: the Deformer layout),
@@ -137,14 +145,19 @@ class Renderer {
   private:
     void release();
     void bind_program(uint32_t program, const Material& material, int shading) const;
+    // The triangles, and with `points` the character's point primitives, from `vertex_buffer`.
     void draw_triangles(uint32_t vertex_buffer, uint32_t index_buffer, size_t index_count,
-                        const Material& material, bool use_heat);
+                        const Material& material, bool use_heat, bool points);
+    void draw_points() const;
 
     uint32_t mesh_program_ = 0, backdrop_program_ = 0, text_program_ = 0;
     uint32_t vertex_array_ = 0, text_vertex_array_ = 0, empty_vertex_array_ = 0;
     uint32_t character_indices_ = 0, character_vertices_ = 0, heat_ = 0;
     uint32_t overlay_vertices_ = 0, overlay_indices_ = 0, text_vertices_ = 0;
     size_t character_index_count_ = 0, vertex_count_ = 0;
+    // The primitives without triangles: runs of character vertices (glMultiDrawArrays' firsts
+    // and counts).
+    std::vector<int32_t> point_firsts_, point_counts_;
     size_t overlay_vertex_capacity_ = 0, overlay_index_capacity_ = 0;
     std::vector<float> overlay_staging_;  // interleaved overlay vertices, kept for reuse
     std::vector<char> text_staging_;      // stb_easy_font's quads
