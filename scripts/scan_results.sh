@@ -2,12 +2,11 @@
 # Reproduces the README's scan results: the detected joints against quaternius_men_casual's own
 # skeleton (mesh and point clouds), bakes of scans never tuned on, the time of 10^5- and
 # 10^6-point clouds, and the pictures in docs/images (scan_*.png): the built skeletons, and the
-# scans in many poses, playing mannequiny's walk and run retargeted. Needs a build
-# (scripts/setup.sh) and Node.
+# scans in many poses, playing mannequiny's walk and run retargeted, drawn by `sweepskin render`.
+# Needs a build (scripts/setup.sh) with an OpenGL 4.3 context (Mesa's llvmpipe will do).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=build/tools/sweepskin/sweepskin
-render="node scripts/render_glb.mjs --z-up"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 walk=tests/data/mannequiny.glb
@@ -31,11 +30,9 @@ for n in 100000 1000000; do
 done
 
 echo "== pictures"
-pose() {  # ASSET NAME ARGS...: the sweep deformer's pose as a .glb
-  local asset=$1 name=$2
-  shift 2
-  "$tool" pose "$out/$asset.sweep" --mode sweep "$@" -o "$out/$name.glb"
-}
+images=docs/images
+mkdir -p "$images"
+rm -f "$images"/scan_*.png  # pictures of earlier layouts go too
 cat > "$out/pose.json" <<'JSON'
 {"rotations": [
   {"joint": "shoulder_left", "axis": [0, 0, 1], "degrees": -60},
@@ -46,28 +43,40 @@ cat > "$out/pose.json" <<'JSON'
   {"joint": "knee_right", "axis": [1, 0, 0], "degrees": 20}
 ]}
 JSON
-panels() {  # ASSET: bind, --rotate, pose file, walk at 0.1 and 0.6 s, run at 0.2 s
-  local a=$1
-  pose "$a" "$a-bind" --bind
-  pose "$a" "$a-rotate" --rotate elbow_left=1,0,0,90 --rotate elbow_right=1,0,0,45 \
-    --rotate knee_left=1,0,0,60 --rotate shoulder_right=0,0,1,40
-  pose "$a" "$a-file" --pose-file "$out/pose.json"
-  pose "$a" "$a-walk1" --clip walk --time 0.1
-  pose "$a" "$a-walk2" --clip walk --time 0.6
-  pose "$a" "$a-run" --clip run --time 0.2
-  echo "$out/$a-bind.glb $out/$a-rotate.glb $out/$a-file.glb $out/$a-walk1.glb $out/$a-walk2.glb $out/$a-run.glb"
+# A scan keeps its own coordinates, so the camera takes the up axis the rig detection found
+# ("up": [0, 0, 1] in the rig file: up=z).
+up_axis() {  # SCAN
+  "$tool" rig "$1" -o "$out/up.json" >/dev/null
+  tr -d ' \n' <"$out/up.json" | sed 's/.*"up":\[\([^]]*\)\].*/\1/' |
+    awk -F, '{ for (i = 1; i <= 3; ++i)
+                 if ($i * $i > 0.5) print ($i < 0 ? "-" : "") substr("xyz", i, 1) }'
 }
-mkdir -p docs/images
-# The built skeleton and the limbs' base surfaces (paper Fig. 2): quaternius' mesh and its cloud.
-for a in quaternius_men_casual cloud100000; do
-  for what in base skeleton; do
-    "$tool" export "$out/$a.sweep" --what $what -o "$out/$a-$what.glb" >/dev/null
-  done
+# ASSET SCAN NAME: bind; --rotate elbows/knee/shoulder with --bend; the pose file (one picture
+# each); mannequiny's walk and run retargeted (contact sheets); all with the sweep deformer.
+panels() {
+  local asset=$1 scan=$2 name=$3
+  local args=("$asset" --mode sweep --camera "up=$(up_axis "$scan")")
+  local still=("${args[@]}" --size 200x300) sheet=("${args[@]}" --size 160x240)
+  "$tool" render "${still[@]}" --bind -o "$images/scan_${name}_bind.png" >/dev/null
+  "$tool" render "${still[@]}" --rotate elbow_left=1,0,0,90 --rotate elbow_right=1,0,0,45 \
+    --rotate knee_left=1,0,0,60 --rotate shoulder_right=0,0,1,40 --bend leg_right=40 \
+    -o "$images/scan_${name}_rotate.png" >/dev/null
+  "$tool" render "${still[@]}" --pose-file "$out/pose.json" -o "$images/scan_${name}_file.png" \
+    >/dev/null
+  "$tool" render "${sheet[@]}" --clip walk --frames 0.1:0.94:0.1667 \
+    --contact-sheet "$images/scan_${name}_walk.png" >/dev/null
+  "$tool" render "${sheet[@]}" --clip run --frames 0.0333:0.6:0.1 \
+    --contact-sheet "$images/scan_${name}_run.png" >/dev/null
+}
+# The built skeleton over the limbs' base surfaces (paper Fig. 2) and the skin seen through:
+# quaternius' mesh and its 10^5-point cloud.
+for a in "quaternius_men_casual tests/data/quaternius_men_casual.glb quaternius" \
+  "cloud100000 $out/cloud100000.ply cloud"; do
+  read -r asset scan name <<<"$a"
+  "$tool" render "$out/$asset.sweep" --bind --overlay skeleton,base --size 240x320 \
+    --camera "up=$(up_axis "$scan")" -o "$images/scan_rig_$name.png" >/dev/null
 done
-$render docs/images/scan_rig.png 300 \
-  "$out/quaternius_men_casual-base.glb=5b9bd5,$out/quaternius_men_casual-skeleton.glb=e0603a" \
-  "$out/cloud100000-base.glb=5b9bd5,$out/cloud100000-skeleton.glb=e0603a"
-$render docs/images/scan_quaternius.png 300 $(panels quaternius_men_casual)
-$render docs/images/scan_robot.png 300 $(panels RobotExpressive)
-$render docs/images/scan_cloud.png 300 $(panels cloud100000)
-ls -l docs/images/scan_*.png
+panels "$out/quaternius_men_casual.sweep" tests/data/quaternius_men_casual.glb quaternius
+panels "$out/RobotExpressive.sweep" tests/data/RobotExpressive.glb robot
+panels "$out/cloud100000.sweep" "$out/cloud100000.ply" cloud
+ls -l "$images"/scan_*.png
