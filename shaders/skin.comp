@@ -1,8 +1,11 @@
 #version 430 core
-// Linear blend skinning of every vertex of a character, one invocation per vertex: morph targets
-// first, then the blended joint matrix; the GPU twin of apply_morph_targets (runtime/src/morph.cpp)
-// and SkinningJob (runtime/src/skinning.cpp), which it must match. Buffer layouts are the structs
-// of runtime/gpu/src/layout.h, binding for binding.
+// Skinning of every vertex of a character, one invocation per vertex: morph targets first, then
+// the blended joint matrix; the GPU twin of apply_morph_targets (runtime/src/morph.cpp) and
+// SkinningJob (runtime/src/skinning.cpp), which it must match. Compiled with DUAL_QUATERNIONS
+// defined, skinned vertices blend their joints' dual quaternions instead, as
+// DualQuaternionSkinningJob (runtime/src/dual_quaternion_skinning.cpp) does; rigid instances still
+// follow their node's matrix. Buffer layouts are the structs of runtime/gpu/src/layout.h, binding
+// for binding.
 
 layout(local_size_x = 64) in;
 
@@ -46,6 +49,84 @@ layout(std430, binding = 6) writeonly buffer OutBuffer { OutVertex out_vertices[
 
 layout(location = 0) uniform uint vertex_count;
 
+// Normal transform by the cofactor matrix (det times the inverse transpose), negated where the
+// matrix mirrors so normals stay outward: detail::cofactor_normal (runtime/src/vertex_stream.h).
+vec3 cofactor_normal(const mat3 m, const vec3 n) {
+    const vec3 c0 = cross(m[1], m[2]);
+    const vec3 c1 = cross(m[2], m[0]);
+    const vec3 c2 = cross(m[0], m[1]);
+    const vec3 r = c0 * n.x + c1 * n.y + c2 * n.z;
+    return dot(m[0], c0) < 0.0 ? -r : r;
+}
+
+// v normalized, or `fallback` where v is zero (a degenerate transform keeps the input normal).
+vec3 unit_or(const vec3 v, const vec3 fallback) {
+    const float len2 = dot(v, v);
+    return len2 > 0.0 ? v / sqrt(len2) : fallback;
+}
+
+#ifdef DUAL_QUATERNIONS
+// ScenePose::skin_dual_quaternions byte for byte, 17 floats a joint (sweepskin::DualQuaternion:
+// real xyzw, dual xyzw, scale_shear column-major), with the skin matrices' offsets; per frame.
+layout(std430, binding = 7) readonly buffer DualQuaternionBuffer { float dual_quaternions[]; };
+// Entries of `matrices` below this are skin joints (unused here), from it on nodes' model matrices.
+layout(location = 1) uniform uint skin_matrix_count;
+
+vec4 real_part(const uint j) {
+    const uint b = 17u * j;
+    return vec4(dual_quaternions[b], dual_quaternions[b + 1u], dual_quaternions[b + 2u],
+                dual_quaternions[b + 3u]);
+}
+
+// x rotated by the unit quaternion (rw, r): x + 2 r x (r x x + rw x).
+vec3 rotate(const vec3 r, const float rw, const vec3 x) {
+    return x + 2.0 * cross(r, cross(r, x) + rw * x);
+}
+
+// Influence k of a skinned vertex; a primitive without influences follows joint 0 with weight 1.
+Influence influence(const PrimitiveInfo prim, const uint first, const uint k) {
+    return prim.influences == 0u ? Influence(0u, 1.0) : influences[first + k];
+}
+
+// Blends the influences of a skinned vertex as Blend::add and applies them as Blend::apply.
+void skin_dual_quaternion(const PrimitiveInfo prim, const uint local, inout vec3 p,
+                          inout vec3 n) {
+    const uint first = prim.first_influence + local * prim.influences;
+    // The hemisphere is that of the heaviest influence (the first on ties), as on the CPU.
+    uint pivot = 0u;
+    for (uint k = 1u; k < prim.influences; ++k)
+        if (influences[first + k].weight > influences[first + pivot].weight) pivot = k;
+    const vec4 reference = real_part(prim.matrix + influence(prim, first, pivot).joint);
+    vec4 real = vec4(0.0), dual = vec4(0.0);
+    mat3 scale_shear = mat3(0.0);
+    for (uint k = 0u; k < max(prim.influences, 1u); ++k) {
+        const Influence j = influence(prim, first, k);
+        const uint b = 17u * (prim.matrix + j.joint);
+        const vec4 q = real_part(prim.matrix + j.joint);
+        // q and -q are the same motion; blending across hemispheres takes the long way round.
+        const float signed_weight = dot(q, reference) < 0.0 ? -j.weight : j.weight;
+        real += q * signed_weight;
+        dual += vec4(dual_quaternions[b + 4u], dual_quaternions[b + 5u], dual_quaternions[b + 6u],
+                     dual_quaternions[b + 7u]) * signed_weight;
+        for (uint c = 0u; c < 3u; ++c)
+            scale_shear[c] += vec3(dual_quaternions[b + 8u + 3u * c],
+                                   dual_quaternions[b + 9u + 3u * c],
+                                   dual_quaternions[b + 10u + 3u * c]) * j.weight;
+    }
+    // Normalized by |real| only (the paper's approximate blending); all-zero weights leave the
+    // identity rotation, no translation and a zero scale, so the vertex goes to the origin.
+    const float len2 = dot(real, real);
+    const float inv = len2 > 0.0 ? 1.0 / sqrt(len2) : 0.0;
+    const vec3 r = real.xyz * inv;
+    const float rw = len2 > 0.0 ? real.w * inv : 1.0;
+    const vec3 d = dual.xyz * inv;
+    const float dw = dual.w * inv;
+    const vec3 t = 2.0 * (rw * d - dw * r + cross(r, d));
+    p = rotate(r, rw, scale_shear * p) + t;
+    n = unit_or(rotate(r, rw, cofactor_normal(scale_shear, n)), n);
+}
+#endif
+
 void main() {
     // Dispatches wider than 65535 groups wrap into y (GL's minimum limit per dimension).
     const uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
@@ -71,6 +152,13 @@ void main() {
         if (len > 0.0) n /= len;
     }
 
+#ifdef DUAL_QUATERNIONS
+    if (prim.matrix < skin_matrix_count) {
+        skin_dual_quaternion(prim, local, p, n);
+        out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
+        return;
+    }
+#endif
     mat4 m;
     if (prim.influences == 0u) {
         m = matrices[prim.matrix];
@@ -84,16 +172,7 @@ void main() {
         }
     }
     p = (m * vec4(p, 1.0)).xyz;
-
-    // Normals by the cofactor matrix (det times the inverse transpose), negated where the matrix
-    // mirrors so they stay outward; a degenerate matrix keeps the input normal.
-    const vec3 c0 = cross(m[1].xyz, m[2].xyz);
-    const vec3 c1 = cross(m[2].xyz, m[0].xyz);
-    const vec3 c2 = cross(m[0].xyz, m[1].xyz);
-    vec3 sn = c0 * n.x + c1 * n.y + c2 * n.z;
-    if (dot(m[0].xyz, c0) < 0.0) sn = -sn;
-    const float len2 = dot(sn, sn);
-    if (len2 > 0.0) n = sn / sqrt(len2);
+    n = unit_or(cofactor_normal(mat3(m), n), n);
 
     out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
 }

@@ -197,8 +197,6 @@ class Viewer {
 
     void toggle_backend() {
         const bool to_gpu = posed_->backend() == cli::Backend::cpu;
-        if (to_gpu && posed_->mode() == cli::DeformMode::dqs)
-            throw CommandError("the GPU backend has no dual quaternion skinning");
         cli::PoseOptions options = options_;
         options.backend = to_gpu ? "gpu" : "cpu";
         options.mode = mode_name(posed_->mode());

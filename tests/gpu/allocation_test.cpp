@@ -61,6 +61,7 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
     SweepState state = make_sweep_state(asset);
     state.keep_volume = true;
     ScenePose pose = make_pose(asset.scene);
+    pose.dual_quaternions = true;
     set_bind_pose(asset.scene, pose);
     const std::vector<Transform> bind_locals = pose.locals;
     const int32_t elbow = asset.scene.skeleton.find("lowerarm.l");
@@ -81,6 +82,7 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
         update_sweep(asset, rig, pose, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::lbs));
+        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));
         ASSERT_TRUE(evaluator.evaluate(lattice));
     }
     EXPECT_EQ(g_allocations.load(), before);

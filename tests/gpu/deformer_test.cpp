@@ -1,8 +1,9 @@
 // The GL compute backend against the CPU runtime: every fixture in tests/data and the synthetic
 // humanoid, baked, through clip frames, bent and twisted limbs, morph weights and the sweep's
-// shape controls, in both modes; the GPU output must match the CPU output to 1e-5 of the
-// character's height (or of the posed frame's extent where that is larger, see compare()). Without
-// an OpenGL 4.3 context every test skips and says why.
+// shape controls, in every mode (linear blend and dual quaternion skinning, the sweep); the GPU
+// output must match the CPU output to 1e-5 of the character's height (or of the posed frame's
+// extent where that is larger, see compare()). Without an OpenGL 4.3 context every test skips and
+// says why.
 #include "sweepskin/gpu/deformer.h"
 
 #include <gtest/gtest.h>
@@ -30,7 +31,8 @@ struct Frame {
 
 // Every vertex of the character through the CPU backend, in the GPU output's order.
 Frame cpu_frame(const Scene& scene, const ScenePose& pose, const SweepAsset* asset,
-                const SweepRig* rig, const SweepState* state) {
+                const SweepRig* rig, const SweepState* state,
+                Skinning skinning = Skinning::linear) {
     Frame out;
     out.positions.resize(vertex_count(scene));
     out.normals.resize(out.positions.size());
@@ -42,9 +44,8 @@ Frame cpu_frame(const Scene& scene, const ScenePose& pose, const SweepAsset* ass
             const size_t n = mesh.primitives[p].positions.size();
             sp.resize(n), sn.resize(n);
             const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
-            EXPECT_TRUE(
-                state ? deform_primitive_sweep(*asset, *rig, pose, *state, i, p, op, on)
-                      : deform_primitive(scene, pose, i, p, sp, sn, op, on));
+            EXPECT_TRUE(state ? deform_primitive_sweep(*asset, *rig, pose, *state, i, p, op, on)
+                              : deform_primitive(scene, pose, i, p, sp, sn, op, on, skinning));
             first += n;
         }
     }
@@ -78,6 +79,7 @@ void rotate(ScenePose& pose, int32_t node, const glm::vec3& axis, float degrees)
 std::vector<ScenePose> test_poses(const Scene& scene, const SweepAsset* asset) {
     std::vector<ScenePose> poses;
     const auto add = [&](ScenePose pose) {
+        pose.dual_quaternions = true;  // for Skinning::dual_quaternion and Mode::dqs
         update_matrices(scene, pose);
         poses.push_back(std::move(pose));
     };
@@ -121,6 +123,10 @@ std::vector<ScenePose> test_poses(const Scene& scene, const SweepAsset* asset) {
 
 struct Difference {
     double position = 0, normal = 0;  // largest |gpu - cpu|, positions as a fraction of the scale
+
+    void include(const Difference& d) {
+        position = std::max(position, d.position), normal = std::max(normal, d.normal);
+    }
 };
 
 // Float rounding grows with the coordinates, so the scale is the larger of the character's height
@@ -166,58 +172,62 @@ TEST_P(GpuDeformer, MatchesTheCpuBackend) {
     ASSERT_TRUE(gpu::Deformer::create(scene, &skinning, &error)) << error;
     const float height = baked ? asset.height : bind_height(scene);
     const std::vector<ScenePose> poses = test_poses(scene, baked ? &asset : nullptr);
-    Difference lbs;
+    Difference lbs, dqs;
     for (const ScenePose& pose : poses) {
         ASSERT_TRUE(skinning.update(pose));
-        const Difference d =
-            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), skinning, height);
-        lbs.position = std::max(lbs.position, d.position),
-        lbs.normal = std::max(lbs.normal, d.normal);
+        lbs.include(compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), skinning, height));
+        ASSERT_TRUE(skinning.update(pose, Skinning::dual_quaternion));
+        dqs.include(
+            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr, Skinning::dual_quaternion),
+                    skinning, height));
     }
-    std::printf("%s: %zu vertices, %zu poses; lbs max |gpu - cpu| %.3g of height, normals %.3g\n",
-                GetParam(), vertex_count(scene), poses.size(), lbs.position, lbs.normal);
-    EXPECT_LE(lbs.position, kPositionTolerance);
-    EXPECT_LE(lbs.normal, kNormalTolerance);
+    std::printf(
+        "%s: %zu vertices, %zu poses; max |gpu - cpu| lbs %.3g / %.3g, dqs %.3g / %.3g "
+        "(positions of height / normals)\n",
+        GetParam(), vertex_count(scene), poses.size(), lbs.position, lbs.normal, dqs.position,
+        dqs.normal);
+    for (const Difference& d : {lbs, dqs}) {
+        EXPECT_LE(d.position, kPositionTolerance);
+        EXPECT_LE(d.normal, kNormalTolerance);
+    }
     if (!baked) {
         std::printf("%s: not baked (%s), so skinning only\n", GetParam(), error.c_str());
         return;
     }
 
-    // The baked character: skinning and the sweep, plain and with every shape control.
+    // The baked character: both skinnings and the sweep, plain and with every shape control.
     const SweepRig rig = make_sweep_rig(asset);
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
     SweepState state = make_sweep_state(asset);
-    Difference asset_lbs, sweep, controlled;
+    Difference asset_lbs, asset_dqs, sweep, controlled;
     for (const ScenePose& pose : poses) {
         state.keep_volume = false;
         for (LimbControls& c : state.controls) c = LimbControls();
         update_sweep(asset, rig, pose, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::lbs));
-        Difference d = compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), deformer, height);
-        asset_lbs.position = std::max(asset_lbs.position, d.position);
-        asset_lbs.normal = std::max(asset_lbs.normal, d.normal);
+        asset_lbs.include(
+            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), deformer, height));
+        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));
+        asset_dqs.include(
+            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr, Skinning::dual_quaternion),
+                    deformer, height));
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-        d = compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height);
-        sweep.position = std::max(sweep.position, d.position),
-        sweep.normal = std::max(sweep.normal, d.normal);
+        sweep.include(compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height));
 
         state.keep_volume = true;
         for (size_t l = 0; l < state.controls.size(); ++l)
             state.controls[l] = {1.1f + 0.05f * float(l), 1.0f, 0.9f, 0.3f};
         update_sweep(asset, rig, pose, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-        d = compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height);
-        controlled.position = std::max(controlled.position, d.position);
-        controlled.normal = std::max(controlled.normal, d.normal);
+        controlled.include(compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height));
     }
     std::printf(
-        "%s: %zu limb vertices; asset lbs %.3g / %.3g, sweep %.3g / %.3g, controls + volume %.3g / "
-        "%.3g "
-        "(positions of height / normals)\n",
-        GetParam(), report.limb_vertices, asset_lbs.position, asset_lbs.normal, sweep.position,
-        sweep.normal, controlled.position, controlled.normal);
-    for (const Difference& d : {asset_lbs, sweep, controlled}) {
+        "%s: %zu limb vertices; asset lbs %.3g / %.3g, asset dqs %.3g / %.3g, sweep %.3g / %.3g, "
+        "controls + volume %.3g / %.3g (positions of height / normals)\n",
+        GetParam(), report.limb_vertices, asset_lbs.position, asset_lbs.normal, asset_dqs.position,
+        asset_dqs.normal, sweep.position, sweep.normal, controlled.position, controlled.normal);
+    for (const Difference& d : {asset_lbs, asset_dqs, sweep, controlled}) {
         EXPECT_LE(d.position, kPositionTolerance);
         EXPECT_LE(d.normal, kNormalTolerance);
     }
@@ -254,10 +264,44 @@ TEST(GpuDeformerContract, RejectsPosesOfAnotherScene) {
     EXPECT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
     state.limbs.pop_back();
     EXPECT_FALSE(deformer.update(pose, state, gpu::Mode::sweep));
+    // Dual quaternion skinning needs the pose's dual quaternions kept current.
+    EXPECT_FALSE(deformer.update(pose, state, gpu::Mode::dqs));
+    pose.dual_quaternions = true;
+    update_matrices(scene, pose);
+    EXPECT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));
     pose.models.pop_back();
     EXPECT_FALSE(deformer.update(pose));
     EXPECT_EQ(deformer.vertex_count(), vertex_count(scene));
     EXPECT_EQ(deformer.first_vertex(0, 0), 0u);
+}
+
+// A forearm turned 200 degrees has its dual quaternion in the other hemisphere from the upper
+// arm's, so the elbow's vertices blend only after the kernel flips one of them, as the CPU does.
+TEST(GpuDeformerContract, DualQuaternionsBlendAcrossHemispheres) {
+    SWEEPSKIN_SKIP_WITHOUT_GL();
+    const Scene scene = testing::make_character();
+    std::string error;
+    gpu::Deformer deformer;
+    ASSERT_TRUE(gpu::Deformer::create(scene, &deformer, &error)) << error;
+    ScenePose pose = make_pose(scene);
+    set_bind_pose(scene, pose);
+    pose.dual_quaternions = true;
+    const int32_t upper = scene.skeleton.find("upperarm.l"),
+                  lower = scene.skeleton.find("lowerarm.l");
+    rotate(pose, lower, glm::vec3(0, 0, 1), 200.0f);
+    update_matrices(scene, pose);
+    const std::vector<int32_t>& joints = scene.skins[0].joints;
+    const auto joint = [&](int32_t node) {
+        return size_t(std::find(joints.begin(), joints.end(), node) - joints.begin());
+    };
+    ASSERT_LT(glm::dot(pose.skin_dual_quaternions[joint(upper)].real,
+                       pose.skin_dual_quaternions[joint(lower)].real),
+              0.0f);
+    ASSERT_TRUE(deformer.update(pose, Skinning::dual_quaternion));
+    const Frame cpu = cpu_frame(scene, pose, nullptr, nullptr, nullptr, Skinning::dual_quaternion);
+    const Difference d = compare(cpu, deformer, bind_height(scene));
+    EXPECT_LE(d.position, kPositionTolerance);
+    EXPECT_LE(d.normal, kNormalTolerance);
 }
 
 // Editing a limb's detail (set_detail) changes its cached displacements; update_rig carries the

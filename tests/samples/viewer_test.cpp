@@ -69,9 +69,9 @@ TEST_F(Viewer, PlaysABakedCharacterAndSavesAScreenshot) {
 }
 
 TEST_F(Viewer, ScriptedKeysSwitchDeformersBackendsOverlaysAndControls) {
-    // GPU, LBS, DQS (refused on the GPU: reported, not fatal), CPU, DQS, sweep, every overlay,
-    // the next limb fatter, muscular and twisted, the next clip.
-    const Picture keyed = screenshot(asset_, "--keys G23G31KEBH+FUWWC");
+    // GPU, LBS, DQS, CPU, DQS, back to the GPU with DQS, sweep, every overlay, the next limb
+    // fatter, muscular and twisted, the next clip.
+    const Picture keyed = screenshot(asset_, "--keys G23G3G1KEBH+FUWWC");
     if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
     EXPECT_GT(keyed.rgb.size(), size_t(0));
     const Picture gltf = screenshot(SWEEPSKIN_TEST_DATA "/CesiumMan.glb", "--keys K");

@@ -81,31 +81,32 @@ TEST_F(Pose, GpuBackendGivesTheCpuPositions) {
         GTEST_SKIP() << log;
     for (const char* args :
          {"--mode sweep --bind --rotate LowerLeg.L=1,0,0,90 --scale arm_left=1.2",
-          "--mode lbs --bind --rotate LowerArm.L=0,0,1,-90"}) {
+          "--mode lbs --bind --rotate LowerArm.L=0,0,1,-90",
+          "--mode dqs --bind --rotate LowerArm.L=0,0,1,-90 --twist arm_left=120"}) {
         const auto [worst, extent] = difference(pose(std::string(args) + " --backend cpu"),
                                                 pose(std::string(args) + " --backend gpu"));
         EXPECT_LT(worst, 1e-5 * extent) << args;
     }
-    // A glTF character: skinning only, morph targets included (CesiumMan has none, RobotExpressive
-    // has).
-    for (const char* character : {"CesiumMan.glb", "RobotExpressive.glb"}) {
-        nlohmann::json out[2];
-        for (int gpu = 0; gpu < 2; ++gpu) {
-            const fs::path file = dir_ / "gltf.json";
-            ASSERT_EQ(
-                sweepskin("pose " + shell_word(std::string(SWEEPSKIN_TEST_DATA "/") + character) +
-                              " --clip 0 --time 0.5 --backend " + (gpu ? "gpu" : "cpu") +
-                              " --out " + shell_word(file.string()),
-                          &log),
-                0)
-                << log;
-            std::ifstream(file) >> out[gpu];
+    // A glTF character: both skinnings, morph targets included (CesiumMan has none,
+    // RobotExpressive has).
+    for (const char* character : {"CesiumMan.glb", "RobotExpressive.glb"})
+        for (const char* mode : {"lbs", "dqs"}) {
+            nlohmann::json out[2];
+            for (int gpu = 0; gpu < 2; ++gpu) {
+                const fs::path file = dir_ / "gltf.json";
+                ASSERT_EQ(
+                    sweepskin("pose " +
+                                  shell_word(std::string(SWEEPSKIN_TEST_DATA "/") + character) +
+                                  " --clip 0 --time 0.5 --mode " + mode + " --backend " +
+                                  (gpu ? "gpu" : "cpu") + " --out " + shell_word(file.string()),
+                              &log),
+                    0)
+                    << log;
+                std::ifstream(file) >> out[gpu];
+            }
+            const auto [worst, extent] = difference(out[0], out[1]);
+            EXPECT_LT(worst, 1e-5 * extent) << character << " " << mode;
         }
-        const auto [worst, extent] = difference(out[0], out[1]);
-        EXPECT_LT(worst, 1e-5 * extent) << character;
-    }
-    EXPECT_NE(sweepskin("pose " + shell_word(asset_) + " --mode dqs --backend gpu", &log), 0);
-    EXPECT_NE(log.find("no dual quaternion skinning"), std::string::npos) << log;
 }
 
 TEST_F(Pose, ScaleChangesOnlyItsLimbAndVolumeOnlyBentLimbs) {

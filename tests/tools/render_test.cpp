@@ -126,7 +126,6 @@ TEST_F(Render, BadArgumentsFailWithOneSentenceAndNoFile) {
         {asset + " --clip walk --frames 0:1:0.001 --contact-sheet " + out,
          "make a sheet over 16384 pixels"},
         {asset + " --camera joint=elbow -o " + out, "no joint named 'elbow'"},
-        {asset + " --mode dqs --backend gpu -o " + out, "no dual quaternion skinning"},
         {asset + " -o " + shell_word((dir_ / "m.sweep" / "x.png").string()), "x.png"},
         {asset + " --clip walk --frames 0:0.2:0.1 -o " + shell_word(asset_), "output directory"},
     };

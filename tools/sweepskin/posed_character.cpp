@@ -24,7 +24,7 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
         ->check(CLI::IsMember({"lbs", "dqs", "sweep"}));
     command
         ->add_option("--backend", o.backend,
-                     "cpu (the runtime's jobs) or gpu (GL 4.3 compute shaders; no dqs)")
+                     "cpu (the runtime's jobs) or gpu (GL 4.3 compute shaders)")
         ->capture_default_str()
         ->check(CLI::IsMember({"cpu", "gpu"}));
     command
@@ -127,9 +127,6 @@ void PosedCharacter::check_mode(DeformMode mode) const {
     if (mode == DeformMode::sweep && !character_.baked)
         throw CommandError(
             input_ + ": --mode sweep needs a baked .sweep asset (run `sweepskin bake` first).");
-    if (mode == DeformMode::dqs && backend_ == Backend::gpu)
-        throw CommandError(
-            "The GPU backend has no dual quaternion skinning: use --backend cpu with --mode dqs.");
 }
 
 void PosedCharacter::set_mode(DeformMode mode) {
@@ -154,17 +151,15 @@ void PosedCharacter::pose_at(float time) {
 void PosedCharacter::deform() {
     const SweepAsset& asset = character_.asset;
     const Scene& scene = asset.scene;
+    const Skinning skinning =
+        mode_ == DeformMode::dqs ? Skinning::dual_quaternion : Skinning::linear;
     if (backend_ == Backend::gpu) {
-        const bool ok =
-            character_.baked
-                ? deformer_.update(pose_, state_,
-                                   mode_ == DeformMode::sweep ? gpu::Mode::sweep : gpu::Mode::lbs)
-                : deformer_.update(pose_);
+        const bool ok = mode_ == DeformMode::sweep
+                            ? deformer_.update(pose_, state_, gpu::Mode::sweep)
+                            : deformer_.update(pose_, skinning);
         if (!ok) throw CommandError(input_ + ": the GPU backend cannot deform this pose.");
         return;
     }
-    const Skinning skinning =
-        mode_ == DeformMode::dqs ? Skinning::dual_quaternion : Skinning::linear;
     size_t first = 0;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const MeshInstance& inst = scene.instances[i];

@@ -44,7 +44,7 @@ void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& s
 class PosedCharacter {
   public:
     // Checks `options` against the character loaded from `input` (sweep needs a .sweep asset, the
-    // clip must exist, shape controls need the sweep, the GPU has no dual quaternions) and throws
+    // clip must exist, shape controls need the sweep) and throws
     // CommandError with one sentence naming the problem. The GPU backend needs a GL 4.3 context
     // current (gpu::Context) for the object's whole life. `character` must outlive this.
     PosedCharacter(const Character& character, const std::string& input,

@@ -72,6 +72,7 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
         std::copy(std::begin(other.buffers_), std::end(other.buffers_), std::begin(buffers_));
         std::fill(std::begin(other.buffers_), std::end(other.buffers_), 0u);
         skin_program_ = std::exchange(other.skin_program_, 0u);
+        dual_quaternion_program_ = std::exchange(other.dual_quaternion_program_, 0u);
         sweep_program_ = std::exchange(other.sweep_program_, 0u);
         vertex_count_ = other.vertex_count_, sweep_vertex_count_ = other.sweep_vertex_count_;
         skin_matrix_count_ = other.skin_matrix_count_, model_count_ = other.model_count_;
@@ -88,10 +89,10 @@ Deformer::~Deformer() {
 
 void Deformer::release() {
     if (buffers_[kRest]) glDeleteBuffers(kBufferCount, buffers_);
-    if (skin_program_) glDeleteProgram(skin_program_);
-    if (sweep_program_) glDeleteProgram(sweep_program_);
+    for (GLuint program : {skin_program_, dual_quaternion_program_, sweep_program_})
+        if (program) glDeleteProgram(program);
     std::fill(std::begin(buffers_), std::end(buffers_), 0u);
-    skin_program_ = sweep_program_ = 0;
+    skin_program_ = dual_quaternion_program_ = sweep_program_ = 0;
 }
 
 bool Deformer::create(const Scene& scene, Deformer* out, std::string* error) {
@@ -114,6 +115,10 @@ bool Deformer::create_skinning(const Scene& scene, std::string* error) {
         return fail(error, "The GPU deformer needs a current OpenGL 4.3 context.");
     skin_program_ = compile_compute("skin.comp", shaders::kSkinKernel, "", error);
     if (!skin_program_) return false;
+    // Compiled here rather than on first use: update() must not allocate.
+    dual_quaternion_program_ =
+        compile_compute("skin.comp", shaders::kSkinKernel, "#define DUAL_QUATERNIONS 1\n", error);
+    if (!dual_quaternion_program_) return false;
 
     // Joint matrices of all skins, concatenated as in ScenePose::skin_matrices, then the model
     // matrix of every node for the rigid instances.
@@ -196,6 +201,8 @@ bool Deformer::create_skinning(const Scene& scene, std::string* error) {
     allocate(buffers_[kMatrices], (skin_matrix_count_ + model_count_) * sizeof(glm::mat4),
              GL_STREAM_DRAW);
     allocate(buffers_[kWeights], weight_count_ * sizeof(float), GL_STREAM_DRAW);
+    allocate(buffers_[kDualQuaternions], skin_matrix_count_ * sizeof(DualQuaternion),
+             GL_STREAM_DRAW);
     allocate(buffers_[kOut], vertex_count_ * sizeof(layout::OutVertex), GL_DYNAMIC_COPY);
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     if (glGetError() != GL_NO_ERROR)
@@ -255,31 +262,45 @@ size_t Deformer::first_vertex(size_t instance, size_t primitive) const {
     return primitive_first_[first_primitive_[instance] + primitive];
 }
 
-bool Deformer::update(const ScenePose& pose) {
+bool Deformer::update(const ScenePose& pose, Skinning skinning) {
+    const bool dual_quaternions = skinning == Skinning::dual_quaternion;
     if (!skin_program_ || pose.skin_matrices.size() != skin_matrix_count_ ||
         pose.models.size() != model_count_ || pose.weights.size() != weight_count_)
         return false;
+    if (dual_quaternions && ((skin_matrix_count_ > 0 && !pose.dual_quaternions) ||
+                             pose.skin_dual_quaternions.size() != skin_matrix_count_))
+        return false;
+    // Each skinning reads only its own form of the joints: the other is not uploaded.
+    const GLsizeiptr skin_bytes = GLsizeiptr(skin_matrix_count_ * sizeof(glm::mat4));
+    if (dual_quaternions) {
+        glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kDualQuaternions]);
+        glBufferSubData(GL_COPY_WRITE_BUFFER, 0,
+                        GLsizeiptr(skin_matrix_count_ * sizeof(DualQuaternion)),
+                        pose.skin_dual_quaternions.data());
+    }
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kMatrices]);
-    glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(skin_matrix_count_ * sizeof(glm::mat4)),
-                    pose.skin_matrices.data());
-    glBufferSubData(GL_COPY_WRITE_BUFFER, GLintptr(skin_matrix_count_ * sizeof(glm::mat4)),
-                    GLsizeiptr(model_count_ * sizeof(glm::mat4)), pose.models.data());
+    if (!dual_quaternions)
+        glBufferSubData(GL_COPY_WRITE_BUFFER, 0, skin_bytes, pose.skin_matrices.data());
+    glBufferSubData(GL_COPY_WRITE_BUFFER, skin_bytes, GLsizeiptr(model_count_ * sizeof(glm::mat4)),
+                    pose.models.data());
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kWeights]);
     glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(weight_count_ * sizeof(float)),
                     pose.weights.data());
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
-    glUseProgram(skin_program_);
-    for (GLuint b = kRest; b <= kOut; ++b)
+    glUseProgram(dual_quaternions ? dual_quaternion_program_ : skin_program_);
+    for (GLuint b = kRest; b <= kDualQuaternions; ++b)
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b - kRest, buffers_[b]);
     glUniform1ui(0, GLuint(vertex_count_));
+    if (dual_quaternions) glUniform1ui(1, GLuint(skin_matrix_count_));
     dispatch(vertex_count_);
     finish_dispatch();
     return true;
 }
 
 bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode) {
-    if (mode == Mode::lbs) return update(pose);
+    if (mode != Mode::sweep)
+        return update(pose, mode == Mode::dqs ? Skinning::dual_quaternion : Skinning::linear);
     if (!sweep_program_ || state.limbs.size() != limb_count_ ||
         state.sections.size() != limb_count_ * kSectionsPerLimb)
         return false;

@@ -1,8 +1,12 @@
 // The std430 buffer layouts shared with shaders/skin.comp and shaders/sweep.comp, struct for
-// struct: only 4-byte scalars and 16-byte vectors, so C++ and GLSL agree on every offset.
+// struct: only 4-byte scalars and 16-byte vectors, so C++ and GLSL agree on every offset (the
+// dual quaternions, read as a float array, excepted).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+
+#include "sweepskin/dual_quaternion_skinning.h"
 
 namespace sweepskin::gpu::layout {
 
@@ -50,6 +54,16 @@ struct SweepVertex {
     uint32_t section, index;
     float seam, center_x, center_y;
 };
+
+// skin.comp with DUAL_QUATERNIONS, binding 7: ScenePose::skin_dual_quaternions uploaded as they
+// are, so the kernel reads 17 floats a joint (real xyzw, dual xyzw, scale_shear column-major).
+static_assert(sizeof(DualQuaternion) == 17 * sizeof(float) &&
+                  offsetof(DualQuaternion, dual) == 4 * sizeof(float) &&
+                  offsetof(DualQuaternion, scale_shear) == 8 * sizeof(float),
+              "skin.comp reads DualQuaternion as 17 packed floats");
+#ifdef GLM_FORCE_QUAT_DATA_WXYZ
+#error "skin.comp reads glm::quat as x, y, z, w"
+#endif
 
 static_assert(sizeof(RestVertex) == 32 && sizeof(PrimitiveInfo) == 32 && sizeof(Influence) == 8 &&
               sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 48);

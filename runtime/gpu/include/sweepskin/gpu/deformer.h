@@ -1,16 +1,17 @@
 // The GL 4.3 compute backend of the runtime: the same contract as deform_primitive (glTF linear
-// blend skinning with morph targets) and deform_primitive_sweep (the ellipsoidal sweep of the
-// limbs with its seam bands), for every vertex of a character at once, written into one GL
-// buffer that draws as a vertex buffer without a copy.
+// blend skinning or dual quaternion skinning, with morph targets) and deform_primitive_sweep (the
+// ellipsoidal sweep of the limbs with its seam bands), for every vertex of a character at once,
+// written into one GL buffer that draws as a vertex buffer without a copy.
 //
 // Static data (rest mesh, skin weights, morph targets, the sweep rig's per-vertex data) is
-// uploaded once by create(); update() uploads only what the pose changes — the skin and node
-// matrices and morph weights of the ScenePose, and for the sweep the SweepState's section table
-// (controls and volume included) — then dispatches one kernel over all vertices (skinning)
-// and, in sweep mode, one over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
+// uploaded once by create(); update() uploads only what the pose changes — the skin matrices (or,
+// for dual quaternion skinning, the skins' dual quaternions instead), node matrices and morph
+// weights of the ScenePose, and for the sweep the SweepState's section table (controls and volume
+// included) — then dispatches one kernel over all vertices (skinning) and, in sweep mode, one
+// over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
-// current on the calling thread. update() binds its buffers to shader storage bindings 0..6 and
+// current on the calling thread. update() binds its buffers to shader storage bindings 0..7 and
 // leaves them there, leaves no program current, and ends with a memory barrier, so the output
 // can be drawn or read at once. update() never allocates on the CPU side. The GL objects are
 // deleted with the deformer, so destroy it while its context is current.
@@ -42,7 +43,8 @@ constexpr size_t kNormalOffset = 12;
 
 enum class Mode : uint8_t {
     lbs,    // linear blend skinning of every vertex (deform_primitive)
-    sweep,  // skinning, then the limb vertices ride the sweep (deform_primitive_sweep)
+    dqs,    // dual quaternion skinning of every vertex (Skinning::dual_quaternion)
+    sweep,  // linear blend skinning, then the limb vertices ride the sweep (deform_primitive_sweep)
 };
 
 class Deformer {
@@ -54,7 +56,7 @@ class Deformer {
     Deformer& operator=(const Deformer&) = delete;
     ~Deformer();
 
-    // Plain glTF skinning of `scene` (Mode::lbs only). On failure (no GL 4.3 context current, a
+    // Skinning of `scene` (Mode::lbs and Mode::dqs). On failure (no GL 4.3 context current, a
     // joint index outside its skin, morph weights that do not match the targets, out of GPU
     // memory) returns false with one sentence in `error`.
     static bool create(const Scene& scene, Deformer* out, std::string* error);
@@ -67,11 +69,13 @@ class Deformer {
     // does not fit this deformer's asset or the deformer was made without one.
     bool update_rig(const SweepRig& rig, std::string* error);
 
-    // Deforms every vertex under `pose` (after update_matrices). Returns false, dispatching
-    // nothing, when the pose was not made for this deformer's scene.
-    bool update(const ScenePose& pose);
-    // As above; Mode::sweep also needs `state` after update_sweep, and a deformer made from a
-    // SweepAsset.
+    // Skins every vertex under `pose` (after update_matrices). Returns false, dispatching
+    // nothing, when the pose was not made for this deformer's scene, or for
+    // Skinning::dual_quaternion when pose.dual_quaternions was not set before update_matrices
+    // (its dual quaternions would be stale), as deform_primitive does.
+    bool update(const ScenePose& pose, Skinning skinning = Skinning::linear);
+    // As above in Mode::lbs and Mode::dqs (`state` unused); Mode::sweep also needs `state` after
+    // update_sweep, and a deformer made from a SweepAsset.
     bool update(const ScenePose& pose, const SweepState& state, Mode mode);
 
     // The GL buffer name of the output (layout above); valid while the deformer lives.
@@ -84,7 +88,8 @@ class Deformer {
     bool read_back(std::vector<glm::vec3>* positions, std::vector<glm::vec3>* normals) const;
 
   private:
-    // skin.comp's bindings 0..6 in order, then sweep.comp's inputs (it writes kOut too).
+    // skin.comp's bindings 0..7 in order (7 in dual quaternion skinning only), then sweep.comp's
+    // inputs (it writes kOut too).
     enum Buffer {
         kRest,
         kPrimitives,
@@ -93,6 +98,7 @@ class Deformer {
         kMatrices,
         kWeights,
         kOut,
+        kDualQuaternions,
         kSweepVertices,
         kSections,
         kBufferCount
@@ -102,7 +108,7 @@ class Deformer {
     void release();
 
     uint32_t buffers_[kBufferCount] = {};
-    uint32_t skin_program_ = 0, sweep_program_ = 0;
+    uint32_t skin_program_ = 0, dual_quaternion_program_ = 0, sweep_program_ = 0;
     size_t vertex_count_ = 0, sweep_vertex_count_ = 0;
     // What the poses given to update() must match.
     size_t skin_matrix_count_ = 0, model_count_ = 0, weight_count_ = 0, limb_count_ = 0;
