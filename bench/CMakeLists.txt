@@ -1,5 +1,10 @@
 # Benchmarks (Google Benchmark): per-frame costs, peers measured in the same run.
 add_executable(sweepskin_bench skinning_bench.cpp sweep_bench.cpp)
 target_link_libraries(sweepskin_bench PRIVATE sweepskin::gltf sweepskin::baker benchmark::benchmark)
+if(SWEEPSKIN_BUILD_GPU)
+  # The compute deformer timed with GL timer queries (skips at run time without a GL 4.3 context).
+  target_sources(sweepskin_bench PRIVATE gpu_bench.cpp)
+  target_link_libraries(sweepskin_bench PRIVATE sweepskin::gpu PkgConfig::EPOXY)
+endif()
 target_compile_definitions(sweepskin_bench PRIVATE SWEEPSKIN_BENCH_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 sweepskin_target_defaults(sweepskin_bench)

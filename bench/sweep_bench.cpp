@@ -10,40 +10,15 @@
 #include <thread>
 
 #include "frame_pool.h"
-#include "sweepskin/baker/bake.h"
-#include "sweepskin/gltf/load.h"
-#include "sweepskin/sweep_deformer.h"
+#include "mannequiny.h"
 
 namespace {
 
+using Asset = sweepskin::bench::BakedCharacter;
 using sweepskin::bench::FramePool;
+using sweepskin::bench::mannequiny;
 
 enum class Mode { linear, dual_quaternion, sweep };
-
-// The baked asset, loaded once and shared read-only by every character.
-struct Asset {
-    sweepskin::SweepAsset asset;
-    sweepskin::SweepRig rig;
-    const sweepskin::Clip* walk = nullptr;
-    size_t vertices = 0;
-};
-
-const Asset* mannequiny() {
-    static const Asset* shared = [] {
-        auto* a = new Asset;
-        sweepskin::Scene scene;
-        std::string error;
-        sweepskin::baker::BakeReport report;
-        if (!sweepskin::gltf::load(SWEEPSKIN_BENCH_DATA "/mannequiny.glb", &scene, &error) ||
-            !sweepskin::baker::bake(scene, {}, &a->asset, &report, &error))
-            return static_cast<Asset*>(nullptr);
-        a->rig = sweepskin::make_sweep_rig(a->asset);
-        a->walk = &a->asset.scene.clips[size_t(a->asset.scene.find_clip("walk"))];
-        a->vertices = sweepskin::vertex_count(a->asset.scene);
-        return a;
-    }();
-    return shared;
-}
 
 // One character's per-frame state and output buffers (all its primitives, one after another).
 struct Character {

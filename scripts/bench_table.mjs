@@ -1,25 +1,62 @@
 // Reads Google Benchmark JSON (with repetitions) on stdin and prints the medians of the crowd
-// benchmarks as a Markdown table: per crowd size and threading, each deformer's frame time and
-// its ratio to linear blend skinning measured in the same run.
+// benchmarks as Markdown tables: per crowd size and threading, each deformer's frame time and
+// its ratio to linear blend skinning measured in the same run; then, when the GPU benchmarks
+// ran, the same for the GPU backend (GPU time) with the CPU's time in the deformer's uploads.
 import { readFileSync } from 'node:fs';
 
 const report = JSON.parse(readFileSync(0, 'utf8'));
 const medians = report.benchmarks.filter((b) => b.aggregate_name === 'median');
-const rows = new Map();  // "characters, threads" -> { mode: microseconds }
-for (const b of medians) {
-  const m = /^BM_MannequinyCrowd(AllThreads)?_(\w+)\/(\d+)/.exec(b.run_name);
-  if (!m) continue;
-  const key = `${m[3]}|${m[1] ? 'all' : 1}`;
-  if (!rows.has(key)) rows.set(key, { vertices: b.vertices, threads: b.threads });
-  // Wall-clock time for the threaded runs, CPU time for one thread.
-  rows.get(key)[m[2]] = m[1] ? b.real_time : b.cpu_time;
-}
 const format = (us) => (us >= 1000 ? `${(us / 1000).toFixed(2)} ms` : `${us.toFixed(1)} µs`);
+const ratioTo = (r, mode) =>
+  r[mode] !== undefined ? `${format(r[mode])} (${(r[mode] / r.LinearBlend).toFixed(2)})` : '–';
+const size = (characters, r) => `${characters} (${Math.round(r.vertices).toLocaleString('en')})`;
+
+// Groups the medians matching `pattern` (groups: prefix variant, mode, characters) by `key`.
+function collect(pattern, key, value) {
+  const rows = new Map();
+  for (const b of medians) {
+    const m = pattern.exec(b.run_name);
+    if (!m) continue;
+    const k = key(m);
+    if (!rows.has(k)) rows.set(k, { vertices: b.vertices, threads: b.threads, label: b.label });
+    rows.get(k)[m[2]] = value(m, b);
+  }
+  return rows;
+}
+
+// Wall-clock time for the threaded runs, CPU time for one thread.
+const cpu = collect(/^BM_MannequinyCrowd(AllThreads)?_(\w+)\/(\d+)/,
+                    (m) => `${m[3]}|${m[1] ? 'all' : 1}`,
+                    (m, b) => (m[1] ? b.real_time : b.cpu_time));
 console.log('| characters (vertices) | threads | LBS | sweep (× LBS) | DQS (× LBS) |');
 console.log('|---|---|---|---|---|');
-for (const [key, r] of rows) {
+for (const [key, r] of cpu) {
   const [characters] = key.split('|');
-  const ratio = (mode) => (r[mode] ? `${format(r[mode])} (${(r[mode] / r.LinearBlend).toFixed(2)})` : '–');
-  console.log(`| ${characters} (${Math.round(r.vertices).toLocaleString('en')}) | ${r.threads} | ` +
-              `${format(r.LinearBlend)} | ${ratio('Sweep')} | ${ratio('DualQuaternion')} |`);
+  console.log(`| ${size(characters, r)} | ${r.threads} | ${format(r.LinearBlend)} | ` +
+              `${ratioTo(r, 'Sweep')} | ${ratioTo(r, 'DualQuaternion')} |`);
+}
+
+// The GPU benchmarks report GPU time as their (manual) real time; update_cpu_us is the CPU's side.
+const gpu = collect(/^BM_GpuCrowd()_(\w+)\/(\d+)/, (m) => m[3], (m, b) => b.real_time);
+const gpuCpu = collect(/^BM_GpuCrowd()_(\w+)\/(\d+)/, (m) => m[3], (m, b) => b.update_cpu_us);
+const skipped = report.benchmarks.find((b) => b.name.startsWith('BM_GpuCrowd') && b.error_occurred);
+if (gpu.size > 0) {
+  const label = [...gpu.values()][0].label;
+  console.log(`\nGPU backend (${label || 'unknown renderer'}): GPU time per frame from ` +
+              'GL timestamps; CPU in update() is the uploads and dispatch submission.' +
+              (/llvmpipe|softpipe/.test(label || '') ?
+                 ' llvmpipe runs on the CPU: a smoke test, not GPU numbers.' : ''));
+  console.log('| characters (vertices) | LBS | sweep (× LBS) | DQS (× LBS) | LBS vertices/s | ' +
+              'CPU in update(): LBS / sweep / DQS |');
+  console.log('|---|---|---|---|---|---|');
+  for (const [characters, r] of gpu) {
+    const c = gpuCpu.get(characters);
+    const rate = (r.vertices / (r.LinearBlend * 1e-6) / 1e6).toFixed(0);
+    const host = ['LinearBlend', 'Sweep', 'DualQuaternion']
+      .map((mode) => (c[mode] !== undefined ? format(c[mode]) : '–')).join(' / ');
+    console.log(`| ${size(characters, r)} | ${format(r.LinearBlend)} | ${ratioTo(r, 'Sweep')} | ` +
+                `${ratioTo(r, 'DualQuaternion')} | ${rate} M | ${host} |`);
+  }
+} else if (skipped) {
+  console.log(`\nGPU backend skipped: ${skipped.error_message}`);
 }

@@ -1,0 +1,152 @@
+// Per-frame cost of the GL compute deformer (gpu::Deformer) on baked mannequiny: linear blend and
+// dual quaternion skinning and the sweep, for one character and for crowds of 10 and 100 (one
+// Deformer per character, all made from one asset: about 100k and 1M vertices).
+//
+// The reported time is the GPU's: GL timestamps (glQueryCounter) around one frame's update()
+// calls, so it covers the per-frame uploads and the dispatches as the GPU executes them. The CPU's
+// side is the `update_cpu_us` counter: the wall time spent inside those calls (uploads, dispatch
+// submission), which a real driver overlaps with the GPU's work. Poses are made once, outside the
+// timed loop; sampling and update_matrices/update_sweep are what sweep_bench measures. Without an
+// OpenGL 4.3 context every benchmark skips and says why. On Mesa's llvmpipe the "GPU" is the CPU,
+// so the numbers there only show that the benchmark runs. scripts/bench_table.sh prints the
+// medians.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+#include "mannequiny.h"
+#include "sweepskin/gpu/context.h"
+#include "sweepskin/gpu/deformer.h"
+
+namespace {
+
+using sweepskin::bench::BakedCharacter;
+namespace gpu = sweepskin::gpu;
+
+// The headless context, created on first use and current on the benchmark thread for the whole
+// run; null with the reason when none can be made.
+const gpu::Context* context(std::string* reason) {
+    static std::string error;
+    static const gpu::Context* shared = [] {
+        auto* c = new gpu::Context;  // never freed: the crowd's GL objects live until exit
+        if (gpu::Context::create(c, &error)) return c;
+        delete c;
+        return static_cast<gpu::Context*>(nullptr);
+    }();
+    *reason = error;
+    return shared;
+}
+
+constexpr size_t kLargestCrowd = 100;  // the crowds' poses are spread over this many
+
+struct GpuCharacter {
+    sweepskin::ScenePose pose;
+    sweepskin::SweepState state;
+    gpu::Deformer deformer;
+};
+
+// The first `count` characters of a crowd kept across benchmarks, since each Deformer compiles
+// its kernels and uploads the asset. Each stands at its own time of the walk, with its dual
+// quaternions and sweep state ready, so one pose serves every mode. Null with `error` on failure.
+std::vector<GpuCharacter>* crowd(const BakedCharacter& a, size_t count, std::string* error) {
+    static std::vector<GpuCharacter> characters;
+    const sweepskin::Scene& scene = a.asset.scene;
+    characters.reserve(count);
+    while (characters.size() < count) {
+        GpuCharacter c;
+        if (!gpu::Deformer::create(a.asset, a.rig, &c.deformer, error)) return nullptr;
+        c.pose = sweepskin::make_pose(scene);
+        c.pose.dual_quaternions = true;
+        const float phase = float(characters.size()) / float(kLargestCrowd);  // out of step
+        sweepskin::sample(*a.walk, a.walk->start + a.walk->duration * phase, c.pose.locals,
+                          c.pose.weights);
+        sweepskin::update_matrices(scene, c.pose);
+        c.state = sweepskin::make_sweep_state(a.asset);
+        sweepskin::update_sweep(a.asset, a.rig, c.pose, c.state);
+        characters.push_back(std::move(c));
+    }
+    return &characters;
+}
+
+void gpu_frames(benchmark::State& state, gpu::Mode mode) {
+    std::string error;
+    const gpu::Context* gl = context(&error);
+    if (!gl) {
+        state.SkipWithError(("no OpenGL 4.3 context: " + error).c_str());
+        return;
+    }
+    const BakedCharacter* a = sweepskin::bench::mannequiny();
+    if (!a) {
+        state.SkipWithError("cannot load or bake mannequiny.glb");
+        return;
+    }
+    const size_t count = size_t(state.range(0));
+    std::vector<GpuCharacter>* characters = crowd(*a, count, &error);
+    if (!characters) {
+        state.SkipWithError(("the GPU deformer cannot be set up: " + error).c_str());
+        return;
+    }
+    // Timestamps rather than a GL_TIME_ELAPSED query: Mesa's llvmpipe leaves compute out of the
+    // latter (it reports 1 ns for any frame) but stamps the former in command order.
+    GLuint stamps[2] = {};
+    glGenQueries(2, stamps);
+    bool ok = true;
+    double cpu_seconds = 0.0, gpu_seconds = 0.0;
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        glQueryCounter(stamps[0], GL_TIMESTAMP);
+        for (size_t i = 0; i < count; ++i) {
+            GpuCharacter& c = (*characters)[i];
+            ok &= c.deformer.update(c.pose, c.state, mode);
+        }
+        glQueryCounter(stamps[1], GL_TIMESTAMP);
+        cpu_seconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        GLuint64 begin = 0, end = 0;  // nanoseconds; reading them waits for the GPU
+        glGetQueryObjectui64v(stamps[0], GL_QUERY_RESULT, &begin);
+        glGetQueryObjectui64v(stamps[1], GL_QUERY_RESULT, &end);
+        if (end <= begin) {  // a timer that does not move would make the benchmark run forever
+            state.SkipWithError("the GL timestamps do not advance over a frame");
+            break;
+        }
+        const double seconds = double(end - begin) * 1e-9;
+        state.SetIterationTime(seconds);
+        gpu_seconds += seconds;
+    }
+    glDeleteQueries(2, stamps);
+    if (state.error_occurred()) return;
+    if (!ok || glGetError() != GL_NO_ERROR) {
+        state.SkipWithError("the GPU deformer refused a frame or GL reported an error");
+        return;
+    }
+    const double vertices = double(a->vertices * count);
+    const double frames = double(state.iterations());
+    state.counters["vertices"] = vertices;
+    // By hand: Counter::kIsRate would divide by the CPU time, not by the GPU's.
+    state.counters["vertices/s"] = gpu_seconds > 0.0 ? vertices * frames / gpu_seconds : 0.0;
+    state.counters["update_cpu_us"] = cpu_seconds / frames * 1e6;
+    state.SetLabel(gl->description());  // which GPU (or llvmpipe) the numbers are from
+}
+
+void BM_GpuCrowd_LinearBlend(benchmark::State& s) {
+    gpu_frames(s, gpu::Mode::lbs);
+}
+void BM_GpuCrowd_DualQuaternion(benchmark::State& s) {
+    gpu_frames(s, gpu::Mode::dqs);
+}
+void BM_GpuCrowd_Sweep(benchmark::State& s) {
+    gpu_frames(s, gpu::Mode::sweep);
+}
+// One character and crowds of 10 and 100, GPU time in microseconds.
+void crowds(benchmark::internal::Benchmark* b) {
+    b->Arg(1)->Arg(10)->Arg(kLargestCrowd)->Unit(benchmark::kMicrosecond)->UseManualTime();
+}
+BENCHMARK(BM_GpuCrowd_LinearBlend)->Apply(crowds);
+BENCHMARK(BM_GpuCrowd_DualQuaternion)->Apply(crowds);
+BENCHMARK(BM_GpuCrowd_Sweep)->Apply(crowds);
+
+}  // namespace
