@@ -12,10 +12,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "baked_character.h"
 #include "frame_pool.h"
-#include "sweepskin/baker/bake.h"
-#include "sweepskin/gltf/load.h"
-#include "sweepskin/sweep_deformer.h"
 
 #if defined(SWEEPSKIN_BENCH_SYNTHETIC)
 #include <glm/gtc/quaternion.hpp>
@@ -25,47 +23,17 @@
 
 namespace {
 
+using Asset = sweepskin::bench::BakedCharacter;
 using sweepskin::bench::FramePool;
+using sweepskin::bench::mannequiny;
 
 enum class Mode { linear, dual_quaternion, sweep };
 
-// The baked asset, loaded once and shared read-only by every character: it plays `walk`, or
-// without one bends the `bent` joints back and forth.
-struct Asset {
-    sweepskin::SweepAsset asset;
-    sweepskin::SweepRig rig;
-    const sweepskin::Clip* walk = nullptr;
-    std::vector<int32_t> bent;
-    size_t vertices = 0;
-};
-
-Asset* bake(const sweepskin::Scene& scene) {
-    auto* a = new Asset;
-    std::string error;
-    sweepskin::baker::BakeReport report;
-    if (!sweepskin::baker::bake(scene, {}, &a->asset, &report, &error)) return nullptr;
-    a->rig = sweepskin::make_sweep_rig(a->asset);
-    a->vertices = sweepskin::vertex_count(a->asset.scene);
-    return a;
-}
-
-const Asset* mannequiny() {
-    static Asset* shared = [] {
-        sweepskin::Scene scene;
-        std::string error;
-        Asset* a = sweepskin::gltf::load(SWEEPSKIN_BENCH_DATA "/mannequiny.glb", &scene, &error)
-                       ? bake(scene)
-                       : nullptr;
-        if (a) a->walk = &a->asset.scene.clips[size_t(a->asset.scene.find_clip("walk"))];
-        return a;
-    }();
-    return shared;
-}
-
 #if defined(SWEEPSKIN_BENCH_SYNTHETIC)
+// The tests' synthetic humanoid, bending its elbows and knees.
 const Asset* synthetic() {
-    static Asset* shared = [] {
-        Asset* a = bake(sweepskin::testing::make_character());
+    static const Asset* shared = [] {
+        Asset* a = sweepskin::bench::bake_character(sweepskin::testing::make_character());
         if (a)
             for (const auto& limb : sweepskin::testing::blender_names().limbs)
                 a->bent.push_back(a->asset.scene.skeleton.find(limb[1]));
