@@ -82,7 +82,8 @@ TEST_F(ScanCommand, CorrectedRigBakesAndPoses) {
     std::ofstream(path("fixed.json")) << rig.dump();
     ok("rig " + shell_word(kQuaternius) + " --rig " + shell_word(path("fixed.json")) + " -o " +
        shell_word(path("again.json")));
-    for (const auto& j : read_json(path("again.json"))["joints"])
+    const nlohmann::json again = read_json(path("again.json"));  // outlives the loop
+    for (const auto& j : again["joints"])
         if (j["name"] == "elbow_left") {
             EXPECT_FLOAT_EQ(j["position"][0].get<float>(), 0.0034f);
         }
@@ -133,8 +134,8 @@ TEST_F(ScanCommand, PointCloudBakes) {
                                               sweepskin::testing::point_cloud(mesh, 100000)));
     ok("bake " + shell_word(path("cloud.ply")) + " -o " + shell_word(path("c.sweep")) +
        " --report " + shell_word(path("report.json")));
-    for (const auto& l : read_json(path("report.json"))["limbs"])
-        EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
+    const nlohmann::json report = read_json(path("report.json"));  // outlives the loop
+    for (const auto& l : report["limbs"]) EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
     // Posed, the points and the reconstruction surface as glTF: valid for the Khronos validator.
     ok("pose " + shell_word(path("c.sweep")) + " --mode sweep --rotate knee_left=1,0,0,90 --out " +
        shell_word(path("pose.glb")));
