@@ -26,10 +26,12 @@ Fixture make_fixture(size_t vertices, uint32_t influences, unsigned seed) {
     std::uniform_real_distribution<float> u(-1, 1);
     Fixture f;
     for (int j = 0; j < 6; ++j) {
-        const glm::vec3 axis = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0, 0, 1e-3f));
+        const glm::vec3 axis =
+            glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0, 0, 1e-3f));
         glm::mat4 m = glm::translate(glm::mat4(1), glm::vec3(u(rng), u(rng), u(rng)));
         m = glm::rotate(m, 3.0f * u(rng), axis);
-        f.joints.push_back(glm::scale(m, glm::vec3(1.0f + 0.5f * u(rng), 1.0f, 1.0f + 0.3f * u(rng))));
+        f.joints.push_back(
+            glm::scale(m, glm::vec3(1.0f + 0.5f * u(rng), 1.0f, 1.0f + 0.3f * u(rng))));
     }
     for (size_t v = 0; v < vertices; ++v) {
         f.positions.push_back(glm::vec3(u(rng), u(rng), u(rng)));
@@ -110,7 +112,9 @@ TEST(Skinning, RigidModeAndInterleavedStrides) {
     ASSERT_TRUE(job.run());
     for (size_t v = 0; v < 10; ++v) {
         const glm::vec3 e = glm::vec3(f.joints[2] * glm::vec4(f.positions[v], 1));
-        EXPECT_NEAR(glm::distance(glm::vec3(out[v].position[0], out[v].position[1], out[v].position[2]), e), 0, 1e-6f);
+        EXPECT_NEAR(
+            glm::distance(glm::vec3(out[v].position[0], out[v].position[1], out[v].position[2]), e),
+            0, 1e-6f);
     }
 }
 
@@ -264,7 +268,8 @@ TEST_P(SkinningFastPath, MatchesScalarReferenceOnPackedStreams) {
         for (const size_t vertices :
              {size_t(1), size_t(2), size_t(3), size_t(4), size_t(5), size_t(1003)}) {
             SCOPED_TRACE(testing::Message() << joints << " joints, " << vertices << " vertices");
-            const SkinMesh m = make_mesh(vertices, k, joints, unsigned(100 * k + vertices + joints));
+            const SkinMesh m =
+                make_mesh(vertices, k, joints, unsigned(100 * k + vertices + joints));
             std::vector<glm::vec3> p, n;
             ASSERT_TRUE(packed_job(m, p, n).run());
             expect_matches_reference(m, &p[0].x, sizeof(glm::vec3), &n[0].x, sizeof(glm::vec3));
@@ -360,7 +365,8 @@ TEST(Skinning, SingularBlendKeepsTheInputNormal) {
 }
 
 TEST(Skinning, IndexCheckCoversEveryPositionOfTheVectorizedScan) {
-    const SkinMesh m = make_mesh(45, 4, 30, 19);  // 180 indices: blocks of 32, of 8 and a scalar tail
+    const SkinMesh m =
+        make_mesh(45, 4, 30, 19);  // 180 indices: blocks of 32, of 8 and a scalar tail
     std::vector<glm::vec3> p, n;
     for (size_t bad = 0; bad < m.indices.size(); ++bad) {
         SkinMesh broken = m;

@@ -42,9 +42,8 @@ Frame deform(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose
             const size_t n = mesh.primitives[p].positions.size();
             sp.resize(n), sn.resize(n);
             const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
-            EXPECT_TRUE(state
-                            ? deform_primitive_sweep(asset, rig, pose, *state, i, p, op, on)
-                            : deform_primitive(asset.scene, pose, i, p, sp, sn, op, on));
+            EXPECT_TRUE(state ? deform_primitive_sweep(asset, rig, pose, *state, i, p, op, on)
+                              : deform_primitive(asset.scene, pose, i, p, sp, sn, op, on));
             first += n;
         }
     }

@@ -97,9 +97,9 @@ struct SectionFrame {
 // relative to their bind matrices.
 struct LimbPose {
     glm::vec3 joint[3];
-    glm::vec3 dir[2];       // unit bone directions
-    glm::vec3 frame_x[2];   // plane x axes: the upper bone's, and it carried across the bend
-    float length[2];        // posed bone lengths
+    glm::vec3 dir[2];      // unit bone directions
+    glm::vec3 frame_x[2];  // plane x axes: the upper bone's, and it carried across the bend
+    float length[2];       // posed bone lengths
     // The bones' scale relative to the bind pose (from the joints' model matrices, e.g. a scaled
     // armature), which the cross-sections take on.
     float scale[2];
