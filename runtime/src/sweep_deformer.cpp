@@ -489,7 +489,19 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         state.bulge[l] =
             solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
                        state.target_volume[l]);
-        if (state.bulge[l] > 0.0f) fill_sections(limb, lp, controls, state.bulge[l], rest, table);
+        // A section is linear in the gain (its x axis, origin and stretch), so the gain-g table
+        // lies on the line through the gain-0 and gain-1 tables: no third pass of section_at.
+        const float g = state.bulge[l];
+        if (g > 0.0f)
+            for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
+                SectionTransform& t = table[k];
+                const SectionTransform& b = bulged[k];
+                t.x += g * (b.x - t.x), t.y += g * (b.y - t.y),
+                    t.origin += g * (b.origin - t.origin);
+                t.stretch0 += g * (b.stretch0 - t.stretch0);
+                t.stretch_x += g * (b.stretch_x - t.stretch_x);
+                t.stretch_y += g * (b.stretch_y - t.stretch_y);
+            }
     }
 }
 
