@@ -140,7 +140,24 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
     return p;
 }
 
-SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {
+SectionSampler::SectionSampler(const Limb& limb, const LimbPose& pose) : limb_(limb), pose_(pose) {
+    const auto split = [](const glm::vec3& v, const glm::vec3& axis) {
+        const glm::vec3 along = glm::dot(v, axis) * axis;
+        return Turning{along, v - along, glm::cross(axis, v)};
+    };
+    upper_y_ = glm::cross(pose.dir[0], pose.frame_x[0]);
+    const glm::vec3 fan_start = pose.joint[1] - pose.fan_half_length * pose.dir[0];
+    fan_offset_ = split(fan_start - pose.hinge, pose.bend_axis);
+    fan_normal_ = split(pose.dir[0], pose.bend_axis);
+    fan_x_ = split(pose.frame_x[0], pose.bend_axis);
+    fan_y_ = split(upper_y_, pose.bend_axis);
+    twist_x_ = split(pose.frame_x[1], pose.dir[1]);
+    twist_y_ = split(glm::cross(pose.dir[1], pose.frame_x[1]), pose.dir[1]);
+}
+
+SectionFrame SectionSampler::at(float s) const {
+    const Limb& limb = limb_;
+    const LimbPose& pose = pose_;
     const float sp = posed_length(limb, pose, s);
     const float a = pose.length[0], t = pose.fan_half_length;
     SectionFrame f;
@@ -148,26 +165,32 @@ SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {
         f.origin = pose.joint[0] + sp * pose.dir[0];
         f.normal = pose.dir[0];
         f.x = pose.frame_x[0];
+        f.y = upper_y_;
         f.along = pose.length[0] / limb.rest_length[0];
     } else if (sp < a + t) {
         const float alpha = pose.bend_angle * (sp - (a - t)) / (2.0f * t);
         f.turn_rate = pose.bend_angle / (2.0f * t) *
                       (s <= limb.rest_length[0] ? pose.length[0] / limb.rest_length[0]
                                                 : pose.length[1] / limb.rest_length[1]);
-        const glm::quat r = glm::angleAxis(alpha, pose.bend_axis);
-        const glm::vec3 fan_start = pose.joint[1] - t * pose.dir[0];
-        f.origin = pose.hinge + r * (fan_start - pose.hinge);
-        f.normal = r * pose.dir[0];
-        f.x = r * pose.frame_x[0];
+        const float c = std::cos(alpha), sn = std::sin(alpha);
+        f.origin = pose.hinge + fan_offset_.turned(c, sn);
+        f.normal = fan_normal_.turned(c, sn);
+        f.x = fan_x_.turned(c, sn);
+        f.y = fan_y_.turned(c, sn);
     } else {
         f.origin = pose.joint[1] + (sp - a) * pose.dir[1];
         f.normal = pose.dir[1];
         f.along = pose.length[1] / limb.rest_length[1];
         const float ramp = smoothstep01((sp - (a + t)) / std::max(pose.length[1] - t, 1e-6f));
-        f.x = glm::angleAxis(pose.twist * ramp, pose.dir[1]) * pose.frame_x[1];
+        const float angle = pose.twist * ramp, c = std::cos(angle), sn = std::sin(angle);
+        f.x = twist_x_.turned(c, sn);
+        f.y = twist_y_.turned(c, sn);
     }
-    f.y = glm::cross(f.normal, f.x);
     return f;
+}
+
+SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {
+    return SectionSampler(limb, pose).at(s);
 }
 
 float fan_position(const Limb& limb, const LimbPose& pose, float s) {

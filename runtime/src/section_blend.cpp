@@ -90,30 +90,58 @@ struct Lanes {
     Soa3 p, n;
 };
 
-// Lanes for vertices[0..3]; a tail block repeats its last vertex in the spare lanes.
-inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* const vertex[4]) {
-    __m128 rows[4][4], vq[4], vn[4];
-    for (size_t i = 0; i < 4; ++i) {
-        const SweepRig::BoundVertex& v = *vertex[i];
-        const float* a = &table[v.section & ~SweepRig::kLowerBone].x.x;
-        const __m128 w = _mm_set1_ps(v.weight);
-        for (int r = 0; r < 4; ++r) {
-            const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 4 * (kRows + r));
-            rows[r][i] = madd(w, _mm_sub_ps(rb, ra), ra);
+// Four bound vertices, one per lane (BoundBlock's lanes).
+struct Bound4 {
+    Soa3 q;
+    __m128 weight;
+    Soa3 normal;
+    __m128 bits;  // the sections' bits (kLowerBone: the sign bit)
+    const uint32_t* section;
+};
+
+inline Bound4 bound4(const SweepRig::BoundBlock& b) {
+    return {{_mm_load_ps(b.q[0]), _mm_load_ps(b.q[1]), _mm_load_ps(b.q[2])},
+            _mm_load_ps(b.weight),
+            {_mm_load_ps(b.normal[0]), _mm_load_ps(b.normal[1]), _mm_load_ps(b.normal[2])},
+            _mm_load_ps(reinterpret_cast<const float*>(b.section)),
+            b.section};
+}
+
+inline Lanes blend4(const SectionTransform* table, const Bound4& v) {
+    // rows[r][c]: element c of row r (x.xyz, stretch0; y.xyz, stretch_x; normal.xyz, stretch_y;
+    // origin.xyz, contact_gap) of the four lanes' sections.
+    __m128 rows[4][4];
+    const uint32_t* bits = v.section;
+    const uint32_t section = bits[0] & ~SweepRig::kLowerBone;
+    if (((bits[1] ^ section) | (bits[2] ^ section) | (bits[3] ^ section)) << 1 == 0) {
+        // One pair of sections for all four (the common case: a ring of vertices): each element
+        // broadcast instead of four rows transposed, the same arithmetic per lane.
+        const float* a = &table[section].x.x;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) {
+                const __m128 ea = _mm_set1_ps(a[4 * r + c]);
+                const __m128 eb = _mm_set1_ps(a[4 * (kRows + r) + c]);
+                rows[r][c] = madd(v.weight, _mm_sub_ps(eb, ea), ea);
+            }
+    } else {
+        alignas(16) float w[4];
+        _mm_store_ps(w, v.weight);
+        for (size_t i = 0; i < 4; ++i) {
+            const float* a = &table[bits[i] & ~SweepRig::kLowerBone].x.x;
+            const __m128 wi = _mm_set1_ps(w[i]);
+            for (int r = 0; r < 4; ++r) {
+                const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 4 * (kRows + r));
+                rows[r][i] = madd(wi, _mm_sub_ps(rb, ra), ra);
+            }
         }
-        vq[i] = _mm_loadu_ps(v.q), vn[i] = _mm_loadu_ps(v.normal);
+        for (int r = 0; r < 4; ++r)
+            _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
     }
-    // Lanes: rows[0] -> x.xyz, stretch0; rows[1] -> y.xyz, stretch_x; rows[2] -> normal.xyz,
-    // stretch_y; rows[3] -> origin.xyz, contact_gap; vq -> q.xyz, weight; vn -> normal.xyz,
-    // section.
-    for (int r = 0; r < 4; ++r) _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
-    _MM_TRANSPOSE4_PS(vq[0], vq[1], vq[2], vq[3]);
-    _MM_TRANSPOSE4_PS(vn[0], vn[1], vn[2], vn[3]);
     Lanes l;
     l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
     l.normal = {rows[2][0], rows[2][1], rows[2][2]};
     l.origin = {rows[3][0], rows[3][1], rows[3][2]};
-    const Soa3 q = {vq[0], vq[1], vq[2]};
+    const Soa3& q = v.q;
     const __m128 stretch = _mm_max_ps(madd(rows[2][3], q.y, madd(rows[1][3], q.x, rows[0][3])),
                                       _mm_set1_ps(kMinStretch));
     const Soa3 across = {_mm_mul_ps(stretch, l.normal.x), _mm_mul_ps(stretch, l.normal.y),
@@ -121,19 +149,19 @@ inline Lanes blend4(const SectionTransform* table, const SweepRig::BoundVertex* 
     l.p = {madd(q.z, across.x, madd(q.y, l.y.x, madd(q.x, l.x.x, l.origin.x))),
            madd(q.z, across.y, madd(q.y, l.y.y, madd(q.x, l.x.y, l.origin.y))),
            madd(q.z, across.z, madd(q.y, l.y.z, madd(q.x, l.x.z, l.origin.z)))};
-    l.n = cofactor_normal4(l.x, l.y, across, {vn[0], vn[1], vn[2]});
+    l.n = cofactor_normal4(l.x, l.y, across, v.normal);
     // Pressed against the bisector plane: onto it, facing along its normal. A limb's sections
     // share one plane (row 4, zero while no flesh can cross it), so it needs no interpolation.
-    // The lower bone's vertices (kLowerBone: the sign bit of the section's bits in vn[3]) keep
-    // to its other side.
+    // The lower bone's vertices (kLowerBone: the sign bit of the section's bits) keep to its
+    // other side.
     __m128 c[4];
     for (size_t i = 0; i < 4; ++i)
-        c[i] = _mm_loadu_ps(&table[vertex[i]->section & ~SweepRig::kLowerBone].contact.x);
+        c[i] = _mm_loadu_ps(&table[bits[i] & ~SweepRig::kLowerBone].contact.x);
     const __m128 zero = _mm_setzero_ps();
     const __m128 any = _mm_or_ps(_mm_or_ps(c[0], c[1]), _mm_or_ps(c[2], c[3]));
     if (_mm_movemask_ps(_mm_cmpneq_ps(any, zero)) == 0) return l;
     _MM_TRANSPOSE4_PS(c[0], c[1], c[2], c[3]);
-    const __m128 side = _mm_and_ps(vn[3], _mm_set1_ps(-0.0f));
+    const __m128 side = _mm_and_ps(v.bits, _mm_set1_ps(-0.0f));
     const Soa3 contact = {_mm_xor_ps(c[0], side), _mm_xor_ps(c[1], side), _mm_xor_ps(c[2], side)};
     const __m128 depth = _mm_add_ps(dot(contact, l.p), _mm_xor_ps(c[3], side)),
                  n2 = dot(contact, contact);
@@ -159,16 +187,19 @@ char* at(VertexOutput out, uint32_t i) {
 }
 
 // Lanes 0..n-1 of `s` to elements local[0..n-1] of `out`: four consecutive elements as one
-// block (the common case: limb vertices come in runs), others one by one.
-inline void scatter(const Soa3& s, const uint32_t local[4], size_t n, VertexOutput out) {
+// block (the common case: limb vertices come in runs), others one by one, skipping those
+// outside [first, end).
+inline void scatter(const Soa3& s, const uint32_t local[4], size_t n, VertexOutput out,
+                    uint32_t first = 0, uint32_t end = ~0u) {
     if (n == 4 && local[1] == local[0] + 1 && local[2] == local[0] + 2 &&
-        local[3] == local[0] + 3) {
+        local[3] == local[0] + 3 && local[0] >= first && local[3] < end) {
         store4(at(out, local[0]), out.stride, s);
         return;
     }
     __m128 v[4] = {s.x, s.y, s.z, _mm_setzero_ps()};
     _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
-    for (size_t i = 0; i < n; ++i) store3(at(out, local[i]), v[i]);
+    for (size_t i = 0; i < n; ++i)
+        if (local[i] >= first && local[i] < end) store3(at(out, local[i]), v[i]);
 }
 
 // Elements local[0..3] of `out` as lanes.
@@ -182,41 +213,38 @@ inline Soa3 gather(const uint32_t local[4], VertexOutput out) {
 }  // namespace
 
 SWEEPSKIN_KERNEL void blend_sections(const SectionTransform* table,
-                                     const SweepRig::BoundVertex* vertices, const uint32_t* locals,
-                                     size_t count, VertexOutput out_positions,
+                                     const SweepRig::BoundBlock* blocks, size_t count,
+                                     uint32_t first, uint32_t end, VertexOutput out_positions,
                                      VertexOutput out_normals) {
-    for (size_t v = 0; v < count; v += 4) {
-        const size_t n = std::min<size_t>(4, count - v);
-        const SweepRig::BoundVertex* lane[4];
-        for (size_t i = 0; i < 4; ++i) lane[i] = &vertices[v + std::min(i, n - 1)];
-        const Lanes l = blend4(table, lane);
-        scatter(l.p, locals + v, n, out_positions);
-        if (out_normals.data) scatter(l.n, locals + v, n, out_normals);
+    for (size_t b = 0; b < count; ++b) {
+        const Lanes l = blend4(table, bound4(blocks[b]));
+        scatter(l.p, blocks[b].local, 4, out_positions, first, end);
+        if (out_normals.data) scatter(l.n, blocks[b].local, 4, out_normals, first, end);
     }
 }
 
-SWEEPSKIN_KERNEL void blend_seams(const SectionTransform* table,
-                                  const SweepRig::SeamVertex* vertices, size_t count,
+SWEEPSKIN_KERNEL void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
+                                  size_t count, uint32_t first, uint32_t end,
                                   VertexOutput out_positions, VertexOutput out_normals) {
     const Soa3 zero = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
-    for (size_t v = 0; v < count; v += 4) {
-        const size_t n = std::min<size_t>(4, count - v);
-        const SweepRig::BoundVertex* lane[4];
-        uint32_t local[4];
-        alignas(16) float seam[4], center_x[4], center_y[4];
-        for (size_t i = 0; i < 4; ++i) {
-            const SweepRig::SeamVertex& s = vertices[v + std::min(i, n - 1)];
-            lane[i] = &s.bound, local[i] = s.local;
-            seam[i] = s.seam, center_x[i] = s.center_x, center_y[i] = s.center_y;
-        }
-        const Lanes l = blend4(table, lane);
-        const __m128 w = _mm_load_ps(seam);
+    for (size_t b = 0; b < count; ++b) {
+        const SweepRig::SeamBlock& block = blocks[b];
+        const uint32_t* local = block.bound.local;
+        // Lanes outside the range (a block across a job's edge) read an element inside it: the
+        // element they name may be another job's to write.
+        uint32_t inside[4], some = local[3];
+        for (int i = 3; i >= 0; --i)
+            if (local[i] >= first && local[i] < end) some = local[i];
+        for (int i = 0; i < 4; ++i)
+            inside[i] = local[i] >= first && local[i] < end ? local[i] : some;
+        const Lanes l = blend4(table, bound4(block.bound));
+        const __m128 w = _mm_load_ps(block.seam);
         // About the ellipse's center: along its axis and radius linearly, around it by the
         // shorter turn, so that the surface keeps its girth across the band.
-        const Soa3 center = plus(
-            l.origin, plus(scaled(l.x, _mm_load_ps(center_x)), scaled(l.y, _mm_load_ps(center_y))));
+        const Soa3 center = plus(l.origin, plus(scaled(l.x, _mm_load_ps(block.center_x)),
+                                                scaled(l.y, _mm_load_ps(block.center_y))));
         const Soa3 axis = unit_or(l.normal, 0.0f, zero);
-        const Soa3 from = minus(gather(local, out_positions), center), to = minus(l.p, center);
+        const Soa3 from = minus(gather(inside, out_positions), center), to = minus(l.p, center);
         const __m128 a0 = dot(from, axis), a1 = dot(to, axis);
         const Soa3 e0 = minus(from, scaled(axis, a0)), e1 = minus(to, scaled(axis, a1));
         const __m128 r0 = _mm_sqrt_ps(dot(e0, e0)), r1 = _mm_sqrt_ps(dot(e1, e1));
@@ -226,10 +254,10 @@ SWEEPSKIN_KERNEL void blend_seams(const SectionTransform* table,
                                     1e-6f, zero);
         const Soa3 p =
             plus(center, plus(scaled(axis, lerp(a0, a1, w)), scaled(around, lerp(r0, r1, w))));
-        scatter(p, local, n, out_positions);
+        scatter(p, local, 4, out_positions, first, end);
         if (out_normals.data)
-            scatter(unit_or(lerp(gather(local, out_normals), l.n, w), 1e-20f, l.n), local, n,
-                    out_normals);
+            scatter(unit_or(lerp(gather(inside, out_normals), l.n, w), 1e-20f, l.n), local, 4,
+                    out_normals, first, end);
     }
 }
 
@@ -260,44 +288,65 @@ void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, gl
     if (pressed) *n = unit_or(side * glm::vec3(t.contact), 0.0f, *n);
 }
 
-}  // namespace
-
-void blend_sections(const SectionTransform* table, const SweepRig::BoundVertex* vertices,
-                    const uint32_t* locals, size_t count, VertexOutput out_positions,
-                    VertexOutput out_normals) {
-    for (size_t i = 0; i < count; ++i) {
-        glm::vec3 p, n;
-        blend_section(interpolate_section(table, vertices[i]), vertices[i], &p, &n);
-        std::memcpy(at(out_positions, locals[i]), &p.x, kFloat3);
-        if (out_normals.data) std::memcpy(at(out_normals, locals[i]), &n.x, kFloat3);
-    }
+// Lane `lane` of a block as a bound vertex.
+SweepRig::BoundVertex lane_vertex(const SweepRig::BoundBlock& b, int lane) {
+    SweepRig::BoundVertex v;
+    for (int c = 0; c < 3; ++c) v.q[c] = b.q[c][lane], v.normal[c] = b.normal[c][lane];
+    v.weight = b.weight[lane], v.section = b.section[lane];
+    return v;
 }
 
-void blend_seams(const SectionTransform* table, const SweepRig::SeamVertex* vertices, size_t count,
-                 VertexOutput out_positions, VertexOutput out_normals) {
-    for (size_t i = 0; i < count; ++i) {
-        const SweepRig::SeamVertex& v = vertices[i];
-        const SectionTransform t = interpolate_section(table, v.bound);
-        glm::vec3 p, n;
-        blend_section(t, v.bound, &p, &n);
-        const glm::vec3 center = t.origin + v.center_x * t.x + v.center_y * t.y;
-        const glm::vec3 axis = unit_or(t.normal, 0.0f, glm::vec3(0.0f));
-        float* po = at(out_positions, v.local);
-        const glm::vec3 from = glm::vec3(po[0], po[1], po[2]) - center, to = p - center;
-        const float a0 = glm::dot(from, axis), a1 = glm::dot(to, axis);
-        const glm::vec3 e0 = from - a0 * axis, e1 = to - a1 * axis;
-        const float r0 = glm::length(e0), r1 = glm::length(e1);
-        const glm::vec3 around =
-            unit_or(glm::mix(e0 / std::max(r0, 1e-20f), e1 / std::max(r1, 1e-20f), v.seam), 1e-6f,
-                    glm::vec3(0.0f));
-        p = center + glm::mix(a0, a1, v.seam) * axis + glm::mix(r0, r1, v.seam) * around;
-        std::memcpy(po, &p.x, kFloat3);
-        if (out_normals.data) {
-            float* no = at(out_normals, v.local);
-            n = unit_or(glm::mix(glm::vec3(no[0], no[1], no[2]), n, v.seam), 1e-20f, n);
-            std::memcpy(no, &n.x, kFloat3);
+}  // namespace
+
+void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
+                    uint32_t first, uint32_t end, VertexOutput out_positions,
+                    VertexOutput out_normals) {
+    for (size_t b = 0; b < count; ++b)
+        for (int lane = 0; lane < 4; ++lane) {
+            const uint32_t local = blocks[b].local[lane];
+            if (local < first || local >= end) continue;
+            const SweepRig::BoundVertex v = lane_vertex(blocks[b], lane);
+            glm::vec3 p, n;
+            blend_section(interpolate_section(table, v), v, &p, &n);
+            std::memcpy(at(out_positions, local), &p.x, kFloat3);
+            if (out_normals.data) std::memcpy(at(out_normals, local), &n.x, kFloat3);
         }
-    }
+}
+
+void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* blocks, size_t count,
+                 uint32_t first, uint32_t end, VertexOutput out_positions,
+                 VertexOutput out_normals) {
+    for (size_t b = 0; b < count; ++b)
+        for (int lane = 0; lane < 4; ++lane) {
+            const SweepRig::SeamBlock& block = blocks[b];
+            const uint32_t local = block.bound.local[lane];
+            // A spare lane repeats the previous one, which has written its result already.
+            if (local < first || local >= end || (lane > 0 && local == block.bound.local[lane - 1]))
+                continue;
+            const SweepRig::BoundVertex v = lane_vertex(block.bound, lane);
+            const float seam = block.seam[lane];
+            const SectionTransform t = interpolate_section(table, v);
+            glm::vec3 p, n;
+            blend_section(t, v, &p, &n);
+            const glm::vec3 center =
+                t.origin + block.center_x[lane] * t.x + block.center_y[lane] * t.y;
+            const glm::vec3 axis = unit_or(t.normal, 0.0f, glm::vec3(0.0f));
+            float* po = at(out_positions, local);
+            const glm::vec3 from = glm::vec3(po[0], po[1], po[2]) - center, to = p - center;
+            const float a0 = glm::dot(from, axis), a1 = glm::dot(to, axis);
+            const glm::vec3 e0 = from - a0 * axis, e1 = to - a1 * axis;
+            const float r0 = glm::length(e0), r1 = glm::length(e1);
+            const glm::vec3 around =
+                unit_or(glm::mix(e0 / std::max(r0, 1e-20f), e1 / std::max(r1, 1e-20f), seam), 1e-6f,
+                        glm::vec3(0.0f));
+            p = center + glm::mix(a0, a1, seam) * axis + glm::mix(r0, r1, seam) * around;
+            std::memcpy(po, &p.x, kFloat3);
+            if (out_normals.data) {
+                float* no = at(out_normals, local);
+                n = unit_or(glm::mix(glm::vec3(no[0], no[1], no[2]), n, seam), 1e-20f, n);
+                std::memcpy(no, &n.x, kFloat3);
+            }
+        }
 }
 
 #endif

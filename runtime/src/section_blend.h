@@ -20,16 +20,17 @@ SectionTransform interpolate_section(const SectionTransform* table, const SweepR
 glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
                    bool* pressed = nullptr);
 
-// Moves `count` swept vertices onto the posed sections of `table` (all limbs'), writing positions
-// (and normals, if out_normals.data) at elements locals[i] of the outputs, which must be
-// distinct. No allocation; a vertex gets the same bits in any batch.
-void blend_sections(const SectionTransform* table, const SweepRig::BoundVertex* vertices,
-                    const uint32_t* locals, size_t count, VertexOutput out_positions,
+// Moves the swept vertices of `count` blocks onto the posed sections of `table` (all limbs'),
+// writing positions (and normals, if out_normals.data) at the elements their locals name, those
+// in [first, end) only. No allocation; a vertex gets the same bits in any batch.
+void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
+                    uint32_t first, uint32_t end, VertexOutput out_positions,
                     VertexOutput out_normals);
 
 // The same for seam vertices, blending from what the outputs hold (the skinning) into the sweep
 // by each vertex's seam weight.
-void blend_seams(const SectionTransform* table, const SweepRig::SeamVertex* vertices, size_t count,
-                 VertexOutput out_positions, VertexOutput out_normals);
+void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* blocks, size_t count,
+                 uint32_t first, uint32_t end, VertexOutput out_positions,
+                 VertexOutput out_normals);
 
 }  // namespace sweepskin::detail

@@ -104,9 +104,10 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
         contact = glm::vec4(n, -glm::dot(n, pose.hinge));
         gap = kContactGap * limb.hinge_offset;
     }
+    const SectionSampler sampler(limb, pose);
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
         const float s = section_s(limb, k);
-        SectionFrame f = section_at(limb, pose, s);
+        SectionFrame f = sampler.at(s);
         const float bone = pose.scale[s <= limb.rest_length[0] ? 0 : 1];
         f.x *= bone, f.y *= bone;
         const SweepRig::RestSection& r = rest[k];
@@ -185,7 +186,53 @@ glm::vec2 plane_point(const Limb& limb, const LimbVertex& lv, float displacement
                      limb.profile.center_y(lv.s) + radius * std::sin(phi));
 }
 
+// Lanes `lane` .. `last` of a block hold v: a list's last vertex fills its block's spare lanes.
+void set_lanes(SweepRig::BoundBlock& block, uint32_t lane, uint32_t last,
+               const SweepRig::BoundVertex& v, uint32_t local) {
+    for (; lane <= last; ++lane) {
+        for (int c = 0; c < 3; ++c) block.q[c][lane] = v.q[c], block.normal[c][lane] = v.normal[c];
+        block.weight[lane] = v.weight, block.section[lane] = v.section;
+        block.local[lane] = local;
+    }
+}
+
+void set_swept_vertex(SweepRig::Binding& b, uint32_t i, const SweepRig::BoundVertex& v,
+                      uint32_t local) {
+    set_lanes(b.swept[i / 4], i % 4, i + 1 == b.swept_count ? 3 : i % 4, v, local);
+}
+
+void set_seam_vertex(SweepRig::Binding& b, uint32_t i, const SweepRig::SeamVertex& v) {
+    SweepRig::SeamBlock& block = b.seams[i / 4];
+    const uint32_t last = i + 1 == b.seam_count ? 3 : i % 4;
+    set_lanes(block.bound, i % 4, last, v.bound, v.local);
+    for (uint32_t lane = i % 4; lane <= last; ++lane)
+        block.seam[lane] = v.seam, block.center_x[lane] = v.center_x,
+        block.center_y[lane] = v.center_y;
+}
+
 }  // namespace
+
+SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local) {
+    const SweepRig::BoundBlock& block = b.swept[i / 4];
+    const uint32_t lane = i % 4;
+    SweepRig::BoundVertex v;
+    for (int c = 0; c < 3; ++c) v.q[c] = block.q[c][lane], v.normal[c] = block.normal[c][lane];
+    v.weight = block.weight[lane], v.section = block.section[lane];
+    *local = block.local[lane];
+    return v;
+}
+
+SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i) {
+    const SweepRig::SeamBlock& block = b.seams[i / 4];
+    const uint32_t lane = i % 4;
+    SweepRig::SeamVertex v;
+    for (int c = 0; c < 3; ++c)
+        v.bound.q[c] = block.bound.q[c][lane], v.bound.normal[c] = block.bound.normal[c][lane];
+    v.bound.weight = block.bound.weight[lane], v.bound.section = block.bound.section[lane];
+    v.local = block.bound.local[lane];
+    v.seam = block.seam[lane], v.center_x = block.center_x[lane], v.center_y = block.center_y[lane];
+    return v;
+}
 
 SweepRig make_sweep_rig(const SweepAsset& asset) {
     const Scene& scene = asset.scene;
@@ -329,13 +376,14 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         const uint32_t p = where[global].primitive;
         SweepRig::Binding& b = rig.primitives[p];
         if (c.vertex.seam >= 1.0f) {
-            rig.slots[c.limb][c.index] = {p, uint32_t(b.swept.size())};
-            b.swept.push_back(c.vertex.bound);
-            b.swept_local.push_back(c.vertex.local);
+            rig.slots[c.limb][c.index] = {p, b.swept_count};
+            if (b.swept_count++ % 4 == 0) b.swept.emplace_back();
+            set_swept_vertex(b, b.swept_count - 1, c.vertex.bound, c.vertex.local);
             bound[p][c.vertex.local] = true;
         } else {
-            rig.slots[c.limb][c.index] = {p, uint32_t(b.seams.size()) | SweepRig::kSeamSlot};
-            b.seams.push_back(c.vertex);
+            rig.slots[c.limb][c.index] = {p, b.seam_count | SweepRig::kSeamSlot};
+            if (b.seam_count++ % 4 == 0) b.seams.emplace_back();
+            set_seam_vertex(b, b.seam_count - 1, c.vertex);
         }
     }
     // Skinning runs in blocks of four vertices: a block with any vertex to skin is skinned whole
@@ -388,12 +436,20 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
             const LimbVertex& lv = limb.vertices[members[k]];
             const SweepRig::Slot slot = rig.slots[limb_index][members[k]];
             SweepRig::Binding& b = rig.primitives[slot.primitive];
-            SweepRig::BoundVertex& v = slot.index & SweepRig::kSeamSlot
-                                           ? b.seams[slot.index & ~SweepRig::kSeamSlot].bound
-                                           : b.swept[slot.index];
             const SectionFrame f = section_at(limb, rest_limb, lv.s);
             const glm::vec2 at = plane_point(limb, lv, values[k] + lv.residual);
-            place(rest.data(), f.origin + at.x * f.x + at.y * f.y, v);
+            const glm::vec3 p = f.origin + at.x * f.x + at.y * f.y;
+            if (slot.index & SweepRig::kSeamSlot) {
+                const uint32_t i = slot.index & ~SweepRig::kSeamSlot;
+                SweepRig::SeamVertex v = seam_vertex(b, i);
+                place(rest.data(), p, v.bound);
+                set_seam_vertex(b, i, v);
+            } else {
+                uint32_t local;
+                SweepRig::BoundVertex v = swept_vertex(b, slot.index, &local);
+                place(rest.data(), p, v);
+                set_swept_vertex(b, slot.index, v, local);
+            }
         }
     }
     return true;
@@ -507,13 +563,16 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
 
 namespace {
 
-// The entries of a sorted list whose index lies in [first, last), as [begin, end) offsets.
-template <typename T, typename Local>
-std::pair<size_t, size_t> entries_in(const std::vector<T>& list, Local local, size_t first,
-                                     size_t last) {
-    const auto less = [&](const T& v, size_t i) { return local(v) < i; };
-    return {size_t(std::lower_bound(list.begin(), list.end(), first, less) - list.begin()),
-            size_t(std::lower_bound(list.begin(), list.end(), last, less) - list.begin())};
+// The blocks of a list (BoundBlock locals increasing) with a vertex in [first, last), as
+// [begin, end) offsets.
+template <typename Block, typename Locals>
+std::pair<size_t, size_t> blocks_in(const std::vector<Block>& list, Locals locals, size_t first,
+                                    size_t last) {
+    const auto begin = std::lower_bound(list.begin(), list.end(), first,
+                                        [&](const Block& b, size_t i) { return locals(b)[3] < i; });
+    const auto end = std::lower_bound(begin, list.end(), last,
+                                      [&](const Block& b, size_t i) { return locals(b)[0] < i; });
+    return {size_t(begin - list.begin()), size_t(end - list.begin())};
 }
 
 }  // namespace
@@ -610,15 +669,15 @@ bool SweepJob::run() const {
     if (count > 0 && !detail::skin_window(skin, skinned)) return false;
 
     const SectionTransform* table = state->sections.data();
-    const auto [swept_begin, swept_end] = entries_in(
-        binding.swept_local, [](uint32_t local) { return local; }, first, first + count);
-    detail::blend_sections(table, binding.swept.data() + swept_begin,
-                           binding.swept_local.data() + swept_begin, swept_end - swept_begin,
-                           out_positions, out_normals);
-    const auto [seam_begin, seam_end] = entries_in(
-        binding.seams, [](const SweepRig::SeamVertex& v) { return v.local; }, first, first + count);
+    const uint32_t end = uint32_t(first + count);
+    const auto [swept_begin, swept_end] = blocks_in(
+        binding.swept, [](const SweepRig::BoundBlock& b) { return b.local; }, first, end);
+    detail::blend_sections(table, binding.swept.data() + swept_begin, swept_end - swept_begin,
+                           uint32_t(first), end, out_positions, out_normals);
+    const auto [seam_begin, seam_end] = blocks_in(
+        binding.seams, [](const SweepRig::SeamBlock& b) { return b.bound.local; }, first, end);
     detail::blend_seams(table, binding.seams.data() + seam_begin, seam_end - seam_begin,
-                        out_positions, out_normals);
+                        uint32_t(first), end, out_positions, out_normals);
     return true;
 }
 

@@ -243,10 +243,18 @@ bool Deformer::update_rig(const SweepRig& rig, std::string* error) {
             vertices.push_back(g);
         };
         const SweepRig::Binding& b = rig.primitives[k];
-        for (size_t i = 0; i < b.swept.size() && i < b.swept_local.size(); ++i)
-            add(b.swept[i], b.swept_local[i], 1.0f, 0.0f, 0.0f);
-        for (const SweepRig::SeamVertex& s : b.seams)
+        in_range &=
+            b.swept.size() == (b.swept_count + 3) / 4 && b.seams.size() == (b.seam_count + 3) / 4;
+        if (!in_range) break;
+        for (uint32_t i = 0; i < b.swept_count; ++i) {
+            uint32_t local;
+            const SweepRig::BoundVertex v = swept_vertex(b, i, &local);
+            add(v, local, 1.0f, 0.0f, 0.0f);
+        }
+        for (uint32_t i = 0; i < b.seam_count; ++i) {
+            const SweepRig::SeamVertex s = seam_vertex(b, i);
             add(s.bound, s.local, s.seam, s.center_x, s.center_y);
+        }
     }
     if (!in_range)
         return fail(error, "The sweep rig was not made for this asset (a vertex is out of range).");

@@ -82,12 +82,26 @@ struct SweepRig {
         float seam;
         float center_x, center_y;
     };
+    // Four bound vertices, one per lane, in the structure-of-arrays form the kernels read
+    // (BoundVertex's fields across the lanes), with their indices in the primitive, increasing.
+    // A list's last block repeats its last vertex in the spare lanes.
+    struct alignas(16) BoundBlock {
+        float q[3][4];
+        float weight[4];
+        float normal[3][4];
+        uint32_t section[4];
+        uint32_t local[4];
+    };
+    struct SeamBlock {
+        BoundBlock bound;
+        float seam[4], center_x[4], center_y[4];
+    };
     // One (instance, primitive). A vertex bound to two limbs keeps the binding deeper inside its
-    // limb (the larger seam weight).
+    // limb (the larger seam weight). Vertex i of a list is lane i % 4 of its block i / 4.
     struct Binding {
-        std::vector<BoundVertex> swept;     // vertices on the sweep alone, by index
-        std::vector<uint32_t> swept_local;  // their indices in the primitive
-        std::vector<SeamVertex> seams;      // by index
+        std::vector<BoundBlock> swept;  // vertices on the sweep alone, by index
+        std::vector<SeamBlock> seams;   // vertices in a seam band, by index
+        uint32_t swept_count = 0, seam_count = 0;
         std::vector<VertexRange>
             skinned;  // runs of vertices that skinning moves: not bound, or seams
     };
@@ -122,6 +136,11 @@ struct SweepRig {
 };
 
 SweepRig make_sweep_rig(const SweepAsset& asset);
+
+// Vertex i < b.swept_count of a binding's swept list, and its index in the primitive; vertex
+// i < b.seam_count of its seam list.
+SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local);
+SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
 
 // Multi-resolution editing: re-evaluates one limb's cached displacements with each lattice
 // level's detail scaled by level_weights[l] (missing weights are 1), through OpenSubdiv
