@@ -51,6 +51,28 @@ glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v, bo
     return *pressed ? p - (depth / n2 + t.contact_gap / std::sqrt(n2)) * n : p;
 }
 
+namespace {
+
+glm::vec3 unit_or(const glm::vec3& a, float floor, const glm::vec3& otherwise) {
+    const float len = glm::length(a);
+    return len > floor ? a / len : otherwise;
+}
+
+}  // namespace
+
+void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
+                   glm::vec3* n) {
+    const float stretch =
+        std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
+    const glm::vec3 across = stretch * t.normal;
+    bool pressed;
+    *p = point_on(t, v, &pressed);
+    const glm::vec3 rest(v.normal[0], v.normal[1], v.normal[2]);
+    *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), rest), 0.0f, rest);
+    const float side = v.section & SweepRig::kLowerBone ? -1.0f : 1.0f;
+    if (pressed) *n = unit_or(side * glm::vec3(t.contact), 0.0f, *n);
+}
+
 #if defined(__SSE2__)
 
 namespace {
@@ -267,25 +289,6 @@ namespace {
 
 float* at(VertexOutput out, uint32_t i) {
     return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
-}
-
-glm::vec3 unit_or(const glm::vec3& a, float floor, const glm::vec3& otherwise) {
-    const float len = glm::length(a);
-    return len > floor ? a / len : otherwise;
-}
-
-// The posed position and normal of v on its interpolated section t.
-void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
-                   glm::vec3* n) {
-    const float stretch =
-        std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
-    const glm::vec3 across = stretch * t.normal;
-    bool pressed;
-    *p = point_on(t, v, &pressed);
-    const glm::vec3 rest(v.normal[0], v.normal[1], v.normal[2]);
-    *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), rest), 0.0f, rest);
-    const float side = v.section & SweepRig::kLowerBone ? -1.0f : 1.0f;
-    if (pressed) *n = unit_or(side * glm::vec3(t.contact), 0.0f, *n);
 }
 
 // Lane `lane` of a block as a bound vertex.

@@ -20,6 +20,10 @@ SectionTransform interpolate_section(const SectionTransform* table, const SweepR
 glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
                    bool* pressed = nullptr);
 
+// Both: the posed position of v on t and its normal, unit (one vertex of blend_sections).
+void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
+                   glm::vec3* n);
+
 // Moves the swept vertices of `count` blocks onto the posed sections of `table` (all limbs'),
 // writing positions (and normals, if out_normals.data) at the elements their locals name, those
 // in [first, end) only. No allocation; a vertex gets the same bits in any batch.

@@ -455,6 +455,25 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
     return true;
 }
 
+void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,
+                           size_t limb_index, uint32_t rows, uint32_t columns, TriangleMesh& out) {
+    const Limb& limb = asset.limbs[limb_index];
+    const std::vector<SectionTransform> rest = rest_table(asset, rig);
+    const size_t first = out.positions.size();
+    tessellate_surface(limb, rig.rest_limbs[limb_index], nullptr, rows, columns, out);
+    for (size_t i = first; i < out.positions.size(); ++i) {
+        const float s = limb.s_begin + out.uvs[i].y * (limb.s_end - limb.s_begin);
+        const auto [entry, weight] = table_position(limb, s);
+        SweepRig::BoundVertex v;
+        v.section = uint32_t(limb_index) * kSectionsPerLimb + entry, v.weight = weight;
+        if (s > limb.rest_length[0]) v.section |= SweepRig::kLowerBone;
+        place(rest.data(), out.positions[i], v);
+        place_normal(rest.data(), out.normals[i], v);
+        detail::blend_section(detail::interpolate_section(state.sections.data(), v), v,
+                              &out.positions[i], &out.normals[i]);
+    }
+}
+
 SweepState make_sweep_state(const SweepAsset& asset) {
     SweepState state;
     state.limbs.resize(asset.limbs.size());

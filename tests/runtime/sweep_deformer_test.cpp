@@ -177,6 +177,34 @@ TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
     }
 }
 
+// The base surface posed through the section table is the sweep's own base surface
+// (tessellate_surface under the posed limb): exactly at the bind pose, and within the chords of
+// the table's 64 sections in a bend.
+TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    for (float degrees : {0.0f, 90.0f}) {
+        Posed p = bind_pose(asset, rig);
+        rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
+        rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), degrees);
+        update_matrices(scene, p.pose);
+        update_sweep(asset, rig, p.pose, p.state);
+        TriangleMesh posed, sweep;
+        tessellate_posed_base(asset, rig, p.state, 0, 48, 16, posed);
+        tessellate_surface(asset.limbs[0], p.state.limbs[0], nullptr, 48, 16, sweep);
+        ASSERT_EQ(posed.positions.size(), sweep.positions.size());
+        ASSERT_EQ(posed.indices, sweep.indices);
+        const float tolerance = (degrees == 0.0f ? 1e-5f : 5e-4f) * asset.height;
+        for (size_t i = 0; i < posed.positions.size(); ++i) {
+            ASSERT_LT(glm::distance(posed.positions[i], sweep.positions[i]), tolerance)
+                << degrees << " degrees, grid point " << i;
+            ASSERT_NEAR(glm::length(posed.normals[i]), 1.0f, 1e-4f);
+            EXPECT_GT(glm::dot(posed.normals[i], sweep.normals[i]), 0.99f) << i;
+        }
+    }
+}
+
 TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
@@ -374,6 +402,7 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
     struct Motion {
         double step = 0, second = 0;  // largest per-frame displacement and second difference
         double step_vs_skinning = 0;  // largest ratio of the sweep's step to skinning's
+        double second_skinning = 0;   // skinning's largest second difference
     };
 
     // Over the limbs' own vertices (elsewhere both deformers are the same skinning).
@@ -402,10 +431,13 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
                     double(glm::distance(sweep[last].positions[v], sweep[last - 1].positions[v])));
                 step_lbs = std::max(step_lbs, double(glm::distance(lbs[last].positions[v],
                                                                    lbs[last - 1].positions[v])));
+                const auto second = [v](const std::vector<Frame>& f) {
+                    return double(glm::length(f[2].positions[v] - 2.0f * f[1].positions[v] +
+                                              f[0].positions[v]));
+                };
                 if (sweep.size() == 3)
-                    m.second = std::max(m.second, double(glm::length(sweep[2].positions[v] -
-                                                                     2.0f * sweep[1].positions[v] +
-                                                                     sweep[0].positions[v])));
+                    m.second = std::max(m.second, second(sweep)),
+                    m.second_skinning = std::max(m.second_skinning, second(lbs));
             }
             m.step = std::max(m.step, step_sweep);
             m.step_vs_skinning =
@@ -428,11 +460,14 @@ TEST_P(ClipPlayback, NeverPops) {
     const Clip& clip = asset.scene.clips[size_t(index)];
     const Motion at30 = play(asset, rig, clip, 30.0f), at120 = play(asset, rig, clip, 120.0f);
     std::printf(
-        "%s %s: largest second difference %.3g at 30 fps, %.3g at 120 fps (ratio %.1f); "
-        "per-frame displacement up to %.3f x skinning's\n",
-        GetParam().file, GetParam().clip, at30.second, at120.second, at30.second / at120.second,
-        at30.step_vs_skinning);
+        "%s %s: largest second difference %.3g at 30 fps (%.3f x skinning's), %.3g at 120 fps "
+        "(ratio %.1f); per-frame displacement up to %.3f x skinning's\n",
+        GetParam().file, GetParam().clip, at30.second, at30.second / at30.second_skinning,
+        at120.second, at30.second / at120.second, at30.step_vs_skinning);
     EXPECT_LT(at120.second, 0.5 * at30.second);
+    // A pop is a jump off the motion's smooth path: the sweep's largest is skinning's at most
+    // (the outside of a volume-keeping knee moves on a longer arc, so its steps may be larger).
+    EXPECT_LT(at30.second, 1.05 * at30.second_skinning);
     EXPECT_LT(at30.step_vs_skinning, 1.2);
 }
 

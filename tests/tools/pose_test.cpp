@@ -1,6 +1,6 @@
 // `sweepskin pose` on baked assets: the sweep at the bind pose gives the skinned source back, the
 // shape controls change only their limb, bad arguments fail with one sentence and no output,
-// and the .glb output passes the Khronos glTF validator.
+// and the .glb output passes the Khronos glTF validator; `sweepskin quality` on a bent elbow.
 #include <filesystem>
 #include <fstream>
 
@@ -133,6 +133,30 @@ TEST_F(Pose, BendAndTwistMatchTheRigsOwnAxes) {
                                                 pose("--bind --mode sweep " + rotation));
         EXPECT_LT(worst, 0.005 * extent) << motion;  // the hand-found axes are a little off
     }
+}
+
+// At 90 degrees the volume option keeps the arm's volume where skinning loses some, and neither
+// the mesh nor the base surface under it crosses itself.
+TEST_F(Pose, QualityOfABentElbow) {
+    std::string out;
+    ASSERT_EQ(sweepskin("quality " + shell_word(asset_) + " --volume --bend arm_left=90 --json",
+                        &out),
+              0)
+        << out;
+    const nlohmann::json j = nlohmann::json::parse(out);
+    bool found = false;
+    for (const nlohmann::json& limb : j["limbs"]) {
+        if (limb["name"] != "arm_left") continue;
+        found = true;
+        const nlohmann::json& modes = limb["modes"];
+        EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.005);
+        EXPECT_LT(modes["lbs"]["volume_ratio"].get<double>(), 0.97);
+        EXPECT_EQ(modes["sweep"]["self_intersections"].get<int>(), 0);
+        EXPECT_GT(modes["lbs"]["self_intersections"].get<int>(), 0);
+        EXPECT_EQ(limb["base_surface"]["self_intersections"].get<int>(), 0);
+        EXPECT_GT(limb["base_surface"]["rows"].get<int>(), 0);
+    }
+    EXPECT_TRUE(found) << out;
 }
 
 TEST_F(Pose, BadArgumentsFailWithOneSentenceAndNoOutput) {

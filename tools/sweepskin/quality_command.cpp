@@ -184,6 +184,24 @@ std::array<quality::SlicePlane, kSections + 1> section_planes(const Limb& limb,
     return planes;
 }
 
+// The base surface's grid (tessellate_posed_base): fine enough along the limb that the bend fan
+// gets a dozen rows at 150 degrees.
+constexpr uint32_t kBaseRows = 128, kBaseColumns = 32;
+
+// Self-intersecting triangle pairs of limb l's base surface as `state` poses it.
+size_t base_self_intersections(const SweepAsset& asset, const SweepRig& rig,
+                               const SweepState& state, size_t l) {
+    TriangleMesh base;
+    tessellate_posed_base(asset, rig, state, l, kBaseRows, kBaseColumns, base);
+    std::vector<Triangle> triangles;
+    for (size_t k = 0; k + 2 < base.indices.size(); k += 3)
+        triangles.push_back({base.indices[k], base.indices[k + 1], base.indices[k + 2]});
+    // The grid's column at u = 1 repeats u = 0: welded, neighbours across it share indices.
+    return quality::count_self_intersections(
+        base.positions,
+        quality::remap_triangles(triangles, quality::weld_positions(base.positions)));
+}
+
 // Whether a section measures the whole limb at its plane: closed, and all on its bone's side.
 bool usable(const quality::Section& s) {
     return s.segments > 0 && s.outside == 0 && s.gap <= kClosedGap * s.perimeter && s.area > 0;
@@ -329,6 +347,12 @@ void run_quality(const QualityOptions& o) {
             limb_json["modes"][kDeformers[d].name] = measures_json(limb, m, &rest);
             if (!o.json) print_row(limb, kDeformers[d].name, m, &rest);
         }
+        const size_t base = base_self_intersections(asset, rig, state, l);
+        limb_json["base_surface"] = {
+            {"rows", kBaseRows}, {"columns", kBaseColumns}, {"self_intersections", base}};
+        if (!o.json)
+            std::printf("%-11s %-6s %8s %9s %7s %9s %9zu %10s %10s\n", limb.name.c_str(), "base",
+                        "-", "-", "-", "-", base, "-", "-");
         json["limbs"].push_back(std::move(limb_json));
     }
     if (o.json) std::printf("%s\n", json.dump(2).c_str());

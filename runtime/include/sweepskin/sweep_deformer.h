@@ -19,6 +19,7 @@
 #include "sweepskin/closed_surface.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
+#include "sweepskin/tessellate.h"
 
 namespace sweepskin {
 
@@ -171,6 +172,14 @@ SweepState make_sweep_state(const SweepAsset& asset);
 // Poses every limb from the joints' model matrices in `pose` (after update_matrices).
 void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                   SweepState& state);
+
+// Limb `limb`'s base surface (the ellipse sweep without its displacements) as the current
+// table `state` poses it: tessellate_surface's rows x columns grid at the bind pose, each point
+// bound like a limb vertex and moved by the same two-section blend, so that it shows what the
+// sweep does under the detail (the contact plane of an acute bend included). For inspection,
+// not per frame: it allocates.
+void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,
+                           size_t limb, uint32_t rows, uint32_t columns, TriangleMesh& out);
 
 // World-space positions and normals of one primitive into caller-owned streams with
 // primitive.positions.size() entries: the sweep for its limb vertices, linear blend skinning (with
