@@ -18,6 +18,12 @@ add_library(sweepskin_runtime STATIC
   src/tessellate.cpp
   src/transform.cpp)
 add_library(sweepskin::runtime ALIAS sweepskin_runtime)
+# The sweep's kernels eight lanes wide, chosen at run time where the CPU has AVX.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(sweepskin_runtime PRIVATE src/section_blend_avx.cpp)
+  set_source_files_properties(src/section_blend_avx.cpp PROPERTIES COMPILE_OPTIONS -mavx)
+  target_compile_definitions(sweepskin_runtime PRIVATE SWEEPSKIN_AVX_KERNELS)
+endif()
 target_include_directories(sweepskin_runtime PUBLIC include)
 target_link_libraries(sweepskin_runtime PUBLIC glm::glm PRIVATE ZLIB::ZLIB OpenSubdiv::osdCPU)
 sweepskin_target_defaults(sweepskin_runtime)

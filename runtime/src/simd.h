@@ -14,6 +14,10 @@ constexpr size_t kFloat3 = 3 * sizeof(float);  // a packed float3 stream's strid
 
 #if defined(__SSE2__)
 
+// Internal linkage: section_blend_avx.cpp includes this built for AVX, and an out-of-line copy of
+// a helper (a debug build inlines nothing) must never stand in for the SSE2 one elsewhere.
+namespace {
+
 // Each kernel is compiled a second time for AVX and picked at load time (an ifunc; GCC and
 // Clang on glibc) where the CPU has it: the VEX encoding's three-operand forms and unaligned
 // memory operands remove the register copies and separate loads that two-operand SSE needs
@@ -26,11 +30,44 @@ constexpr size_t kFloat3 = 3 * sizeof(float);  // a packed float3 stream's strid
 #else
 #define SWEEPSKIN_KERNEL
 #endif
+#if defined(__GNUC__)
+#define SWEEPSKIN_FLATTEN __attribute__((flatten))
+#else
+#define SWEEPSKIN_FLATTEN
+#endif
 
-// Three coordinates of four vertices.
-struct Soa3 {
-    __m128 x, y, z;
+// Operations on one register of lanes, for the kernels written once for any width (Vec3 below;
+// section_kernels.h): SSE's four lanes here, AVX's eight in section_blend_avx.cpp.
+struct Sse {
+    using V = __m128;
+    static constexpr int kLanes = 4;
+    static V set1(float a) { return _mm_set1_ps(a); }
+    static V zero() { return _mm_setzero_ps(); }
+    static V add(V a, V b) { return _mm_add_ps(a, b); }
+    static V sub(V a, V b) { return _mm_sub_ps(a, b); }
+    static V mul(V a, V b) { return _mm_mul_ps(a, b); }
+    static V div(V a, V b) { return _mm_div_ps(a, b); }
+    static V sqrt(V a) { return _mm_sqrt_ps(a); }
+    static V max(V a, V b) { return _mm_max_ps(a, b); }
+    static V greater(V a, V b) { return _mm_cmpgt_ps(a, b); }
+    static V less(V a, V b) { return _mm_cmplt_ps(a, b); }
+    static V not_equal(V a, V b) { return _mm_cmpneq_ps(a, b); }
+    static V bit_and(V a, V b) { return _mm_and_ps(a, b); }
+    static V bit_or(V a, V b) { return _mm_or_ps(a, b); }
+    static V bit_xor(V a, V b) { return _mm_xor_ps(a, b); }
+    static V select(V mask, V a, V b) {
+        return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+    }
+    static bool any(V mask) { return _mm_movemask_ps(mask) != 0; }
+    static bool all(V mask) { return _mm_movemask_ps(mask) == 0xF; }
 };
+
+// Three coordinates of W::kLanes vertices.
+template <class W>
+struct Vec3 {
+    typename W::V x, y, z;
+};
+using Soa3 = Vec3<Sse>;
 
 // Element (row, column) of four vertices' blended matrices. Only the 3x4 affine part is kept:
 // the last row of a joint matrix does not reach a position or a normal.
@@ -92,9 +129,15 @@ inline void store4(char* p, size_t stride, const Soa3& s) {
     store3(p + 3 * stride, _mm_movehl_ps(z_hi, xy_hi));
 }
 
-inline Soa3 cross(const Soa3& a, const Soa3& b) {
-    const auto sub_mul = [](__m128 p, __m128 q, __m128 r, __m128 s) {
-        return _mm_sub_ps(_mm_mul_ps(p, q), _mm_mul_ps(r, s));
+template <class W>
+typename W::V madd(typename W::V a, typename W::V b, typename W::V c) {
+    return W::add(W::mul(a, b), c);
+}
+
+template <class W>
+Vec3<W> cross(const Vec3<W>& a, const Vec3<W>& b) {
+    const auto sub_mul = [](auto p, auto q, auto r, auto s) {
+        return W::sub(W::mul(p, q), W::mul(r, s));
     };
     return {sub_mul(a.y, b.z, a.z, b.y), sub_mul(a.z, b.x, a.x, b.z), sub_mul(a.x, b.y, a.y, b.x)};
 }
@@ -106,25 +149,25 @@ inline Soa3 cross(const Soa3& a, const Soa3& b) {
 // Negated where the matrix mirrors (det < 0) so that it stays outward; a degenerate matrix keeps
 // n. Full precision sqrt and divide rather than rsqrtps, whose approximation differs between
 // vendors.
-inline Soa3 cofactor_normal4(const Soa3& a0, const Soa3& a1, const Soa3& a2, const Soa3& n) {
-    const Soa3 u = {_mm_sub_ps(_mm_mul_ps(n.y, a0.x), _mm_mul_ps(n.x, a1.x)),
-                    _mm_sub_ps(_mm_mul_ps(n.y, a0.y), _mm_mul_ps(n.x, a1.y)),
-                    _mm_sub_ps(_mm_mul_ps(n.y, a0.z), _mm_mul_ps(n.x, a1.z))};
-    const Soa3 a01 = cross(a0, a1), a2u = cross(a2, u);
-    const Soa3 r = {madd(n.z, a01.x, a2u.x), madd(n.z, a01.y, a2u.y), madd(n.z, a01.z, a2u.z)};
-    const __m128 det = madd(a2.z, a01.z, madd(a2.y, a01.y, _mm_mul_ps(a2.x, a01.x)));
-    const __m128 len2 = madd(r.z, r.z, madd(r.y, r.y, _mm_mul_ps(r.x, r.x)));
-    const __m128 zero = _mm_setzero_ps();
-    const __m128 flip = _mm_and_ps(_mm_cmplt_ps(det, zero), _mm_set1_ps(-0.0f));
-    const __m128 scale = _mm_xor_ps(_mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2)), flip);
-    const Soa3 on = {_mm_mul_ps(r.x, scale), _mm_mul_ps(r.y, scale), _mm_mul_ps(r.z, scale)};
-    const __m128 valid = _mm_cmpgt_ps(len2, zero);
-    if (_mm_movemask_ps(valid) == 0xF) return on;
-    const auto pick = [valid](__m128 a, __m128 b) {
-        return _mm_or_ps(_mm_and_ps(valid, a), _mm_andnot_ps(valid, b));
-    };
-    return {pick(on.x, n.x), pick(on.y, n.y), pick(on.z, n.z)};
+template <class W>
+Vec3<W> cofactor_normal(const Vec3<W>& a0, const Vec3<W>& a1, const Vec3<W>& a2, const Vec3<W>& n) {
+    const Vec3<W> u = {W::sub(W::mul(n.y, a0.x), W::mul(n.x, a1.x)),
+                       W::sub(W::mul(n.y, a0.y), W::mul(n.x, a1.y)),
+                       W::sub(W::mul(n.y, a0.z), W::mul(n.x, a1.z))};
+    const Vec3<W> a01 = cross(a0, a1), a2u = cross(a2, u);
+    const Vec3<W> r = {madd<W>(n.z, a01.x, a2u.x), madd<W>(n.z, a01.y, a2u.y),
+                       madd<W>(n.z, a01.z, a2u.z)};
+    const auto det = madd<W>(a2.z, a01.z, madd<W>(a2.y, a01.y, W::mul(a2.x, a01.x)));
+    const auto len2 = madd<W>(r.z, r.z, madd<W>(r.y, r.y, W::mul(r.x, r.x)));
+    const auto flip = W::bit_and(W::less(det, W::zero()), W::set1(-0.0f));
+    const auto scale = W::bit_xor(W::div(W::set1(1.0f), W::sqrt(len2)), flip);
+    const Vec3<W> on = {W::mul(r.x, scale), W::mul(r.y, scale), W::mul(r.z, scale)};
+    const auto valid = W::greater(len2, W::zero());
+    if (W::all(valid)) return on;
+    return {W::select(valid, on.x, n.x), W::select(valid, on.y, n.y), W::select(valid, on.z, n.z)};
 }
+
+}  // namespace
 
 #endif  // __SSE2__
 

@@ -60,7 +60,7 @@ bool SkinningJob::validate() const {
 #if defined(__SSE2__)
 namespace {
 
-using detail::cofactor_normal4;
+using detail::cofactor_normal;
 using detail::load4;
 using detail::madd;
 using detail::Soa3;
@@ -100,8 +100,9 @@ inline void skin4(const Soa34& s, const Streams& io, size_t v) {
     }
 
     const Soa3 n = load4(io.in_n + v * io.in_n_stride, io.in_n_stride);
-    const Soa3 on = cofactor_normal4({m[0][0], m[1][0], m[2][0]}, {m[0][1], m[1][1], m[2][1]},
-                                     {m[0][2], m[1][2], m[2][2]}, n);
+    const Soa3 on =
+        cofactor_normal(Soa3{m[0][0], m[1][0], m[2][0]}, Soa3{m[0][1], m[1][1], m[2][1]},
+                        Soa3{m[0][2], m[1][2], m[2][2]}, n);
     store4(io.out_p + v * io.out_p_stride, io.out_p_stride, op);
     store4(io.out_n + v * io.out_n_stride, io.out_n_stride, on);
 }

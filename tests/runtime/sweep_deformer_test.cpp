@@ -346,11 +346,11 @@ TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
             first_vertex += n;
         }
     }
+    // Bit for bit: a job's range regroups the vertices into other blocks and pairs of blocks
+    // (eight lanes, four, or a scalar range edge), which run the same arithmetic per lane.
     for (size_t v = 0; v < whole.positions.size(); ++v) {
-        ASSERT_NEAR(glm::distance(split.positions[v], whole.positions[v]), 0.0f,
-                    1e-6f * asset.height)
-            << v;
-        ASSERT_NEAR(glm::distance(split.normals[v], whole.normals[v]), 0.0f, 1e-5f) << v;
+        ASSERT_TRUE(split.positions[v] == whole.positions[v]) << v;
+        ASSERT_TRUE(split.normals[v] == whole.normals[v]) << v;
     }
     SweepJob bad;
     EXPECT_FALSE(bad.validate());

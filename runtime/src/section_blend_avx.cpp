@@ -1,0 +1,106 @@
+// The sweep's vertex kernels (section_kernels.h) eight lanes wide: two BoundBlocks per step.
+// Built with -mavx and entered only where the CPU has AVX (section_blend.cpp checks). AVX has no
+// fused multiply-add, so every lane rounds as SSE's four do; what AVX brings is twice the lanes
+// per instruction for the arithmetic, which dominates these kernels once the vertex data is in
+// structure-of-arrays form. Memory goes through SSE's helpers a half (one block) at a time.
+#include <immintrin.h>
+
+#include "section_blend.h"
+#include "section_kernels.h"
+
+namespace sweepskin::detail {
+namespace {
+
+struct Avx {
+    using V = __m256;
+    static constexpr int kLanes = 8;
+    static V set1(float a) { return _mm256_set1_ps(a); }
+    static V zero() { return _mm256_setzero_ps(); }
+    static V add(V a, V b) { return _mm256_add_ps(a, b); }
+    static V sub(V a, V b) { return _mm256_sub_ps(a, b); }
+    static V mul(V a, V b) { return _mm256_mul_ps(a, b); }
+    static V div(V a, V b) { return _mm256_div_ps(a, b); }
+    static V sqrt(V a) { return _mm256_sqrt_ps(a); }
+    static V max(V a, V b) { return _mm256_max_ps(a, b); }
+    // The predicates of SSE's cmpgt, cmplt and cmpneq.
+    static V greater(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
+    static V less(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
+    static V not_equal(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ); }
+    static V bit_and(V a, V b) { return _mm256_and_ps(a, b); }
+    static V bit_or(V a, V b) { return _mm256_or_ps(a, b); }
+    static V bit_xor(V a, V b) { return _mm256_xor_ps(a, b); }
+    static V select(V mask, V a, V b) {
+        return _mm256_or_ps(_mm256_and_ps(mask, a), _mm256_andnot_ps(mask, b));
+    }
+    static bool any(V mask) { return _mm256_movemask_ps(mask) != 0; }
+    static bool all(V mask) { return _mm256_movemask_ps(mask) == 0xFF; }
+};
+
+inline __m256 join(__m128 low, __m128 high) {
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(low), high, 1);
+}
+inline __m128 low(__m256 v) {
+    return _mm256_castps256_ps128(v);
+}
+inline __m128 high(__m256 v) {
+    return _mm256_extractf128_ps(v, 1);
+}
+inline Soa3 half(const Vec3<Avx>& v, int h) {
+    return h == 0 ? Soa3{low(v.x), low(v.y), low(v.z)} : Soa3{high(v.x), high(v.y), high(v.z)};
+}
+
+}  // namespace
+
+namespace {
+
+template <>
+struct Io<Avx> {
+    static constexpr int kBlocks = 2;
+    static __m256 load(const float* p, size_t stride) {
+        return join(_mm_load_ps(p), _mm_load_ps(p + stride));
+    }
+    static void rows(const SectionTransform* table, const uint32_t* section, __m256 weight,
+                     __m256 rows[4][4]) {
+        __m128 lo[4][4], hi[4][4];
+        transposed_rows(table, section, low(weight), lo);
+        transposed_rows(table, section + 4, high(weight), hi);
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) rows[r][c] = join(lo[r][c], hi[r][c]);
+    }
+    static bool contacts(const SectionTransform* table, const uint32_t* section, __m256 c[4]) {
+        __m128 lo[4] = {}, hi[4] = {};
+        const bool any_low = transposed_contacts(table, section, lo);
+        const bool any_high = transposed_contacts(table, section + 4, hi);
+        if (!any_low && !any_high) return false;
+        for (int k = 0; k < 4; ++k) c[k] = join(lo[k], hi[k]);
+        return true;
+    }
+    static void scatter(const Vec3<Avx>& s, const uint32_t* const local[2], VertexOutput out,
+                        uint32_t first, uint32_t end) {
+        scatter4(half(s, 0), local[0], out, first, end);
+        scatter4(half(s, 1), local[1], out, first, end);
+    }
+    static Vec3<Avx> gather(const uint32_t* const local[2], VertexOutput out) {
+        const Soa3 a = gather4(local[0], out), b = gather4(local[1], out);
+        return {join(a.x, b.x), join(a.y, b.y), join(a.z, b.z)};
+    }
+};
+
+}  // namespace
+
+SWEEPSKIN_FLATTEN void blend_section_pairs_avx(const SectionTransform* table,
+                                               const SweepRig::BoundBlock* blocks, size_t pairs,
+                                               uint32_t first, uint32_t end,
+                                               VertexOutput out_positions,
+                                               VertexOutput out_normals) {
+    blend_section_blocks<Avx>(table, blocks, 2 * pairs, first, end, out_positions, out_normals);
+}
+
+SWEEPSKIN_FLATTEN void blend_seam_pairs_avx(const SectionTransform* table,
+                                            const SweepRig::SeamBlock* blocks, size_t pairs,
+                                            uint32_t first, uint32_t end,
+                                            VertexOutput out_positions, VertexOutput out_normals) {
+    blend_seam_blocks<Avx>(table, blocks, 2 * pairs, first, end, out_positions, out_normals);
+}
+
+}  // namespace sweepskin::detail

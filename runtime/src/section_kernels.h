@@ -1,0 +1,322 @@
+// Internal to the runtime: the sweep's vertex kernels (Hyun et al. §4.6) written once for any
+// SIMD width. Each limb vertex moves with the two posed cross-sections around its rest plane, as
+// in skinning with two influences, and its normal goes through the cofactor of the blended frame
+// with the stretch across the planes in its third column (DESIGN §5: normals of the deformed
+// surface). In the seam bands the result is blended into the skinning about the ellipse's
+// center. W is a register of lanes (simd.h: Sse; section_blend_avx.cpp: Avx) and Io<W> its
+// memory side, which reads Io<W>::kBlocks BoundBlocks of four vertices at a time. Every lane
+// does the same arithmetic at every width, so a vertex gets the same bits whichever runs it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "simd.h"
+#include "sweepskin/sweep_deformer.h"
+
+namespace sweepskin::detail {
+
+constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
+constexpr int kRows = 5;              // of four floats in a SectionTransform
+static_assert(sizeof(SectionTransform) == 4 * kRows * sizeof(float),
+              "the kernels read sections as rows of four floats");
+
+#if defined(SWEEPSKIN_AVX_KERNELS)
+// section_blend_avx.cpp: blend_sections and blend_seams eight lanes (two blocks) at a time, for
+// 2 * pairs blocks. Only where the CPU has AVX.
+void blend_section_pairs_avx(const SectionTransform* table, const SweepRig::BoundBlock* blocks,
+                             size_t pairs, uint32_t first, uint32_t end, VertexOutput out_positions,
+                             VertexOutput out_normals);
+void blend_seam_pairs_avx(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
+                          size_t pairs, uint32_t first, uint32_t end, VertexOutput out_positions,
+                          VertexOutput out_normals);
+#endif
+
+}  // namespace sweepskin::detail
+
+#if defined(__SSE2__)
+
+namespace sweepskin::detail {
+namespace {  // internal linkage, as in simd.h: built for several instruction sets
+
+template <class W>
+typename W::V dot(const Vec3<W>& a, const Vec3<W>& b) {
+    return madd<W>(a.z, b.z, madd<W>(a.y, b.y, W::mul(a.x, b.x)));
+}
+template <class W>
+Vec3<W> scaled(const Vec3<W>& a, typename W::V s) {
+    return {W::mul(a.x, s), W::mul(a.y, s), W::mul(a.z, s)};
+}
+template <class W>
+Vec3<W> plus(const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::add(a.x, b.x), W::add(a.y, b.y), W::add(a.z, b.z)};
+}
+template <class W>
+Vec3<W> minus(const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::sub(a.x, b.x), W::sub(a.y, b.y), W::sub(a.z, b.z)};
+}
+template <class W>
+typename W::V lerp(typename W::V a, typename W::V b, typename W::V w) {
+    return madd<W>(w, W::sub(b, a), a);
+}
+template <class W>
+Vec3<W> lerp(const Vec3<W>& a, const Vec3<W>& b, typename W::V w) {
+    return {lerp<W>(a.x, b.x, w), lerp<W>(a.y, b.y, w), lerp<W>(a.z, b.z, w)};
+}
+template <class W>
+Vec3<W> select(typename W::V mask, const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::select(mask, a.x, b.x), W::select(mask, a.y, b.y), W::select(mask, a.z, b.z)};
+}
+// a / |a| where |a| > floor, else `otherwise`.
+template <class W>
+Vec3<W> unit_or(const Vec3<W>& a, float floor, const Vec3<W>& otherwise) {
+    const auto len = W::sqrt(dot(a, a));
+    const auto ok = W::greater(len, W::set1(floor));
+    const Vec3<W> u = scaled(a, W::div(W::set1(1.0f), W::max(len, W::set1(floor))));
+    return select<W>(ok, u, otherwise);
+}
+
+inline char* at(VertexOutput out, uint32_t i) {
+    return reinterpret_cast<char*>(out.data) + i * out.stride;
+}
+
+// SSE's memory side, which wider registers use a half at a time.
+
+// rows[r][c]: element c of row r (x.xyz, stretch0; y.xyz, stretch_x; normal.xyz, stretch_y;
+// origin.xyz, contact_gap) of four lanes' sections, each its table entry section[i] and the next
+// blended by weight: four rows per lane transposed.
+inline void transposed_rows(const SectionTransform* table, const uint32_t section[4], __m128 weight,
+                            __m128 rows[4][4]) {
+    alignas(16) float w[4];
+    _mm_store_ps(w, weight);
+    for (size_t i = 0; i < 4; ++i) {
+        const float* a = &table[section[i] & ~SweepRig::kLowerBone].x.x;
+        const __m128 wi = _mm_set1_ps(w[i]);
+        for (int r = 0; r < 4; ++r) {
+            const __m128 ra = _mm_loadu_ps(a + 4 * r), rb = _mm_loadu_ps(a + 4 * (kRows + r));
+            rows[r][i] = madd(wi, _mm_sub_ps(rb, ra), ra);
+        }
+    }
+    for (int r = 0; r < 4; ++r) _MM_TRANSPOSE4_PS(rows[r][0], rows[r][1], rows[r][2], rows[r][3]);
+}
+
+// The contact planes of four lanes' sections as lanes (x, y, z, w); false, leaving c alone,
+// where all four are zero (no flesh can cross them).
+inline bool transposed_contacts(const SectionTransform* table, const uint32_t section[4],
+                                __m128 c[4]) {
+    __m128 row[4];
+    for (size_t i = 0; i < 4; ++i)
+        row[i] = _mm_loadu_ps(&table[section[i] & ~SweepRig::kLowerBone].contact.x);
+    const __m128 any = _mm_or_ps(_mm_or_ps(row[0], row[1]), _mm_or_ps(row[2], row[3]));
+    if (_mm_movemask_ps(_mm_cmpneq_ps(any, _mm_setzero_ps())) == 0) return false;
+    _MM_TRANSPOSE4_PS(row[0], row[1], row[2], row[3]);
+    for (int k = 0; k < 4; ++k) c[k] = row[k];
+    return true;
+}
+
+// Lanes of `s` to elements local[0..3] of `out`, those in [first, end) only: four consecutive
+// elements as one block (the common case: limb vertices come in runs), others one by one.
+inline void scatter4(const Soa3& s, const uint32_t local[4], VertexOutput out, uint32_t first,
+                     uint32_t end) {
+    if (local[1] == local[0] + 1 && local[2] == local[0] + 2 && local[3] == local[0] + 3 &&
+        local[0] >= first && local[3] < end) {
+        store4(at(out, local[0]), out.stride, s);
+        return;
+    }
+    __m128 v[4] = {s.x, s.y, s.z, _mm_setzero_ps()};
+    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
+    for (size_t i = 0; i < 4; ++i)
+        if (local[i] >= first && local[i] < end) store3(at(out, local[i]), v[i]);
+}
+
+// Elements local[0..3] of `out` as lanes.
+inline Soa3 gather4(const uint32_t local[4], VertexOutput out) {
+    __m128 v[4];
+    for (int i = 0; i < 4; ++i) v[i] = load3(at(out, local[i]));
+    _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
+    return {v[0], v[1], v[2]};
+}
+
+template <class W>
+struct Io;
+
+template <>
+struct Io<Sse> {
+    static constexpr int kBlocks = 1;
+    // A field of the first block; `stride` floats on to the next block's.
+    static __m128 load(const float* p, size_t /*stride*/) { return _mm_load_ps(p); }
+    static void rows(const SectionTransform* table, const uint32_t* section, __m128 weight,
+                     __m128 rows[4][4]) {
+        transposed_rows(table, section, weight, rows);
+    }
+    static bool contacts(const SectionTransform* table, const uint32_t* section, __m128 c[4]) {
+        return transposed_contacts(table, section, c);
+    }
+    static void scatter(const Soa3& s, const uint32_t* const local[1], VertexOutput out,
+                        uint32_t first, uint32_t end) {
+        scatter4(s, local[0], out, first, end);
+    }
+    static Soa3 gather(const uint32_t* const local[1], VertexOutput out) {
+        return gather4(local[0], out);
+    }
+};
+
+// W::kLanes bound vertices, one per lane (the BoundBlocks' lanes, one block after another).
+template <class W>
+struct Bound {
+    Vec3<W> q;
+    typename W::V weight;
+    Vec3<W> normal;
+    typename W::V bits;  // the sections' bits (kLowerBone: the sign bit)
+    uint32_t section[W::kLanes];
+};
+
+// The vertices of Io<W>::kBlocks blocks, `stride` bytes apart.
+template <class W>
+Bound<W> load_bound(const SweepRig::BoundBlock& first, size_t stride) {
+    const size_t s = stride / sizeof(float);
+    Bound<W> v;
+    const auto load = [s](const float* p) { return Io<W>::load(p, s); };
+    v.q = {load(first.q[0]), load(first.q[1]), load(first.q[2])};
+    v.weight = load(first.weight);
+    v.normal = {load(first.normal[0]), load(first.normal[1]), load(first.normal[2])};
+    v.bits = load(reinterpret_cast<const float*>(first.section));
+    const char* block = reinterpret_cast<const char*>(&first);
+    for (int b = 0; b < Io<W>::kBlocks; ++b)
+        for (int i = 0; i < 4; ++i)
+            v.section[4 * b + i] =
+                reinterpret_cast<const SweepRig::BoundBlock*>(block + b * stride)->section[i];
+    return v;
+}
+
+// The lanes' interpolated sections and their posed positions and normals.
+template <class W>
+struct Lanes {
+    Vec3<W> x, y, normal, origin;
+    Vec3<W> p, n;
+};
+
+template <class W>
+Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
+    using V = typename W::V;
+    // rows[r][c]: element c of row r of the lanes' sections (transposed_rows).
+    V rows[4][4];
+    const uint32_t section = v.section[0] & ~SweepRig::kLowerBone;
+    uint32_t differ = 0;
+    for (int i = 1; i < W::kLanes; ++i) differ |= v.section[i] ^ section;
+    if (differ << 1 == 0) {
+        // One pair of sections for all lanes (the common case: a ring of vertices): each element
+        // broadcast instead of the rows transposed, the same arithmetic per lane.
+        const float* a = &table[section].x.x;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) {
+                const V ea = W::set1(a[4 * r + c]), eb = W::set1(a[4 * (kRows + r) + c]);
+                rows[r][c] = madd<W>(v.weight, W::sub(eb, ea), ea);
+            }
+    } else {
+        Io<W>::rows(table, v.section, v.weight, rows);
+    }
+    Lanes<W> l;
+    l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
+    l.normal = {rows[2][0], rows[2][1], rows[2][2]};
+    l.origin = {rows[3][0], rows[3][1], rows[3][2]};
+    const Vec3<W>& q = v.q;
+    const V stretch = W::max(madd<W>(rows[2][3], q.y, madd<W>(rows[1][3], q.x, rows[0][3])),
+                             W::set1(kMinStretch));
+    const Vec3<W> across = scaled(l.normal, stretch);
+    l.p = {madd<W>(q.z, across.x, madd<W>(q.y, l.y.x, madd<W>(q.x, l.x.x, l.origin.x))),
+           madd<W>(q.z, across.y, madd<W>(q.y, l.y.y, madd<W>(q.x, l.x.y, l.origin.y))),
+           madd<W>(q.z, across.z, madd<W>(q.y, l.y.z, madd<W>(q.x, l.x.z, l.origin.z)))};
+    l.n = cofactor_normal(l.x, l.y, across, v.normal);
+    // Pressed against the bisector plane: onto it, facing along its normal. A limb's sections
+    // share one plane (row 4, zero while no flesh can cross it), so it needs no interpolation.
+    // The lower bone's vertices (kLowerBone: the sign bit of the section's bits) keep to its
+    // other side.
+    V c[4];
+    if (!Io<W>::contacts(table, v.section, c)) return l;
+    const V side = W::bit_and(v.bits, W::set1(-0.0f));
+    const Vec3<W> contact = {W::bit_xor(c[0], side), W::bit_xor(c[1], side),
+                             W::bit_xor(c[2], side)};
+    const V depth = W::add(dot(contact, l.p), W::bit_xor(c[3], side)), n2 = dot(contact, contact);
+    const V pressed = W::bit_and(W::greater(depth, W::zero()), W::greater(n2, W::zero()));
+    if (W::any(pressed)) {
+        // Onto the plane, then contact_gap (rows[3][3]) further back.
+        const V safe = W::max(n2, W::set1(1e-30f));
+        const V push =
+            W::bit_and(pressed, W::add(W::div(depth, safe), W::div(rows[3][3], W::sqrt(safe))));
+        l.p = minus(l.p, scaled(contact, push));
+        l.n = select<W>(pressed, unit_or(contact, 0.0f, l.n), l.n);
+    }
+    return l;
+}
+
+// Blocks [0, count) of `blocks`, count a multiple of Io<W>::kBlocks (blend_sections' contract).
+template <class W>
+void blend_section_blocks(const SectionTransform* table, const SweepRig::BoundBlock* blocks,
+                          size_t count, uint32_t first, uint32_t end, VertexOutput out_positions,
+                          VertexOutput out_normals) {
+    constexpr int kBlocks = Io<W>::kBlocks;
+    for (size_t b = 0; b + kBlocks <= count; b += kBlocks) {
+        const Lanes<W> l = blend(table, load_bound<W>(blocks[b], sizeof(SweepRig::BoundBlock)));
+        const uint32_t* local[kBlocks];
+        for (int k = 0; k < kBlocks; ++k) local[k] = blocks[b + k].local;
+        Io<W>::scatter(l.p, local, out_positions, first, end);
+        if (out_normals.data) Io<W>::scatter(l.n, local, out_normals, first, end);
+    }
+}
+
+// The same for seam blocks (blend_seams' contract).
+template <class W>
+void blend_seam_blocks(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
+                       size_t count, uint32_t first, uint32_t end, VertexOutput out_positions,
+                       VertexOutput out_normals) {
+    using V = typename W::V;
+    constexpr int kBlocks = Io<W>::kBlocks;
+    constexpr size_t kStride = sizeof(SweepRig::SeamBlock);
+    const Vec3<W> zero = {W::zero(), W::zero(), W::zero()};
+    const auto load = [](const float* p) { return Io<W>::load(p, kStride / sizeof(float)); };
+    for (size_t b = 0; b + kBlocks <= count; b += kBlocks) {
+        const SweepRig::SeamBlock& block = blocks[b];
+        // Lanes outside the range (a block across a job's edge) read an element inside it: the
+        // element they name may be another job's to write.
+        uint32_t inside[kBlocks][4];
+        const uint32_t* local[kBlocks];
+        const uint32_t* inside_local[kBlocks];
+        for (int k = 0; k < kBlocks; ++k) {
+            const uint32_t* l = blocks[b + k].bound.local;
+            uint32_t some = l[3];
+            for (int i = 3; i >= 0; --i)
+                if (l[i] >= first && l[i] < end) some = l[i];
+            for (int i = 0; i < 4; ++i) inside[k][i] = l[i] >= first && l[i] < end ? l[i] : some;
+            local[k] = l, inside_local[k] = inside[k];
+        }
+        const Lanes<W> l = blend(table, load_bound<W>(block.bound, kStride));
+        const V w = load(block.seam);
+        // About the ellipse's center: along its axis and radius linearly, around it by the
+        // shorter turn, so that the surface keeps its girth across the band.
+        const Vec3<W> center = plus(
+            l.origin, plus(scaled(l.x, load(block.center_x)), scaled(l.y, load(block.center_y))));
+        const Vec3<W> axis = unit_or(l.normal, 0.0f, zero);
+        const Vec3<W> from = minus(Io<W>::gather(inside_local, out_positions), center);
+        const Vec3<W> to = minus(l.p, center);
+        const V a0 = dot(from, axis), a1 = dot(to, axis);
+        const Vec3<W> e0 = minus(from, scaled(axis, a0)), e1 = minus(to, scaled(axis, a1));
+        const V r0 = W::sqrt(dot(e0, e0)), r1 = W::sqrt(dot(e1, e1));
+        const V tiny = W::set1(1e-20f), one = W::set1(1.0f);
+        const Vec3<W> around = unit_or(lerp(scaled(e0, W::div(one, W::max(r0, tiny))),
+                                            scaled(e1, W::div(one, W::max(r1, tiny))), w),
+                                       1e-6f, zero);
+        const Vec3<W> p = plus(
+            center, plus(scaled(axis, lerp<W>(a0, a1, w)), scaled(around, lerp<W>(r0, r1, w))));
+        Io<W>::scatter(p, local, out_positions, first, end);
+        if (out_normals.data)
+            Io<W>::scatter(
+                unit_or(lerp(Io<W>::gather(inside_local, out_normals), l.n, w), 1e-20f, l.n), local,
+                out_normals, first, end);
+    }
+}
+
+}  // namespace
+}  // namespace sweepskin::detail
+
+#endif  // __SSE2__
