@@ -1,7 +1,7 @@
 #version 430 core
 // The sweep of the limb vertices (Hyun et al. §4.6), one invocation per bound vertex, after
-// skin.comp has written every vertex: the GPU twin of section_blend.cpp (blend_section) and of
-// sweep_deformer.cpp's seam blend, which it must match. The posed sections themselves come from
+// skin.comp has written every vertex: the GPU twin of runtime/src/section_kernels.h (blend and
+// the seam blend), which it must match. The posed sections themselves come from
 // the CPU (update_sweep), so the sweep's geometry lives in one place. Buffer layouts are the
 // structs of runtime/gpu/src/layout.h.
 

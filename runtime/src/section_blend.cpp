@@ -63,37 +63,52 @@ void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, gl
 
 #if defined(__SSE2__)
 
-#if defined(SWEEPSKIN_AVX_KERNELS)
 namespace {
+
+#if defined(SWEEPSKIN_AVX_KERNELS)
 const bool kAvx = __builtin_cpu_supports("avx");  // once, at load time: no check per frame
-}  // namespace
 #endif
 
-SWEEPSKIN_FLATTEN void blend_sections(const SectionTransform* table,
-                                      const SweepRig::BoundBlock* blocks, size_t count,
-                                      uint32_t first, uint32_t end, VertexOutput out_positions,
-                                      VertexOutput out_normals) {
+template <class Block>
+using Kernel = void (*)(const SectionTransform*, const Block*, size_t, uint32_t, uint32_t,
+                        VertexOutput, VertexOutput);
+
+// Pairs of blocks eight lanes wide where the CPU has AVX, the rest (or all) four lanes wide.
+template <class Block>
+void run_blocks(Kernel<Block> pairs_avx, Kernel<Block> blocks_sse, const SectionTransform* table,
+                const Block* blocks, size_t count, uint32_t first, uint32_t end,
+                VertexOutput out_positions, VertexOutput out_normals) {
 #if defined(SWEEPSKIN_AVX_KERNELS)
     if (kAvx) {
         const size_t pairs = count / 2;
-        blend_section_pairs_avx(table, blocks, pairs, first, end, out_positions, out_normals);
+        pairs_avx(table, blocks, pairs, first, end, out_positions, out_normals);
         blocks += 2 * pairs, count -= 2 * pairs;
     }
+#else
+    (void)pairs_avx;
 #endif
-    blend_section_blocks<Sse>(table, blocks, count, first, end, out_positions, out_normals);
+    blocks_sse(table, blocks, count, first, end, out_positions, out_normals);
 }
 
-SWEEPSKIN_FLATTEN void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
-                                   size_t count, uint32_t first, uint32_t end,
-                                   VertexOutput out_positions, VertexOutput out_normals) {
-#if defined(SWEEPSKIN_AVX_KERNELS)
-    if (kAvx) {
-        const size_t pairs = count / 2;
-        blend_seam_pairs_avx(table, blocks, pairs, first, end, out_positions, out_normals);
-        blocks += 2 * pairs, count -= 2 * pairs;
-    }
+#if !defined(SWEEPSKIN_AVX_KERNELS)
+constexpr Kernel<SweepRig::BoundBlock> blend_section_pairs_avx = nullptr;
+constexpr Kernel<SweepRig::SeamBlock> blend_seam_pairs_avx = nullptr;
 #endif
-    blend_seam_blocks<Sse>(table, blocks, count, first, end, out_positions, out_normals);
+
+}  // namespace
+
+void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
+                    uint32_t first, uint32_t end, VertexOutput out_positions,
+                    VertexOutput out_normals) {
+    run_blocks<SweepRig::BoundBlock>(blend_section_pairs_avx, blend_section_blocks<Sse>, table,
+                                     blocks, count, first, end, out_positions, out_normals);
+}
+
+void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* blocks, size_t count,
+                 uint32_t first, uint32_t end, VertexOutput out_positions,
+                 VertexOutput out_normals) {
+    run_blocks<SweepRig::SeamBlock>(blend_seam_pairs_avx, blend_seam_blocks<Sse>, table, blocks,
+                                    count, first, end, out_positions, out_normals);
 }
 
 #else  // portable scalar fallback: the same arithmetic one vertex at a time

@@ -252,9 +252,10 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
 
 // Blocks [0, count) of `blocks`, count a multiple of Io<W>::kBlocks (blend_sections' contract).
 template <class W>
-void blend_section_blocks(const SectionTransform* table, const SweepRig::BoundBlock* blocks,
-                          size_t count, uint32_t first, uint32_t end, VertexOutput out_positions,
-                          VertexOutput out_normals) {
+SWEEPSKIN_FLATTEN void blend_section_blocks(const SectionTransform* table,
+                                            const SweepRig::BoundBlock* blocks, size_t count,
+                                            uint32_t first, uint32_t end,
+                                            VertexOutput out_positions, VertexOutput out_normals) {
     constexpr int kBlocks = Io<W>::kBlocks;
     for (size_t b = 0; b + kBlocks <= count; b += kBlocks) {
         const Lanes<W> l = blend(table, load_bound<W>(blocks[b], sizeof(SweepRig::BoundBlock)));
@@ -267,9 +268,10 @@ void blend_section_blocks(const SectionTransform* table, const SweepRig::BoundBl
 
 // The same for seam blocks (blend_seams' contract).
 template <class W>
-void blend_seam_blocks(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
-                       size_t count, uint32_t first, uint32_t end, VertexOutput out_positions,
-                       VertexOutput out_normals) {
+SWEEPSKIN_FLATTEN void blend_seam_blocks(const SectionTransform* table,
+                                         const SweepRig::SeamBlock* blocks, size_t count,
+                                         uint32_t first, uint32_t end, VertexOutput out_positions,
+                                         VertexOutput out_normals) {
     using V = typename W::V;
     constexpr int kBlocks = Io<W>::kBlocks;
     constexpr size_t kStride = sizeof(SweepRig::SeamBlock);

@@ -1,5 +1,6 @@
 // Internal to the runtime: the SSE2 building blocks of the vertex kernels (skinning.cpp,
-// section_blend.cpp): four vertices per step in structure-of-arrays form, one per lane.
+// section_kernels.h): four vertices per step in structure-of-arrays form, one per lane, and the
+// lane traits (Sse) through which the sweep's kernels are written for any width.
 #pragma once
 
 #include <cstddef>
@@ -18,11 +19,12 @@ constexpr size_t kFloat3 = 3 * sizeof(float);  // a packed float3 stream's strid
 // a helper (a debug build inlines nothing) must never stand in for the SSE2 one elsewhere.
 namespace {
 
-// Each kernel is compiled a second time for AVX and picked at load time (an ifunc; GCC and
-// Clang on glibc) where the CPU has it: the VEX encoding's three-operand forms and unaligned
+// Each skinning kernel is compiled a second time for AVX and picked at load time (an ifunc; GCC
+// and Clang on glibc) where the CPU has it: the VEX encoding's three-operand forms and unaligned
 // memory operands remove the register copies and separate loads that two-operand SSE needs
 // (about +10% here). AVX alone has no FMA, so both versions round identically. flatten inlines
-// every helper, which GCC's size heuristics otherwise leave as calls in these large kernels.
+// every helper, which GCC's size heuristics otherwise leave as calls in these large kernels
+// (SWEEPSKIN_FLATTEN alone: the sweep's kernels, which pick their width themselves).
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__GLIBC__)
 #define SWEEPSKIN_KERNEL __attribute__((target_clones("avx", "default"), flatten))
 #elif defined(__GNUC__)
