@@ -127,6 +127,23 @@ void crowd_frames(benchmark::State& state, const Asset* a, Mode mode, bool all_t
                            benchmark::Counter::kIsRate);
 }
 
+// The per-character part of a sweep frame that does not depend on the vertex count: posing each
+// limb and its table of sections (update_sweep), after the joints (update_matrices, not timed).
+void section_tables(benchmark::State& state, const Asset* a) {
+    if (!a) {
+        state.SkipWithError("cannot load or bake the character");
+        return;
+    }
+    Character c = make_crowd(*a, 1, Mode::sweep)[0];
+    frame(*a, c, Mode::sweep);
+    for (auto _ : state) {
+        sweepskin::update_sweep(a->asset, a->rig, c.pose, c.state);
+        benchmark::DoNotOptimize(c.state.sections.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["sections"] = double(c.state.sections.size());
+}
+
 // BM_<character>Crowd[AllThreads]_<deformer>/<characters>, registered for every character,
 // deformer and threading.
 const bool registered = [] {
@@ -157,6 +174,11 @@ const bool registered = [] {
                 b->Arg(c.small)->Arg(c.large)->Unit(benchmark::kMicrosecond);
                 if (all_threads) b->UseRealTime();
             }
+    for (const Crowds& c : characters)
+        benchmark::RegisterBenchmark(
+            (std::string("BM_") + c.name + "SectionTables").c_str(),
+            [asset = c.asset](benchmark::State& s) { section_tables(s, asset()); })
+            ->Unit(benchmark::kMicrosecond);
     return true;
 }();
 

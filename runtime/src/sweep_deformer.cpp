@@ -44,7 +44,8 @@ struct PlanePoint {
 
 // Rest arc length of table entry k.
 float section_s(const Limb& limb, uint32_t k) {
-    return limb.s_begin + (limb.s_end - limb.s_begin) * float(k) / float(kSectionsPerLimb - 1);
+    constexpr float kStep = 1.0f / float(kSectionsPerLimb - 1);
+    return limb.s_begin + (limb.s_end - limb.s_begin) * (float(k) * kStep);
 }
 
 // Where the "muscle" control acts: 0 at the joints, 1 in the middle of each bone.
@@ -105,6 +106,13 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
         gap = kContactGap * limb.hinge_offset;
     }
     const SectionSampler sampler(limb, pose);
+    // In the fan, the unit m from the hinge line toward a plane's origin (perpendicular to the
+    // line) is that origin's offset from the line over its length, which the fan's turn keeps.
+    const glm::vec3 fan_start = pose.joint[1] - pose.fan_half_length * pose.dir[0];
+    const glm::vec3 offset = fan_start - pose.hinge;
+    const float offset_length =
+        glm::length(offset - glm::dot(offset, pose.bend_axis) * pose.bend_axis);
+    const float to_unit = offset_length > 0.0f ? 1.0f / offset_length : 0.0f;
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
         const float s = section_s(limb, k);
         SectionFrame f = sampler.at(s);
@@ -127,7 +135,7 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
             // The distance from the hinge line is linear across the plane: along the unit m in
             // the plane perpendicular to the hinge, from the hinge toward the skeleton.
             const glm::vec3 h = f.origin - pose.hinge;
-            const glm::vec3 m = glm::normalize(h - glm::dot(h, pose.bend_axis) * pose.bend_axis);
+            const glm::vec3 m = to_unit * (h - glm::dot(h, pose.bend_axis) * pose.bend_axis);
             t.stretch0 = f.turn_rate * glm::dot(t.origin - pose.hinge, m);
             t.stretch_x = f.turn_rate * glm::dot(t.x, m);
             t.stretch_y = f.turn_rate * glm::dot(t.y, m);
