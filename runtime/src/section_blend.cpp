@@ -1,6 +1,6 @@
 // The sweep's vertex kernels (section_kernels.h) at SSE's width, or AVX's where the CPU has it,
-// and the scalar forms of the same arithmetic for one vertex at a time (the rig's binding, the
-// volume option, inspection, and CPUs without SSE2).
+// and the same formulas in scalar form, one vertex at a time (the rig's binding, the volume
+// option, inspection, and CPUs without SSE2; their roundings differ from the kernels').
 #include "section_blend.h"
 
 #include <algorithm>
@@ -67,6 +67,7 @@ namespace {
 
 #if defined(SWEEPSKIN_AVX_KERNELS)
 const bool kAvx = __builtin_cpu_supports("avx");  // once, at load time: no check per frame
+bool wide = kAvx;
 #endif
 
 template <class Block>
@@ -79,7 +80,7 @@ void run_blocks(Kernel<Block> pairs_avx, Kernel<Block> blocks_sse, const Section
                 const Block* blocks, size_t count, uint32_t first, uint32_t end,
                 VertexOutput out_positions, VertexOutput out_normals) {
 #if defined(SWEEPSKIN_AVX_KERNELS)
-    if (kAvx) {
+    if (wide) {
         const size_t pairs = count / 2;
         pairs_avx(table, blocks, pairs, first, end, out_positions, out_normals);
         blocks += 2 * pairs, count -= 2 * pairs;
@@ -97,6 +98,22 @@ constexpr Kernel<SweepRig::SeamBlock> blend_seam_pairs_avx = nullptr;
 
 }  // namespace
 
+void set_kernel_lanes(int lanes) {
+#if defined(SWEEPSKIN_AVX_KERNELS)
+    wide = kAvx && lanes == 8;
+#else
+    (void)lanes;
+#endif
+}
+
+int kernel_lanes() {
+#if defined(SWEEPSKIN_AVX_KERNELS)
+    return wide ? 8 : 4;
+#else
+    return 4;
+#endif
+}
+
 void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
                     uint32_t first, uint32_t end, VertexOutput out_positions,
                     VertexOutput out_normals) {
@@ -111,7 +128,12 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
                                     count, first, end, out_positions, out_normals);
 }
 
-#else  // portable scalar fallback: the same arithmetic one vertex at a time
+#else  // portable scalar fallback: the same formulas one vertex at a time
+
+void set_kernel_lanes(int) {}
+int kernel_lanes() {
+    return 1;
+}
 
 namespace {
 
@@ -128,6 +150,22 @@ SweepRig::BoundVertex lane_vertex(const SweepRig::BoundBlock& b, int lane) {
 }
 
 }  // namespace
+
+void set_kernel_lanes(int lanes) {
+#if defined(SWEEPSKIN_AVX_KERNELS)
+    wide = kAvx && lanes == 8;
+#else
+    (void)lanes;
+#endif
+}
+
+int kernel_lanes() {
+#if defined(SWEEPSKIN_AVX_KERNELS)
+    return wide ? 8 : 4;
+#else
+    return 4;
+#endif
+}
 
 void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
                     uint32_t first, uint32_t end, VertexOutput out_positions,

@@ -20,9 +20,16 @@ SectionTransform interpolate_section(const SectionTransform* table, const SweepR
 glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
                    bool* pressed = nullptr);
 
-// Both: the posed position of v on t and its normal, unit (one vertex of blend_sections).
+// Both: the posed position of v on t and its normal, unit (blend_sections' formulas for one
+// vertex, in scalar arithmetic).
 void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
                    glm::vec3* n);
+
+// The lanes blend_sections and blend_seams use: 8 where the CPU has AVX (the default), else 4
+// (1 without SSE2); asking for 8 without AVX keeps 4. For tests comparing the widths: set it
+// while no job runs.
+void set_kernel_lanes(int lanes);
+int kernel_lanes();
 
 // Moves the swept vertices of `count` blocks onto the posed sections of `table` (all limbs'),
 // writing positions (and normals, if out_normals.data) at the elements their locals name, those

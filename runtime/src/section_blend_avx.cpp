@@ -22,12 +22,10 @@ struct Avx {
     static V div(V a, V b) { return _mm256_div_ps(a, b); }
     static V sqrt(V a) { return _mm256_sqrt_ps(a); }
     static V max(V a, V b) { return _mm256_max_ps(a, b); }
-    // The predicates of SSE's cmpgt, cmplt and cmpneq.
+    // The predicates of SSE's cmpgt and cmplt.
     static V greater(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
     static V less(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
-    static V not_equal(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ); }
     static V bit_and(V a, V b) { return _mm256_and_ps(a, b); }
-    static V bit_or(V a, V b) { return _mm256_or_ps(a, b); }
     static V bit_xor(V a, V b) { return _mm256_xor_ps(a, b); }
     static V select(V mask, V a, V b) {
         return _mm256_or_ps(_mm256_and_ps(mask, a), _mm256_andnot_ps(mask, b));

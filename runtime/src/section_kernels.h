@@ -241,16 +241,17 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     const V pressed = W::bit_and(W::greater(depth, W::zero()), W::greater(n2, W::zero()));
     if (W::any(pressed)) {
         // Onto the plane, then contact_gap (rows[3][3]) further back.
+        // Selected rather than pushed by zero elsewhere, which could turn a -0 into +0 and make
+        // a lane's bits depend on its neighbours.
         const V safe = W::max(n2, W::set1(1e-30f));
-        const V push =
-            W::bit_and(pressed, W::add(W::div(depth, safe), W::div(rows[3][3], W::sqrt(safe))));
-        l.p = minus(l.p, scaled(contact, push));
+        const V push = W::add(W::div(depth, safe), W::div(rows[3][3], W::sqrt(safe)));
+        l.p = select<W>(pressed, minus(l.p, scaled(contact, push)), l.p);
         l.n = select<W>(pressed, unit_or(contact, 0.0f, l.n), l.n);
     }
     return l;
 }
 
-// Blocks [0, count) of `blocks`, count a multiple of Io<W>::kBlocks (blend_sections' contract).
+// blend_sections over blocks [0, count) of `blocks`, count a multiple of Io<W>::kBlocks.
 template <class W>
 SWEEPSKIN_FLATTEN void blend_section_blocks(const SectionTransform* table,
                                             const SweepRig::BoundBlock* blocks, size_t count,
@@ -266,7 +267,7 @@ SWEEPSKIN_FLATTEN void blend_section_blocks(const SectionTransform* table,
     }
 }
 
-// The same for seam blocks (blend_seams' contract).
+// blend_seams over seam blocks [0, count), count a multiple of Io<W>::kBlocks.
 template <class W>
 SWEEPSKIN_FLATTEN void blend_seam_blocks(const SectionTransform* table,
                                          const SweepRig::SeamBlock* blocks, size_t count,
@@ -279,17 +280,21 @@ SWEEPSKIN_FLATTEN void blend_seam_blocks(const SectionTransform* table,
     const auto load = [](const float* p) { return Io<W>::load(p, kStride / sizeof(float)); };
     for (size_t b = 0; b + kBlocks <= count; b += kBlocks) {
         const SweepRig::SeamBlock& block = blocks[b];
-        // Lanes outside the range (a block across a job's edge) read an element inside it: the
-        // element they name may be another job's to write.
+        // Lanes outside the range (blocks across a job's edge) read an element inside it: the
+        // element they name may be another job's to write. Blocks with no lane inside are left.
+        const auto in_range = [first, end](uint32_t i) { return i >= first && i < end; };
+        bool any = false;
+        uint32_t some = 0;
+        for (int k = 0; k < kBlocks; ++k)
+            for (uint32_t i : blocks[b + k].bound.local)
+                if (in_range(i)) any = true, some = i;
+        if (!any) continue;
         uint32_t inside[kBlocks][4];
         const uint32_t* local[kBlocks];
         const uint32_t* inside_local[kBlocks];
         for (int k = 0; k < kBlocks; ++k) {
             const uint32_t* l = blocks[b + k].bound.local;
-            uint32_t some = l[3];
-            for (int i = 3; i >= 0; --i)
-                if (l[i] >= first && l[i] < end) some = l[i];
-            for (int i = 0; i < 4; ++i) inside[k][i] = l[i] >= first && l[i] < end ? l[i] : some;
+            for (int i = 0; i < 4; ++i) inside[k][i] = in_range(l[i]) ? l[i] : some;
             local[k] = l, inside_local[k] = inside[k];
         }
         const Lanes<W> l = blend(table, load_bound<W>(block.bound, kStride));

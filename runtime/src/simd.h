@@ -53,9 +53,7 @@ struct Sse {
     static V max(V a, V b) { return _mm_max_ps(a, b); }
     static V greater(V a, V b) { return _mm_cmpgt_ps(a, b); }
     static V less(V a, V b) { return _mm_cmplt_ps(a, b); }
-    static V not_equal(V a, V b) { return _mm_cmpneq_ps(a, b); }
     static V bit_and(V a, V b) { return _mm_and_ps(a, b); }
-    static V bit_or(V a, V b) { return _mm_or_ps(a, b); }
     static V bit_xor(V a, V b) { return _mm_xor_ps(a, b); }
     static V select(V mask, V a, V b) {
         return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));

@@ -465,6 +465,9 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
 
 void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,
                            size_t limb_index, uint32_t rows, uint32_t columns, TriangleMesh& out) {
+    if (limb_index >= asset.limbs.size() || limb_index >= rig.rest_limbs.size() ||
+        (limb_index + 1) * kSectionsPerLimb > state.sections.size() || rows < 1 || columns < 3)
+        return;
     const Limb& limb = asset.limbs[limb_index];
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
     const size_t first = out.positions.size();

@@ -177,7 +177,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
 // table `state` poses it: tessellate_surface's rows x columns grid at the bind pose, each point
 // bound like a limb vertex and moved by the same two-section blend, so that it shows what the
 // sweep does under the detail (the contact plane of an acute bend included). For inspection,
-// not per frame: it allocates.
+// not per frame: it allocates. Appends nothing for a limb the asset, rig or state lacks, or with
+// rows < 1 or columns < 3.
 void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,
                            size_t limb, uint32_t rows, uint32_t columns, TriangleMesh& out);
 

@@ -1,0 +1,129 @@
+// The sweep's vertex kernels at their widths: eight lanes (AVX) and four (SSE2) give the same bits,
+// and the scalar formulas (the fallback without SSE2) agree with them, on a synthetic character
+// bent far enough that the contact plane presses its elbows, twisted, scaled and volume-keeping.
+#include "section_blend.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "sweepskin/baker/bake.h"
+#include "sweepskin/sweep_deformer.h"
+#include "synthetic_character.h"
+
+namespace sweepskin {
+namespace {
+
+struct Posed {
+    SweepAsset asset;
+    SweepRig rig;
+    ScenePose pose;
+    SweepState state;
+};
+
+// The synthetic humanoid with its elbows bent 165 degrees, its left wrist twisted, its right arm
+// scaled, keeping volume.
+Posed posed_character() {
+    Posed p;
+    baker::BakeReport report;
+    std::string error;
+    EXPECT_TRUE(baker::bake(testing::make_character(), {}, &p.asset, &report, &error)) << error;
+    p.rig = make_sweep_rig(p.asset);
+    const Scene& scene = p.asset.scene;
+    p.pose = make_pose(scene);
+    set_bind_pose(scene, p.pose);
+    const auto rotate = [&](const char* joint, glm::vec3 axis, float degrees) {
+        Transform& t = p.pose.locals[scene.skeleton.find(joint)];
+        t.rotation = t.rotation * glm::angleAxis(glm::radians(degrees), axis);
+    };
+    rotate("lowerarm.l", glm::vec3(0, 0, 1), 165.0f);
+    rotate("lowerarm.r", glm::vec3(0, 0, 1), -165.0f);
+    rotate("hand.l", glm::vec3(1, 0, 0), 120.0f);
+    update_matrices(scene, p.pose);
+    p.state = make_sweep_state(p.asset);
+    p.state.keep_volume = true;
+    p.state.controls[1] = {1.2f, 1.0f, 0.9f, 0.3f};
+    update_sweep(p.asset, p.rig, p.pose, p.state);
+    return p;
+}
+
+struct Output {
+    std::vector<glm::vec3> positions, normals;
+};
+
+// Every primitive, as jobs over `parts` ranges each (cutting blocks of four apart).
+Output deform(const Posed& p, size_t parts) {
+    Output out;
+    out.positions.resize(vertex_count(p.asset.scene));
+    out.normals.resize(out.positions.size());
+    size_t first = 0;
+    for (size_t i = 0; i < p.asset.scene.instances.size(); ++i) {
+        const Mesh& mesh = p.asset.scene.meshes[p.asset.scene.instances[i].mesh];
+        for (size_t prim = 0; prim < mesh.primitives.size(); ++prim) {
+            const size_t n = mesh.primitives[prim].positions.size();
+            for (size_t part = 0; part < parts; ++part) {
+                SweepJob job;
+                job.asset = &p.asset, job.rig = &p.rig, job.pose = &p.pose, job.state = &p.state;
+                job.instance = i, job.primitive = prim;
+                job.first = n * part / parts, job.count = n * (part + 1) / parts - job.first;
+                job.out_positions = {&out.positions[first].x};
+                job.out_normals = {&out.normals[first].x};
+                EXPECT_TRUE(job.run());
+            }
+            first += n;
+        }
+    }
+    return out;
+}
+
+TEST(SectionKernels, EightAndFourLanesGiveTheSameBits) {
+    const Posed p = posed_character();
+    bool pressed = false;
+    for (const LimbPose& limb : p.state.limbs) pressed |= limb.hinge_inside;
+    ASSERT_TRUE(pressed) << "the elbows should be bent past where the fan fits";
+    detail::set_kernel_lanes(8);
+    if (detail::kernel_lanes() != 8) GTEST_SKIP() << "this CPU has no AVX: only four lanes run";
+    const Output wide = deform(p, 1), wide_split = deform(p, 7);
+    detail::set_kernel_lanes(4);
+    const Output narrow = deform(p, 1), narrow_split = deform(p, 5);
+    detail::set_kernel_lanes(8);
+    for (size_t v = 0; v < wide.positions.size(); ++v) {
+        for (const Output* o : {&wide_split, &narrow, &narrow_split}) {
+            ASSERT_EQ(std::memcmp(&o->positions[v], &wide.positions[v], sizeof(glm::vec3)), 0) << v;
+            ASSERT_EQ(std::memcmp(&o->normals[v], &wide.normals[v], sizeof(glm::vec3)), 0) << v;
+        }
+    }
+}
+
+TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
+    const Posed p = posed_character();
+    const Output kernels = deform(p, 1);
+    std::vector<size_t> offsets;  // per binding (instance, primitive): its first output vertex
+    size_t total = 0;
+    for (const MeshInstance& inst : p.asset.scene.instances)
+        for (const Primitive& prim : p.asset.scene.meshes[inst.mesh].primitives)
+            offsets.push_back(total), total += prim.positions.size();
+    size_t compared = 0;
+    for (size_t b = 0; b < p.rig.primitives.size(); ++b) {
+        const SweepRig::Binding& binding = p.rig.primitives[b];
+        for (uint32_t i = 0; i < binding.swept_count; ++i) {
+            uint32_t local;
+            const SweepRig::BoundVertex v = swept_vertex(binding, i, &local);
+            glm::vec3 position, normal;
+            detail::blend_section(detail::interpolate_section(p.state.sections.data(), v), v,
+                                  &position, &normal);
+            const size_t out = offsets[b] + local;
+            ASSERT_LT(glm::distance(position, kernels.positions[out]), 1e-6f * p.asset.height) << i;
+            ASSERT_LT(glm::distance(normal, kernels.normals[out]), 1e-5f) << i;
+            ++compared;
+        }
+    }
+    EXPECT_GT(compared, 1000u);
+}
+
+}  // namespace
+}  // namespace sweepskin
