@@ -151,22 +151,6 @@ SweepRig::BoundVertex lane_vertex(const SweepRig::BoundBlock& b, int lane) {
 
 }  // namespace
 
-void set_kernel_lanes(int lanes) {
-#if defined(SWEEPSKIN_AVX_KERNELS)
-    wide = kAvx && lanes == 8;
-#else
-    (void)lanes;
-#endif
-}
-
-int kernel_lanes() {
-#if defined(SWEEPSKIN_AVX_KERNELS)
-    return wide ? 8 : 4;
-#else
-    return 4;
-#endif
-}
-
 void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
                     uint32_t first, uint32_t end, VertexOutput out_positions,
                     VertexOutput out_normals) {
