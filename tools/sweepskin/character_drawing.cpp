@@ -63,9 +63,9 @@ void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& ove
             mesh_.clear();
             for (size_t l = 0; l < asset.limbs.size(); ++l) {
                 const Limb& limb = asset.limbs[l];
-                if (base) {
-                    tessellate_surface(limb, state.limbs[l], nullptr, kSurfaceRows, kSurfaceColumns,
-                                       mesh_);
+                if (base) {  // as the sweep poses it: controls and the contact plane included
+                    tessellate_posed_base(asset, character.rig(), state, l, kSurfaceRows,
+                                          kSurfaceColumns, mesh_);
                     continue;
                 }
                 for (const KeyEllipsoid& key : limb.keys)

@@ -77,6 +77,7 @@ class PosedCharacter {
     const ScenePose& pose() const { return pose_; }
     SweepState& state() { return state_; }  // shape controls: edit, then pose_at
     const SweepState& state() const { return state_; }
+    const SweepRig& rig() const { return rig_; }  // baked assets only
     int32_t clip() const { return clip_; }
     void set_clip(int32_t clip) { clip_ = clip; }
     // Limb motions applied after the options' (the viewer's twists).
