@@ -16,7 +16,11 @@ execute_process(COMMAND "${NM}" --defined-only --extern-only "${avx}"
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "${NM} could not read ${avx}")
 endif()
-string(REGEX REPLACE "[^\n]*_pairs_avx[^\n]*\n?" "" others "${symbols}")
-if(NOT others STREQUAL "")
-  message(FATAL_ERROR "section_blend_avx.cpp defines more than its two kernels:\n${others}")
+# Code only (nm's T and W): data such as a sanitizer build's DW.ref.__gxx_personality_v0 is no
+# instruction set's.
+string(REGEX MATCHALL "[^\n]* [TW] [^\n]*" code "${symbols}")
+list(FILTER code EXCLUDE REGEX "_pairs_avx")
+if(code)
+  list(JOIN code "\n" listed)
+  message(FATAL_ERROR "section_blend_avx.cpp defines more than its two kernels:\n${listed}")
 endif()
