@@ -141,14 +141,6 @@ float* at(VertexOutput out, uint32_t i) {
     return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
 }
 
-// Lane `lane` of a block as a bound vertex.
-SweepRig::BoundVertex lane_vertex(const SweepRig::BoundBlock& b, int lane) {
-    SweepRig::BoundVertex v;
-    for (int c = 0; c < 3; ++c) v.q[c] = b.q[c][lane], v.normal[c] = b.normal[c][lane];
-    v.weight = b.weight[lane], v.section = b.section[lane];
-    return v;
-}
-
 }  // namespace
 
 void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
@@ -158,7 +150,7 @@ void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* b
         for (int lane = 0; lane < 4; ++lane) {
             const uint32_t local = blocks[b].local[lane];
             if (local < first || local >= end) continue;
-            const SweepRig::BoundVertex v = lane_vertex(blocks[b], lane);
+            const SweepRig::BoundVertex v = blocks[b].vertex(uint32_t(lane));
             glm::vec3 p, n;
             blend_section(interpolate_section(table, v), v, &p, &n);
             std::memcpy(at(out_positions, local), &p.x, kFloat3);
@@ -176,7 +168,7 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
             // A spare lane repeats the previous one, which has written its result already.
             if (local < first || local >= end || (lane > 0 && local == block.bound.local[lane - 1]))
                 continue;
-            const SweepRig::BoundVertex v = lane_vertex(block.bound, lane);
+            const SweepRig::BoundVertex v = block.bound.vertex(uint32_t(lane));
             const float seam = block.seam[lane];
             const SectionTransform t = interpolate_section(table, v);
             glm::vec3 p, n;

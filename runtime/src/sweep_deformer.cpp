@@ -221,25 +221,15 @@ void set_seam_vertex(SweepRig::Binding& b, uint32_t i, const SweepRig::SeamVerte
 }  // namespace
 
 SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local) {
-    const SweepRig::BoundBlock& block = b.swept[i / 4];
-    const uint32_t lane = i % 4;
-    SweepRig::BoundVertex v;
-    for (int c = 0; c < 3; ++c) v.q[c] = block.q[c][lane], v.normal[c] = block.normal[c][lane];
-    v.weight = block.weight[lane], v.section = block.section[lane];
-    *local = block.local[lane];
-    return v;
+    *local = b.swept[i / 4].local[i % 4];
+    return b.swept[i / 4].vertex(i % 4);
 }
 
 SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i) {
     const SweepRig::SeamBlock& block = b.seams[i / 4];
     const uint32_t lane = i % 4;
-    SweepRig::SeamVertex v;
-    for (int c = 0; c < 3; ++c)
-        v.bound.q[c] = block.bound.q[c][lane], v.bound.normal[c] = block.bound.normal[c][lane];
-    v.bound.weight = block.bound.weight[lane], v.bound.section = block.bound.section[lane];
-    v.local = block.bound.local[lane];
-    v.seam = block.seam[lane], v.center_x = block.center_x[lane], v.center_y = block.center_y[lane];
-    return v;
+    return {block.bound.vertex(lane), block.bound.local[lane], block.seam[lane],
+            block.center_x[lane], block.center_y[lane]};
 }
 
 SweepRig make_sweep_rig(const SweepAsset& asset) {

@@ -92,6 +92,13 @@ struct SweepRig {
         float normal[3][4];
         uint32_t section[4];
         uint32_t local[4];
+
+        BoundVertex vertex(uint32_t lane) const {
+            BoundVertex v;
+            for (int c = 0; c < 3; ++c) v.q[c] = q[c][lane], v.normal[c] = normal[c][lane];
+            v.weight = weight[lane], v.section = section[lane];
+            return v;
+        }
     };
     struct SeamBlock {
         BoundBlock bound;
