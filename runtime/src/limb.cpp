@@ -1,6 +1,8 @@
 // The posed sweep of one limb (Hyun et al., §4.4 and §4.6; DESIGN §5 for the bend region).
 #include "sweepskin/limb.h"
 
+#include "section_frames.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -38,17 +40,7 @@ float twist_about(const glm::quat& q, const glm::vec3& axis) {
     return angle;
 }
 
-float smoothstep01(float x) {
-    x = std::clamp(x, 0.0f, 1.0f);
-    return x * x * (3.0f - 2.0f * x);
-}
-
-// Posed arc length (along the unbent chain) of rest arc length s, and back.
-float posed_length(const Limb& limb, const LimbPose& pose, float s) {
-    return s <= limb.rest_length[0]
-               ? s * pose.length[0] / limb.rest_length[0]
-               : pose.length[0] + (s - limb.rest_length[0]) * pose.length[1] / limb.rest_length[1];
-}
+// Rest arc length of posed arc length sp along the unbent chain.
 float rest_length(const Limb& limb, const LimbPose& pose, float sp) {
     return sp <= pose.length[0]
                ? sp * limb.rest_length[0] / pose.length[0]
@@ -140,64 +132,16 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
     return p;
 }
 
-SectionSampler::SectionSampler(const Limb& limb, const LimbPose& pose) : limb_(limb), pose_(pose) {
-    const auto split = [](const glm::vec3& v, const glm::vec3& axis) {
-        const glm::vec3 along = glm::dot(v, axis) * axis;
-        return Turning{along, v - along, glm::cross(axis, v)};
-    };
-    upper_y_ = glm::cross(pose.dir[0], pose.frame_x[0]);
-    const glm::vec3 fan_start = pose.joint[1] - pose.fan_half_length * pose.dir[0];
-    fan_offset_ = split(fan_start - pose.hinge, pose.bend_axis);
-    fan_normal_ = split(pose.dir[0], pose.bend_axis);
-    fan_x_ = split(pose.frame_x[0], pose.bend_axis);
-    fan_y_ = split(upper_y_, pose.bend_axis);
-    twist_x_ = split(pose.frame_x[1], pose.dir[1]);
-    twist_y_ = split(glm::cross(pose.dir[1], pose.frame_x[1]), pose.dir[1]);
-}
-
-SectionFrame SectionSampler::at(float s) const {
-    const Limb& limb = limb_;
-    const LimbPose& pose = pose_;
-    const float sp = posed_length(limb, pose, s);
-    const float a = pose.length[0], t = pose.fan_half_length;
-    SectionFrame f;
-    if (sp <= a - t) {
-        f.origin = pose.joint[0] + sp * pose.dir[0];
-        f.normal = pose.dir[0];
-        f.x = pose.frame_x[0];
-        f.y = upper_y_;
-        f.along = pose.length[0] / limb.rest_length[0];
-    } else if (sp < a + t) {
-        const float alpha = pose.bend_angle * (sp - (a - t)) / (2.0f * t);
-        f.turn_rate = pose.bend_angle / (2.0f * t) *
-                      (s <= limb.rest_length[0] ? pose.length[0] / limb.rest_length[0]
-                                                : pose.length[1] / limb.rest_length[1]);
-        const float c = std::cos(alpha), sn = std::sin(alpha);
-        f.origin = pose.hinge + fan_offset_.turned(c, sn);
-        f.normal = fan_normal_.turned(c, sn);
-        f.x = fan_x_.turned(c, sn);
-        f.y = fan_y_.turned(c, sn);
-    } else {
-        f.origin = pose.joint[1] + (sp - a) * pose.dir[1];
-        f.normal = pose.dir[1];
-        f.along = pose.length[1] / limb.rest_length[1];
-        const float ramp = smoothstep01((sp - (a + t)) / std::max(pose.length[1] - t, 1e-6f));
-        const float angle = pose.twist * ramp, c = std::cos(angle), sn = std::sin(angle);
-        f.x = twist_x_.turned(c, sn);
-        f.y = twist_y_.turned(c, sn);
-    }
-    return f;
-}
-
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {
-    return SectionSampler(limb, pose).at(s);
-}
-
-float fan_position(const Limb& limb, const LimbPose& pose, float s) {
-    const float t = pose.fan_half_length;
-    if (t <= 0.0f) return -1.0f;
-    const float x = (posed_length(limb, pose, s) - (pose.length[0] - t)) / (2.0f * t);
-    return x >= 0.0f && x <= 1.0f ? x : -1.0f;
+    const detail::Frames<detail::Scalar> f =
+        detail::section_frames<detail::Scalar>(detail::SectionBasis<detail::Scalar>(limb, pose), s);
+    SectionFrame frame;
+    frame.origin = {f.origin.x, f.origin.y, f.origin.z};
+    frame.x = {f.x.x, f.x.y, f.x.z};
+    frame.y = {f.y.x, f.y.y, f.y.z};
+    frame.normal = {f.normal.x, f.normal.y, f.normal.z};
+    frame.along = f.along, frame.turn_rate = f.turn_rate;
+    return frame;
 }
 
 glm::vec3 sweep_point(const Limb& limb, const SectionFrame& frame, float s, float u, float d) {

@@ -1,8 +1,9 @@
 // Internal to the runtime: the SSE2 building blocks of the vertex kernels (skinning.cpp,
 // section_kernels.h): four vertices per step in structure-of-arrays form, one per lane, and the
-// lane traits (Sse) through which the sweep's kernels are written for any width.
+// lane traits (Scalar, Sse) through which the sweep's kernels are written for any width.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 
 #if defined(__SSE2__)
@@ -13,18 +14,66 @@ namespace sweepskin::detail {
 
 constexpr size_t kFloat3 = 3 * sizeof(float);  // a packed float3 stream's stride
 
-#if defined(__SSE2__)
-
 // Internal linkage: section_blend_avx.cpp includes this built for AVX, and an out-of-line copy of
 // a helper (a debug build inlines nothing) must never stand in for the SSE2 one elsewhere.
 namespace {
 
+// One lane: code written for any width (section_frames.h) runs on plain floats, the reference
+// and the fallback without SSE2.
+struct Scalar {
+    using V = float;
+    using Mask = bool;
+    static constexpr int kLanes = 1;
+    static V set1(float a) { return a; }
+    static V zero() { return 0.0f; }
+    static V add(V a, V b) { return a + b; }
+    static V sub(V a, V b) { return a - b; }
+    static V mul(V a, V b) { return a * b; }
+    static V div(V a, V b) { return a / b; }
+    static V sqrt(V a) { return std::sqrt(a); }
+    static V min(V a, V b) { return a < b ? a : b; }
+    static V max(V a, V b) { return a > b ? a : b; }
+    static bool greater(V a, V b) { return a > b; }
+    static bool less(V a, V b) { return a < b; }
+    static V select(bool mask, V a, V b) { return mask ? a : b; }
+    static bool any(bool mask) { return mask; }
+    static bool all(bool mask) { return mask; }
+};
+
+// Three coordinates of W::kLanes vertices.
+template <class W>
+struct Vec3 {
+    typename W::V x, y, z;
+};
+
+template <class W>
+typename W::V madd(typename W::V a, typename W::V b, typename W::V c) {
+    return W::add(W::mul(a, b), c);
+}
+
+template <class W>
+Vec3<W> cross(const Vec3<W>& a, const Vec3<W>& b) {
+    const auto sub_mul = [](auto p, auto q, auto r, auto s) {
+        return W::sub(W::mul(p, q), W::mul(r, s));
+    };
+    return {sub_mul(a.y, b.z, a.z, b.y), sub_mul(a.z, b.x, a.x, b.z), sub_mul(a.x, b.y, a.y, b.x)};
+}
+
+// flatten inlines every helper, which GCC's size heuristics otherwise leave as calls in large
+// kernels written with these traits.
+#if defined(__GNUC__)
+#define SWEEPSKIN_FLATTEN __attribute__((flatten))
+#else
+#define SWEEPSKIN_FLATTEN
+#endif
+
+#if defined(__SSE2__)
+
 // Each skinning kernel is compiled a second time for AVX and picked at load time (an ifunc; GCC
 // and Clang on glibc) where the CPU has it: the VEX encoding's three-operand forms and unaligned
 // memory operands remove the register copies and separate loads that two-operand SSE needs
-// (about +10% here). AVX alone has no FMA, so both versions round identically. flatten inlines
-// every helper, which GCC's size heuristics otherwise leave as calls in these large kernels
-// (SWEEPSKIN_FLATTEN alone: the sweep's kernels, which pick their width themselves).
+// (about +10% here). AVX alone has no FMA, so both versions round identically. They are flattened
+// too (SWEEPSKIN_FLATTEN alone: the sweep's kernels, which pick their width themselves).
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__GLIBC__)
 #define SWEEPSKIN_KERNEL __attribute__((target_clones("avx", "default"), flatten))
 #elif defined(__GNUC__)
@@ -32,16 +81,12 @@ namespace {
 #else
 #define SWEEPSKIN_KERNEL
 #endif
-#if defined(__GNUC__)
-#define SWEEPSKIN_FLATTEN __attribute__((flatten))
-#else
-#define SWEEPSKIN_FLATTEN
-#endif
 
 // Operations on one register of lanes, for the kernels written once for any width (Vec3 below;
 // section_kernels.h): SSE's four lanes here, AVX's eight in section_blend_avx.cpp.
 struct Sse {
     using V = __m128;
+    using Mask = __m128;
     static constexpr int kLanes = 4;
     static V set1(float a) { return _mm_set1_ps(a); }
     static V zero() { return _mm_setzero_ps(); }
@@ -50,6 +95,7 @@ struct Sse {
     static V mul(V a, V b) { return _mm_mul_ps(a, b); }
     static V div(V a, V b) { return _mm_div_ps(a, b); }
     static V sqrt(V a) { return _mm_sqrt_ps(a); }
+    static V min(V a, V b) { return _mm_min_ps(a, b); }
     static V max(V a, V b) { return _mm_max_ps(a, b); }
     static V greater(V a, V b) { return _mm_cmpgt_ps(a, b); }
     static V less(V a, V b) { return _mm_cmplt_ps(a, b); }
@@ -62,11 +108,6 @@ struct Sse {
     static bool all(V mask) { return _mm_movemask_ps(mask) == 0xF; }
 };
 
-// Three coordinates of W::kLanes vertices.
-template <class W>
-struct Vec3 {
-    typename W::V x, y, z;
-};
 using Soa3 = Vec3<Sse>;
 
 // Element (row, column) of four vertices' blended matrices. Only the 3x4 affine part is kept:
@@ -129,19 +170,6 @@ inline void store4(char* p, size_t stride, const Soa3& s) {
     store3(p + 3 * stride, _mm_movehl_ps(z_hi, xy_hi));
 }
 
-template <class W>
-typename W::V madd(typename W::V a, typename W::V b, typename W::V c) {
-    return W::add(W::mul(a, b), c);
-}
-
-template <class W>
-Vec3<W> cross(const Vec3<W>& a, const Vec3<W>& b) {
-    const auto sub_mul = [](auto p, auto q, auto r, auto s) {
-        return W::sub(W::mul(p, q), W::mul(r, s));
-    };
-    return {sub_mul(a.y, b.z, a.z, b.y), sub_mul(a.z, b.x, a.x, b.z), sub_mul(a.x, b.y, a.y, b.x)};
-}
-
 // The unit normal n through the 3x3 matrix of columns a0, a1, a2: its cofactor matrix (det times
 // the inverse transpose) has the columns a1 x a2, a2 x a0, a0 x a1, so
 //   r = nx (a1 x a2) + ny (a2 x a0) + nz (a0 x a1) = a2 x (ny a0 - nx a1) + nz (a0 x a1),
@@ -167,8 +195,8 @@ Vec3<W> cofactor_normal(const Vec3<W>& a0, const Vec3<W>& a1, const Vec3<W>& a2,
     return {W::select(valid, on.x, n.x), W::select(valid, on.y, n.y), W::select(valid, on.z, n.z)};
 }
 
-}  // namespace
-
 #endif  // __SSE2__
+
+}  // namespace
 
 }  // namespace sweepskin::detail

@@ -1,9 +1,16 @@
-// The posed sweep geometry of limb.h on a hand-built limb: planes, the bend fan, twist.
+// The posed sweep geometry of limb.h on a hand-built limb: planes, the bend fan, twist; and
+// section_frames.h, which computes them for the section table four at a time.
 #include "sweepskin/limb.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "section_frames.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -96,6 +103,61 @@ TEST(Limb, WristTwistSpreadsAlongTheLowerBone) {
                 1e-3f);
     EXPECT_NEAR(glm::distance(section_at(limb, pose, 2.0f).x, glm::vec3(0, 0, -1)), 0, 1e-3f);
 }
+
+TEST(Limb, SineAndCosineAreWithin1e7) {
+    float worst = 0.0f;
+    for (float x = -20.0f; x <= 20.0f; x += 1e-3f) {
+        float sine, cosine;
+        detail::sin_cos<detail::Scalar>(x, &sine, &cosine);
+        worst = std::max({worst, std::abs(sine - float(std::sin(double(x)))),
+                          std::abs(cosine - float(std::cos(double(x))))});
+    }
+    EXPECT_LT(worst, 1e-7f);
+    for (float x : {0.0f, kPi / 2, kPi, -kPi / 2, 3 * kPi / 2}) {
+        float sine, cosine;
+        detail::sin_cos<detail::Scalar>(x, &sine, &cosine);
+        EXPECT_NEAR(sine * sine + cosine * cosine, 1.0f, 1e-6f) << x;
+    }
+}
+
+#if defined(__SSE2__)
+// The table's four lanes give each plane the bits section_at gives it (the same arithmetic per
+// lane), across the fan's ends and the joint, bent acutely and twisted.
+TEST(Limb, FourLanesGiveSectionAtsBits) {
+    const Limb limb = make_limb();
+    const Chain c = bend(150.0f, 170.0f);
+    const LimbPose pose = pose_limb(limb, c.models, c.bind);
+    const detail::SectionBasis<detail::Sse> basis(limb, pose);
+    const float t = pose.fan_half_length;
+    std::vector<float> arcs = {0.1f, 1.0f - t, 1.0f, 1.0f + t, 1.9f, 2.0f, 1.0f - t - 1e-6f};
+    for (float s = 0.1f; s < 1.9f; s += 0.0137f) arcs.push_back(s);
+    while (arcs.size() % 4) arcs.push_back(1.5f);
+    const auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+    for (size_t i = 0; i < arcs.size(); i += 4) {
+        const detail::Frames<detail::Sse> f =
+            detail::section_frames<detail::Sse>(basis, _mm_loadu_ps(&arcs[i]));
+        const auto lanes = [](__m128 v) {
+            std::array<float, 4> a;
+            _mm_storeu_ps(a.data(), v);
+            return a;
+        };
+        const auto lanes3 = [&](const detail::Vec3<detail::Sse>& v, int k) {
+            return glm::vec3(lanes(v.x)[k], lanes(v.y)[k], lanes(v.z)[k]);
+        };
+        for (int k = 0; k < 4; ++k) {
+            const SectionFrame one = section_at(limb, pose, arcs[i + k]);
+            const glm::vec3 four[4] = {lanes3(f.origin, k), lanes3(f.x, k), lanes3(f.y, k),
+                                       lanes3(f.normal, k)};
+            const glm::vec3 single[4] = {one.origin, one.x, one.y, one.normal};
+            for (int v = 0; v < 4; ++v)
+                for (int e = 0; e < 3; ++e)
+                    EXPECT_TRUE(same(four[v][e], single[v][e])) << "s=" << arcs[i + k];
+            EXPECT_TRUE(same(lanes(f.along)[k], one.along));
+            EXPECT_TRUE(same(lanes(f.turn_rate)[k], one.turn_rate));
+        }
+    }
+}
+#endif
 
 TEST(Limb, EllipseRadius) {
     EXPECT_NEAR(ellipse_radius(2, 1, 0), 2, 1e-6f);

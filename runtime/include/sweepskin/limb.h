@@ -121,32 +121,6 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
 // The cross-section plane of rest arc length s under `pose`.
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s);
 
-// section_at for many s under one pose (the per-frame section table): the fan's turn about the
-// hinge line and the twist about the lower bone are applied by Rodrigues' formula to vectors
-// split once against their axes, so a plane costs one sine and cosine. Both refer to `limb`
-// and `pose`, which must outlive it.
-class SectionSampler {
-  public:
-    SectionSampler(const Limb& limb, const LimbPose& pose);
-    SectionFrame at(float s) const;
-
-  private:
-    // v = along + across, with turned(c, s) = along + c across + s (axis x v).
-    struct Turning {
-        glm::vec3 along, across, normal_to;
-        glm::vec3 turned(float c, float s) const { return along + c * across + s * normal_to; }
-    };
-    const Limb& limb_;
-    const LimbPose& pose_;
-    glm::vec3 upper_y_;
-    Turning fan_offset_, fan_normal_, fan_x_, fan_y_;  // about the bend axis, from the fan's start
-    Turning twist_x_, twist_y_;                        // about the lower bone
-};
-
-// Where rest arc length s lies in the bend fan of `pose`: 0 at its start, 1 at its end, or a
-// negative value outside it (and always for a straight limb).
-float fan_position(const Limb& limb, const LimbPose& pose, float s);
-
 // Radius of the axis-aligned ellipse (a, b) in direction phi: ab / sqrt((b cos)^2 + (a sin)^2).
 float ellipse_radius(float a, float b, float phi);
 

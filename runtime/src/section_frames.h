@@ -1,0 +1,217 @@
+// Internal to the runtime: the posed cross-section planes of a limb (Hyun et al. §4.4 and §4.6;
+// DESIGN §5 for the bend fan and the twist), W::kLanes arc lengths at a time: section_at is the
+// one-lane case (Scalar), the per-frame section table four lanes (Sse). The fan's turn about the
+// hinge line and the twist about the lower bone are applied by Rodrigues' formula to vectors
+// split once per pose against their axes, so a plane costs one sine and cosine, and those are
+// polynomials here rather than libm calls, so that every lane at every width rounds alike.
+#pragma once
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+
+#include "simd.h"
+#include "sweepskin/limb.h"
+
+namespace sweepskin::detail {
+namespace {
+
+template <class W>
+using Lane = typename W::V;
+
+template <class W>
+Vec3<W> splat(const glm::vec3& v) {
+    return {W::set1(v.x), W::set1(v.y), W::set1(v.z)};
+}
+
+// v = along + across about a unit axis; turned by angle a it is along + cos a across +
+// sin a normal_to, with normal_to = axis x v.
+template <class W>
+struct Turning {
+    Vec3<W> along, across, normal_to;
+
+    Turning(const glm::vec3& v, const glm::vec3& axis)
+        : along(splat<W>(glm::dot(v, axis) * axis)),
+          across(splat<W>(v - glm::dot(v, axis) * axis)),
+          normal_to(splat<W>(glm::cross(axis, v))) {}
+};
+
+// What the planes of one limb under one pose share, in every lane. Arc lengths are posed ones
+// along the unbent chain unless they say rest.
+template <class W>
+struct SectionBasis {
+    Lane<W> rest_upper;                // the upper bone's rest length
+    Lane<W> upper_along, lower_along;  // posed over rest length, per bone
+    Lane<W> middle;                    // the middle joint
+    Lane<W> fan_start, fan_end;
+    Lane<W> fan_rate;   // 1 / the fan's length: its position per unit
+    Lane<W> ramp_rate;  // the twist ramp's, from the fan's end to the end joint
+    Lane<W> bend, twist;
+    Vec3<W> joint[2], dir[2];
+    Vec3<W> upper_x, upper_y, hinge;
+    Turning<W> fan_offset, fan_normal, fan_x, fan_y;  // about the bend axis, from the fan's start
+    Turning<W> twist_x, twist_y;                      // about the lower bone
+
+    SectionBasis(const Limb& limb, const LimbPose& pose)
+        : rest_upper(W::set1(limb.rest_length[0])),
+          upper_along(W::set1(pose.length[0] / limb.rest_length[0])),
+          lower_along(W::set1(pose.length[1] / limb.rest_length[1])),
+          middle(W::set1(pose.length[0])),
+          fan_start(W::set1(pose.length[0] - pose.fan_half_length)),
+          fan_end(W::set1(pose.length[0] + pose.fan_half_length)),
+          fan_rate(W::set1(pose.fan_half_length > 0.0f ? 0.5f / pose.fan_half_length : 0.0f)),
+          ramp_rate(W::set1(1.0f / std::max(pose.length[1] - pose.fan_half_length, 1e-6f))),
+          bend(W::set1(pose.bend_angle)),
+          twist(W::set1(pose.twist)),
+          joint{splat<W>(pose.joint[0]), splat<W>(pose.joint[1])},
+          dir{splat<W>(pose.dir[0]), splat<W>(pose.dir[1])},
+          upper_x(splat<W>(pose.frame_x[0])),
+          upper_y(splat<W>(glm::cross(pose.dir[0], pose.frame_x[0]))),
+          hinge(splat<W>(pose.hinge)),
+          fan_offset(pose.joint[1] - pose.fan_half_length * pose.dir[0] - pose.hinge,
+                     pose.bend_axis),
+          fan_normal(pose.dir[0], pose.bend_axis),
+          fan_x(pose.frame_x[0], pose.bend_axis),
+          fan_y(glm::cross(pose.dir[0], pose.frame_x[0]), pose.bend_axis),
+          twist_x(pose.frame_x[1], pose.dir[1]),
+          twist_y(glm::cross(pose.dir[1], pose.frame_x[1]), pose.dir[1]) {}
+};
+
+// SectionFrame across W's lanes, and where each plane lies in the bend fan: 0 at its start, 1
+// at its end, -1 outside it.
+template <class W>
+struct Frames {
+    Vec3<W> origin, x, y, normal;
+    Lane<W> along, turn_rate, fan;
+};
+
+template <class W>
+Vec3<W> select3(typename W::Mask mask, const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::select(mask, a.x, b.x), W::select(mask, a.y, b.y), W::select(mask, a.z, b.z)};
+}
+
+template <class W>
+Vec3<W> plus(const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::add(a.x, b.x), W::add(a.y, b.y), W::add(a.z, b.z)};
+}
+
+template <class W>
+Vec3<W> scaled(const Vec3<W>& v, Lane<W> a) {
+    return {W::mul(v.x, a), W::mul(v.y, a), W::mul(v.z, a)};
+}
+
+// base + a v.
+template <class W>
+Vec3<W> madd3(Lane<W> a, const Vec3<W>& v, const Vec3<W>& base) {
+    return {madd<W>(a, v.x, base.x), madd<W>(a, v.y, base.y), madd<W>(a, v.z, base.z)};
+}
+
+template <class W>
+Vec3<W> turned(const Turning<W>& t, Lane<W> c, Lane<W> s) {
+    return plus<W>(t.along, plus<W>(scaled<W>(t.across, c), scaled<W>(t.normal_to, s)));
+}
+
+// The nearest integer to x, |x| < 2^22: adding 1.5 * 2^23 leaves no bits below the unit.
+template <class W>
+Lane<W> round_nearest(Lane<W> x) {
+    const Lane<W> magic = W::set1(12582912.0f);
+    return W::sub(W::add(x, magic), magic);
+}
+
+// x - 4 floor(x / 4) for an integer x, as 4 (x / 4 - the nearest integer to x / 4 - 3 / 8).
+template <class W>
+Lane<W> modulo4(Lane<W> x) {
+    const Lane<W> quarter = W::mul(x, W::set1(0.25f));
+    return W::mul(W::sub(quarter, round_nearest<W>(W::sub(quarter, W::set1(0.375f)))),
+                  W::set1(4.0f));
+}
+
+// sin x and cos x for |x| < 2^15, within 1e-7 (Cephes' sinf and cosf): x less the nearest
+// multiple q of pi/2 in three parts (Cody and Waite; the first two have short mantissas, so q
+// times them is exact), the polynomials on [-pi/4, pi/4], then swapped and signed by q mod 4.
+template <class W>
+void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
+    const auto poly = [](Lane<W> z, float c0, float c1, float c2) {
+        return madd<W>(madd<W>(W::set1(c0), z, W::set1(c1)), z, W::set1(c2));
+    };
+    const Lane<W> q = round_nearest<W>(W::mul(x, W::set1(0.636619772367581f)));
+    Lane<W> r = W::sub(x, W::mul(q, W::set1(1.5703125f)));
+    r = W::sub(r, W::mul(q, W::set1(4.837512969970703125e-4f)));
+    r = W::sub(r, W::mul(q, W::set1(7.54978995489188216e-8f)));
+    const Lane<W> z = W::mul(r, r);
+    const Lane<W> sin_r =
+        madd<W>(W::mul(poly(z, -1.9515295891e-4f, 8.3321608736e-3f, -1.6666654611e-1f), z), r, r);
+    const Lane<W> cos_r =
+        W::add(W::sub(W::mul(W::mul(poly(z, 2.443315711809948e-5f, -1.388731625493765e-3f,
+                                         4.166664568298827e-2f),
+                                    z),
+                             z),
+                      W::mul(W::set1(0.5f), z)),
+               W::set1(1.0f));
+    // Quadrant m: odd ones swap sine and cosine; the sine is negative in 2 and 3, the cosine in
+    // 1 and 2, where (m - 3/2)^2 < 1.
+    const Lane<W> m = modulo4<W>(q);
+    const auto odd = W::greater(
+        W::sub(m, W::mul(W::set1(2.0f),
+                         round_nearest<W>(W::sub(W::mul(m, W::set1(0.5f)), W::set1(0.25f))))),
+        W::set1(0.5f));
+    const Lane<W> s = W::select(odd, cos_r, sin_r), c = W::select(odd, sin_r, cos_r);
+    const Lane<W> centered = W::sub(m, W::set1(1.5f));
+    *sin_x = W::select(W::greater(m, W::set1(1.5f)), W::sub(W::zero(), s), s);
+    *cos_x = W::select(W::less(W::mul(centered, centered), W::set1(1.0f)), W::sub(W::zero(), c), c);
+}
+
+// The planes at rest arc lengths s, one per lane. Up to the fan the upper bone's; in the fan
+// turned about the hinge line in proportion to the arc length; past it the lower bone's,
+// twisted about it by the twist times a smooth ramp that reaches all of it at the end joint.
+// Each part is computed only where a lane is in it (the table's lanes are consecutive planes).
+template <class W>
+Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s) {
+    const auto on_lower = W::greater(s, b.rest_upper);
+    const Lane<W> bone_along = W::select(on_lower, b.lower_along, b.upper_along);
+    const Lane<W> posed = W::select(
+        on_lower, madd<W>(W::sub(s, b.rest_upper), bone_along, b.middle), W::mul(s, bone_along));
+    const auto past_upper = W::greater(posed, b.fan_start);
+    const auto before_lower = W::less(posed, b.fan_end);
+    const auto pick = [&](Lane<W> upper, Lane<W> fan, Lane<W> lower) {
+        return W::select(past_upper, W::select(before_lower, fan, lower), upper);
+    };
+    const auto pick3 = [&](const Vec3<W>& upper, const Vec3<W>& fan, const Vec3<W>& lower) {
+        return select3<W>(past_upper, select3<W>(before_lower, fan, lower), upper);
+    };
+
+    Frames<W> f;
+    f.origin = madd3<W>(posed, b.dir[0], b.joint[0]);
+    f.normal = b.dir[0], f.x = b.upper_x, f.y = b.upper_y;
+    f.along = b.upper_along, f.turn_rate = W::zero(), f.fan = W::set1(-1.0f);
+    if (!W::any(past_upper)) return f;
+
+    const Lane<W> fan = W::mul(W::sub(posed, b.fan_start), b.fan_rate);
+    const Lane<W> ramp =
+        W::min(W::set1(1.0f), W::max(W::zero(), W::mul(W::sub(posed, b.fan_end), b.ramp_rate)));
+    const Lane<W> smooth = W::mul(W::mul(ramp, ramp), W::sub(W::set1(3.0f), W::add(ramp, ramp)));
+    Lane<W> c, sn;
+    sin_cos<W>(pick(W::zero(), W::mul(fan, b.bend), W::mul(smooth, b.twist)), &sn, &c);
+    Vec3<W> lower_origin = f.origin, lower_x = f.x, lower_y = f.y;
+    if (!W::all(before_lower)) {
+        lower_origin = madd3<W>(W::sub(posed, b.middle), b.dir[1], b.joint[1]);
+        lower_x = turned<W>(b.twist_x, c, sn), lower_y = turned<W>(b.twist_y, c, sn);
+    }
+    Vec3<W> fan_origin = f.origin, fan_normal = f.normal, fan_x = f.x, fan_y = f.y;
+    if (W::any(before_lower)) {
+        fan_origin = plus<W>(b.hinge, turned<W>(b.fan_offset, c, sn));
+        fan_normal = turned<W>(b.fan_normal, c, sn);
+        fan_x = turned<W>(b.fan_x, c, sn), fan_y = turned<W>(b.fan_y, c, sn);
+    }
+    f.origin = pick3(f.origin, fan_origin, lower_origin);
+    f.normal = pick3(f.normal, fan_normal, b.dir[1]);
+    f.x = pick3(f.x, fan_x, lower_x);
+    f.y = pick3(f.y, fan_y, lower_y);
+    f.along = pick(f.along, W::set1(1.0f), b.lower_along);
+    f.turn_rate = pick(W::zero(), W::mul(W::mul(b.bend, b.fan_rate), bone_along), W::zero());
+    f.fan = pick(f.fan, fan, f.fan);
+    return f;
+}
+
+}  // namespace
+}  // namespace sweepskin::detail
