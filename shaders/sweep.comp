@@ -61,11 +61,14 @@ void main() {
     if (dot(x.xyz, c0) < 0.0) r = -r;
     const float len2 = dot(r, r);
     vec3 n = len2 > 0.0 ? r / sqrt(len2) : nl;
-    // Pressed against the bent joint's bisector plane: onto it, facing along its normal.
+    // Pressed against the bent joint's bisector plane: mirrored back across it and squashed
+    // (kSquash of runtime/src/section_kernels.h), the gap (origin.w) further, facing along it.
+    const float kSquash = 0.3;
     const float depth = dot(contact.xyz, p) + contact.w;
     const float n2 = dot(contact.xyz, contact.xyz);
-    if (depth > 0.0 && n2 > 0.0) {  // onto the plane, then the gap (origin.w) further back
-        p -= (depth / max(n2, 1e-30) + origin.w / sqrt(max(n2, 1e-30))) * contact.xyz;
+    if (depth > 0.0 && n2 > 0.0) {
+        p -= (depth / max(n2, 1e-30) * (1.0 + kSquash) + origin.w / sqrt(max(n2, 1e-30))) *
+             contact.xyz;
         n = contact.xyz / sqrt(n2);
     }
     if (v.seam < 1.0) {  // in the torso's seam band: blend from skin.comp's skinning

@@ -18,6 +18,10 @@ namespace sweepskin::detail {
 
 constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
 constexpr int kRows = 5;              // of four floats in a SectionTransform
+// Flesh pressed a depth d past the contact plane ends up contact_gap + kSquash d behind it: what
+// crossed the plane is mirrored back and squashed, so its layers keep their order (moved onto
+// the plane itself they would overlap). shaders/sweep.comp has the same constant.
+constexpr float kSquash = 0.3f;
 static_assert(sizeof(SectionTransform) == 4 * kRows * sizeof(float),
               "the kernels read sections as rows of four floats");
 
@@ -228,10 +232,10 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
            madd<W>(q.z, across.y, madd<W>(q.y, l.y.y, madd<W>(q.x, l.x.y, l.origin.y))),
            madd<W>(q.z, across.z, madd<W>(q.y, l.y.z, madd<W>(q.x, l.x.z, l.origin.z)))};
     l.n = cofactor_normal(l.x, l.y, across, v.normal);
-    // Pressed against the bisector plane: onto it, facing along its normal. A limb's sections
-    // share one plane (row 4, zero while no flesh can cross it), so it needs no interpolation.
-    // The lower bone's vertices (kLowerBone: the sign bit of the section's bits) keep to its
-    // other side.
+    // Pressed against the bisector plane: back behind it, facing along its normal. A limb's
+    // sections share one plane (row 4, zero while no flesh can cross it), so it needs no
+    // interpolation. The lower bone's vertices (kLowerBone: the sign bit of the section's bits)
+    // keep to its other side.
     V c[4];
     if (!Io<W>::contacts(table, v.section, c)) return l;
     const V side = W::bit_and(v.bits, W::set1(-0.0f));
@@ -240,11 +244,13 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     const V depth = W::add(dot(contact, l.p), W::bit_xor(c[3], side)), n2 = dot(contact, contact);
     const V pressed = W::bit_and(W::greater(depth, W::zero()), W::greater(n2, W::zero()));
     if (W::any(pressed)) {
-        // Onto the plane, then contact_gap (rows[3][3]) further back.
+        // Mirrored back across the plane and squashed (kSquash), then contact_gap (rows[3][3])
+        // further back.
         // Selected rather than pushed by zero elsewhere, which could turn a -0 into +0 and make
         // a lane's bits depend on its neighbours.
         const V safe = W::max(n2, W::set1(1e-30f));
-        const V push = W::add(W::div(depth, safe), W::div(rows[3][3], W::sqrt(safe)));
+        const V push = W::add(W::mul(W::set1(1.0f + kSquash), W::div(depth, safe)),
+                              W::div(rows[3][3], W::sqrt(safe)));
         l.p = select<W>(pressed, minus(l.p, scaled(contact, push)), l.p);
         l.n = select<W>(pressed, unit_or(contact, 0.0f, l.n), l.n);
     }

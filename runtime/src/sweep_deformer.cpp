@@ -164,29 +164,35 @@ SWEEPSKIN_FLATTEN void fill_sections(const Limb& limb, const LimbPose& pose,
                                         W::set1(controls.scale));
         const V kx = W::mul(scale, W::set1(controls.scale_x)),
                 ky = W::mul(scale, W::set1(controls.scale_y));
-        // b = 1 + bulge sin^2(pi fan) over the fan: where volume is restored.
+        // The volume bulge: 1 + bulge sin^2(pi fan) over the fan, 1 elsewhere.
         V b = W::set1(1.0f);
-        if (bulge != 0.0f && W::any(W::greater(f.fan, W::zero()))) {
+        const auto in_fan = W::greater(f.turn_rate, W::zero());
+        if (bulge != 0.0f && W::any(in_fan)) {
             V sine, cosine;
             detail::sin_cos<W>(W::mul(f.fan, W::set1(kPi)), &sine, &cosine);
-            b = W::select(W::greater(f.fan, W::zero()),
-                          detail::madd<W>(W::set1(bulge), W::mul(sine, sine), b), b);
+            b = W::select(in_fan, detail::madd<W>(W::set1(bulge), W::mul(sine, sine), b), b);
         }
         // x' = g + b (c + kx (x - c) - g) with g the rest centroid's x; y' = c + ky (y - c).
         const V one = W::set1(1.0f);
         const V shift_x =
             detail::madd<W>(r[3], W::sub(one, b), W::mul(W::mul(b, r[0]), W::sub(one, kx)));
-        const Vec3 tx = scaled(x, W::mul(kx, b)), ty = scaled(y, ky);
-        const Vec3 origin =
+        Vec3 tx = scaled(x, W::mul(kx, b)), ty = scaled(y, ky);
+        Vec3 origin =
             plus(f.origin, plus(scaled(x, shift_x), scaled(y, W::mul(r[1], W::sub(one, ky)))));
         // In the fan the distance from the hinge line is linear across the plane: along the
         // unit m in the plane perpendicular to the hinge, from the hinge toward the skeleton.
         V stretch0 = f.along, stretch_x = W::zero(), stretch_y = W::zero();
-        const auto in_fan = W::greater(f.turn_rate, W::zero());
         if (W::any(in_fan)) {
             const Vec3 h = from_hinge(f.origin);
             const Vec3 m =
                 scaled(plus(h, scaled(axis, W::sub(W::zero(), dot(h, axis)))), W::set1(to_unit));
+            // The bulge also stretches the plane by b along m, away from the hinge line.
+            const V more = W::sub(b, one);
+            const auto along_m = [&](const Vec3& v, V along) {
+                return plus(v, scaled(m, W::mul(more, along)));
+            };
+            origin = along_m(origin, dot(from_hinge(origin), m));
+            tx = along_m(tx, dot(tx, m)), ty = along_m(ty, dot(ty, m));
             stretch0 = W::select(in_fan, W::mul(f.turn_rate, dot(from_hinge(origin), m)), stretch0);
             stretch_x = W::select(in_fan, W::mul(f.turn_rate, dot(tx, m)), stretch_x);
             stretch_y = W::select(in_fan, W::mul(f.turn_rate, dot(ty, m)), stretch_y);

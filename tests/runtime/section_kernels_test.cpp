@@ -125,5 +125,44 @@ TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
     EXPECT_GT(compared, 1000u);
 }
 
+// Flesh pushed past the contact plane comes back behind it in the order it crossed: deeper is
+// further back, none of it on the plane itself, which the other bone's flesh keeps to the far side
+// of.
+TEST(SectionKernels, PressedFleshKeepsItsLayersApart) {
+    SectionTransform t[2];
+    for (SectionTransform& s : t) {
+        s.x = {1, 0, 0}, s.y = {0, 1, 0}, s.normal = {0, 0, 1}, s.origin = {0, 0, 0};
+        s.stretch0 = 1.0f, s.stretch_x = s.stretch_y = 0.0f;
+        s.contact = {0, 0, 1, -0.5f}, s.contact_gap = 0.01f;  // the plane z = 0.5
+    }
+    float last = 0.5f;
+    for (float z : {0.4f, 0.55f, 0.7f, 0.9f}) {
+        SweepRig::BoundVertex v{{0.1f, 0.2f, z}, 0.0f, {0, 0, 1}, 0};
+        bool pressed;
+        const glm::vec3 p = detail::point_on(t[0], v, &pressed);
+        EXPECT_EQ(pressed, z > 0.5f);
+        if (!pressed) continue;
+        EXPECT_NEAR(p.z, 0.5f - 0.01f - 0.3f * (z - 0.5f), 1e-6f) << z;
+        EXPECT_LT(p.z, last) << z;
+        last = p.z;
+        EXPECT_EQ(glm::vec2(p), glm::vec2(0.1f, 0.2f));
+        // The kernels do the same.
+        SweepRig::Binding b;
+        b.swept.emplace_back();
+        for (uint32_t lane = 0; lane < 4; ++lane) {
+            for (int c = 0; c < 3; ++c) b.swept[0].q[c][lane] = v.q[c];
+            b.swept[0].normal[0][lane] = b.swept[0].normal[1][lane] = 0.0f;
+            b.swept[0].normal[2][lane] = 1.0f;
+            b.swept[0].weight[lane] = 0.0f, b.swept[0].section[lane] = 0,
+            b.swept[0].local[lane] = 0;
+        }
+        glm::vec3 out_p, out_n;
+        detail::blend_sections(t, b.swept.data(), 1, 0, 1, {&out_p.x}, {&out_n.x});
+        EXPECT_LT(glm::distance(out_p, p), 1e-6f) << z;
+        EXPECT_EQ(out_n, glm::vec3(0, 0, 1)) << z;  // facing the plane, and the other side
+    }
+    EXPECT_LT(last, 0.5f - 0.01f - 0.1f);
+}
+
 }  // namespace
 }  // namespace sweepskin

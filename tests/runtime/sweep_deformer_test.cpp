@@ -257,7 +257,8 @@ TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     p.state.keep_volume = true;
     update_sweep(asset, rig, p.pose, p.state);
     // Pappus: a fan of planes about a hinge at the limb's radius keeps theta / (2 tan(theta/2))
-    // of its volume (0.60 at 120 degrees), so the bulge must add roughly the rest back.
+    // of its volume (0.60 at 120 degrees), so the bulge must add roughly the rest back (its
+    // sections grow by 1 + g in two directions).
     EXPECT_GT(p.state.bulge[0], 0.3f);
     EXPECT_LT(p.state.bulge[0], 2.0f);
     EXPECT_EQ(p.state.bulge[1], 0.0f);  // the straight right arm needs none
@@ -305,6 +306,42 @@ TEST(SweepDeformer, VolumeOptionKeepsTheLimbsVolume) {
         // non-linearly with the gain, which the volume's cubic leaves out.
         EXPECT_NEAR(v / v0, 1.0, degrees < 150.0f ? 0.005 : 0.03) << degrees;
     }
+}
+
+// The volume option restores an acute elbow's volume without flattening it into a disc: the flesh
+// widens and stretches away from the hinge line together, so no arm vertex gets much further from
+// the skeleton than the farthest one at rest.
+TEST(SweepDeformer, VolumeOptionKeepsAnAcuteElbowRound) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    const Limb& arm = asset.limbs[0];
+    const auto farthest = [&](const Posed& p, const Frame& f) {
+        glm::vec3 joint[3];
+        for (int j = 0; j < 3; ++j) joint[j] = glm::vec3(p.pose.models[arm.joints[j]][3]);
+        float largest = 0.0f;
+        for (const LimbVertex& v : arm.vertices) {
+            float nearest = HUGE_VALF;
+            for (int b = 0; b < 2; ++b) {
+                const glm::vec3 d = joint[b + 1] - joint[b], q = f.positions[v.vertex] - joint[b];
+                const float t = glm::clamp(glm::dot(q, d) / glm::dot(d, d), 0.0f, 1.0f);
+                nearest = std::min(nearest, glm::length(q - t * d));
+            }
+            largest = std::max(largest, nearest);
+        }
+        return largest;
+    };
+    const Posed rest = bind_pose(asset, rig);
+    const float at_rest = farthest(rest, deform(asset, rig, rest.pose, &rest.state));
+    Posed p = bind_pose(asset, rig);
+    p.state.keep_volume = true;
+    rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), 150.0f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.state);
+    ASSERT_GT(p.state.bulge[0], 0.0f);
+    const float bent = farthest(p, deform(asset, rig, p.pose, &p.state));
+    // 1.58 (a bulky elbow); widening the sections alone needed a gain of 3.7 and reached 2.8.
+    EXPECT_LT(bent, 1.7f * at_rest);
 }
 
 // Jobs over vertex ranges on several threads give exactly what one call per primitive gives,

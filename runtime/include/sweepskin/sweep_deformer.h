@@ -46,8 +46,9 @@ constexpr uint32_t kSectionsPerLimb = 64;
 // bend fan the planes' turn times the distance from the hinge line. Where an acute bend presses
 // the two bones' flesh together, p is kept on its bone's side of the joint's bisector plane,
 // side (contact.xyz . p + contact.w) <= 0 with side 1 for the upper bone and -1 for the lower
-// one; a point past it is moved onto it and contact_gap further back (so that the two sides touch
-// without crossing), its normal along side contact. All sections of a limb hold the same plane,
+// one; a point a depth d past it is moved back to contact_gap + 0.3 d behind it (so that the two
+// sides touch without crossing, and the pressed flesh keeps its layers apart), its normal along
+// side contact. All sections of a limb hold the same plane,
 // zero where no flesh can cross it (LimbPose::hinge_inside false).
 struct SectionTransform {
     glm::vec3 x;
@@ -161,8 +162,10 @@ struct SweepState {
     std::vector<LimbPose> limbs;
     std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
     std::vector<LimbControls> controls;      // one per limb, read by update_sweep
-    // Bulge the bend region (stretch its sections along x about their centroid by 1 + g times a
-    // bump over the fan) with the gain g that gives each limb's closed surface the volume it has
+    // Bulge the bend region (stretch its sections by 1 + g times a bump over the fan, along x
+    // about their centroid and away from the hinge line, so that the flesh widens and its path
+    // around the joint lengthens: a fan of planes about an inner hinge line shortens it) with
+    // the gain g that gives each limb's closed surface the volume it has
     // at the bind pose with the same controls: the surface's volume is a cubic in g, solved per
     // frame (one extra pass over the limb's vertices while a limb is bent).
     bool keep_volume = false;
