@@ -132,9 +132,41 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
     return p;
 }
 
+namespace detail {
+
+PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
+    const auto turning = [](const glm::vec3& v, const glm::vec3& axis) {
+        const glm::vec3 along = glm::dot(v, axis) * axis;
+        return Turning{along, v - along, glm::cross(axis, v)};
+    };
+    const float t = pose.fan_half_length;
+    PlaneBasis b;
+    b.rest_upper = limb.rest_length[0];
+    b.upper_along = pose.length[0] / limb.rest_length[0];
+    b.lower_along = pose.length[1] / limb.rest_length[1];
+    b.middle = pose.length[0];
+    b.fan_start = pose.length[0] - t, b.fan_end = pose.length[0] + t;
+    b.fan_rate = t > 0.0f ? 0.5f / t : 0.0f;
+    b.ramp_rate = 1.0f / std::max(pose.length[1] - t, 1e-6f);
+    b.bend = pose.bend_angle, b.twist = pose.twist;
+    for (int i = 0; i < 2; ++i) b.joint[i] = pose.joint[i], b.dir[i] = pose.dir[i];
+    b.upper_x = pose.frame_x[0];
+    b.upper_y = glm::cross(pose.dir[0], pose.frame_x[0]);
+    b.hinge = pose.hinge;
+    b.fan_offset = turning(pose.joint[1] - t * pose.dir[0] - pose.hinge, pose.bend_axis);
+    b.fan_normal = turning(pose.dir[0], pose.bend_axis);
+    b.fan_x = turning(b.upper_x, pose.bend_axis);
+    b.fan_y = turning(b.upper_y, pose.bend_axis);
+    b.twist_x = turning(pose.frame_x[1], pose.dir[1]);
+    b.twist_y = turning(glm::cross(pose.dir[1], pose.frame_x[1]), pose.dir[1]);
+    return b;
+}
+
+}  // namespace detail
+
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {
-    const detail::Frames<detail::Scalar> f =
-        detail::section_frames<detail::Scalar>(detail::SectionBasis<detail::Scalar>(limb, pose), s);
+    const detail::Frames<detail::Scalar> f = detail::section_frames<detail::Scalar>(
+        detail::SectionBasis<detail::Scalar>(detail::plane_basis(limb, pose)), s);
     SectionFrame frame;
     frame.origin = {f.origin.x, f.origin.y, f.origin.z};
     frame.x = {f.x.x, f.x.y, f.x.z};

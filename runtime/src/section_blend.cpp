@@ -1,6 +1,7 @@
-// The sweep's vertex kernels (section_kernels.h) at SSE's width, or AVX's where the CPU has it,
-// and the same formulas in scalar form, one vertex at a time (the rig's binding, the volume
-// option, inspection, and CPUs without SSE2; their roundings differ from the kernels').
+// The sweep's vertex kernels (section_kernels.h) and section table (section_table.h) at SSE's
+// width, or AVX's where the CPU has it, and the kernels' formulas in scalar form, one vertex at a
+// time (the rig's binding, the volume option, inspection, and CPUs without SSE2; their roundings
+// differ from the kernels').
 #include "section_blend.h"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "section_kernels.h"
+#include "section_table.h"
 #include "vertex_stream.h"
 
 namespace sweepskin::detail {
@@ -128,11 +130,22 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
                                     count, first, end, out_positions, out_normals);
 }
 
+void fill_table(const TableLimb& t, const SweepRig::RestSection* rest, SectionTransform* out) {
+#if defined(SWEEPSKIN_AVX_KERNELS)
+    if (wide) return fill_table_avx(t, rest, out);
+#endif
+    fill_table_lanes<Sse>(t, rest, out);
+}
+
 #else  // portable scalar fallback: the same formulas one vertex at a time
 
 void set_kernel_lanes(int) {}
 int kernel_lanes() {
     return 1;
+}
+
+void fill_table(const TableLimb& t, const SweepRig::RestSection* rest, SectionTransform* out) {
+    fill_table_lanes<Scalar>(t, rest, out);
 }
 
 namespace {

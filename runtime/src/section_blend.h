@@ -25,9 +25,9 @@ glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
 void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
                    glm::vec3* n);
 
-// The lanes blend_sections and blend_seams use: 8 where the CPU has AVX (the default), else 4
-// (1 without SSE2); asking for 8 without AVX keeps 4. For tests comparing the widths: set it
-// while no job runs.
+// The lanes blend_sections, blend_seams and the section table (section_table.h) use: 8 where the
+// CPU has AVX (the default), else 4 (1 without SSE2); asking for 8 without AVX keeps 4. For tests
+// comparing the widths: set it while no job runs.
 void set_kernel_lanes(int lanes);
 int kernel_lanes();
 

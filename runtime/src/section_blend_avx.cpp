@@ -1,4 +1,5 @@
-// The sweep's vertex kernels (section_kernels.h) eight lanes wide: two BoundBlocks per step.
+// The sweep's vertex kernels (section_kernels.h) eight lanes wide, two BoundBlocks per step, and
+// its section table (section_table.h) eight entries per step.
 // Built with -mavx and entered only where the CPU has AVX (section_blend.cpp checks). AVX has no
 // fused multiply-add, so every lane rounds as SSE's four do; what AVX brings is twice the lanes
 // per instruction for the arithmetic, which dominates these kernels once the vertex data is in
@@ -7,12 +8,14 @@
 
 #include "section_blend.h"
 #include "section_kernels.h"
+#include "section_table.h"
 
 namespace sweepskin::detail {
 namespace {
 
 struct Avx {
     using V = __m256;
+    using Mask = __m256;
     static constexpr int kLanes = 8;
     static V set1(float a) { return _mm256_set1_ps(a); }
     static V zero() { return _mm256_setzero_ps(); }
@@ -21,6 +24,7 @@ struct Avx {
     static V mul(V a, V b) { return _mm256_mul_ps(a, b); }
     static V div(V a, V b) { return _mm256_div_ps(a, b); }
     static V sqrt(V a) { return _mm256_sqrt_ps(a); }
+    static V min(V a, V b) { return _mm256_min_ps(a, b); }
     static V max(V a, V b) { return _mm256_max_ps(a, b); }
     // The predicates of SSE's cmpgt and cmplt.
     static V greater(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
@@ -84,7 +88,24 @@ struct Io<Avx> {
     }
 };
 
+template <>
+struct Records<Avx> {
+    static void load(const float* p, __m256 (&row)[4]) {
+        __m128 lo[4], hi[4];
+        Records<Sse>::load(p, lo), Records<Sse>::load(p + 16, hi);
+        for (int f = 0; f < 4; ++f) row[f] = join(lo[f], hi[f]);
+    }
+    static void store(__m256 a, __m256 b, __m256 c, __m256 d, float* p, size_t stride) {
+        Records<Sse>::store(low(a), low(b), low(c), low(d), p, stride);
+        Records<Sse>::store(high(a), high(b), high(c), high(d), p + 4 * stride, stride);
+    }
+};
+
 }  // namespace
+
+void fill_table_avx(const TableLimb& t, const SweepRig::RestSection* rest, SectionTransform* out) {
+    fill_table_lanes<Avx>(t, rest, out);
+}
 
 SWEEPSKIN_FLATTEN void blend_section_pairs_avx(const SectionTransform* table,
                                                const SweepRig::BoundBlock* blocks, size_t pairs,

@@ -1,12 +1,10 @@
 // Internal to the runtime: the posed cross-section planes of a limb (Hyun et al. §4.4 and §4.6;
 // DESIGN §5 for the bend fan and the twist), W::kLanes arc lengths at a time: section_at is the
-// one-lane case (Scalar), the per-frame section table four lanes (Sse). The fan's turn about the
-// hinge line and the twist about the lower bone are applied by Rodrigues' formula to vectors
-// split once per pose against their axes, so a plane costs one sine and cosine, and those are
-// polynomials here rather than libm calls, so that every lane at every width rounds alike.
+// one-lane case (Scalar), the per-frame section table (section_table.h) four or eight. The fan's
+// turn about the hinge line and the twist about the lower bone are applied by Rodrigues' formula to
+// vectors split once per pose against their axes, so a plane costs one sine and cosine, and those
+// are polynomials here rather than libm calls, so that every lane at every width rounds alike.
 #pragma once
-
-#include <algorithm>
 
 #include <glm/geometric.hpp>
 
@@ -14,6 +12,33 @@
 #include "sweepskin/limb.h"
 
 namespace sweepskin::detail {
+
+// v = along + across about a unit axis; turned by angle a it is along + cos a across +
+// sin a normal_to, with normal_to = axis x v.
+struct Turning {
+    glm::vec3 along, across, normal_to;
+};
+
+// What the planes of one limb under one pose share. Arc lengths are posed ones along the unbent
+// chain unless they say rest. Plain numbers, so that code built for AVX can spread them across
+// its lanes without calling glm (an out-of-line copy of a glm function built there could stand
+// in for the SSE2 one elsewhere).
+struct PlaneBasis {
+    float rest_upper;                // the upper bone's rest length
+    float upper_along, lower_along;  // posed over rest length, per bone
+    float middle;                    // the middle joint
+    float fan_start, fan_end;
+    float fan_rate;   // 1 / the fan's length: its position per unit
+    float ramp_rate;  // the twist ramp's, from the fan's end to the end joint
+    float bend, twist;
+    glm::vec3 joint[2], dir[2];
+    glm::vec3 upper_x, upper_y, hinge;
+    Turning fan_offset, fan_normal, fan_x, fan_y;  // about the bend axis, from the fan's start
+    Turning twist_x, twist_y;                      // about the lower bone
+};
+
+PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose);
+
 namespace {
 
 template <class W>
@@ -24,57 +49,45 @@ Vec3<W> splat(const glm::vec3& v) {
     return {W::set1(v.x), W::set1(v.y), W::set1(v.z)};
 }
 
-// v = along + across about a unit axis; turned by angle a it is along + cos a across +
-// sin a normal_to, with normal_to = axis x v.
 template <class W>
-struct Turning {
+struct LaneTurning {
     Vec3<W> along, across, normal_to;
 
-    Turning(const glm::vec3& v, const glm::vec3& axis)
-        : along(splat<W>(glm::dot(v, axis) * axis)),
-          across(splat<W>(v - glm::dot(v, axis) * axis)),
-          normal_to(splat<W>(glm::cross(axis, v))) {}
+    explicit LaneTurning(const Turning& t)
+        : along(splat<W>(t.along)), across(splat<W>(t.across)), normal_to(splat<W>(t.normal_to)) {}
 };
 
-// What the planes of one limb under one pose share, in every lane. Arc lengths are posed ones
-// along the unbent chain unless they say rest.
+// PlaneBasis in every lane.
 template <class W>
 struct SectionBasis {
-    Lane<W> rest_upper;                // the upper bone's rest length
-    Lane<W> upper_along, lower_along;  // posed over rest length, per bone
-    Lane<W> middle;                    // the middle joint
-    Lane<W> fan_start, fan_end;
-    Lane<W> fan_rate;   // 1 / the fan's length: its position per unit
-    Lane<W> ramp_rate;  // the twist ramp's, from the fan's end to the end joint
+    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate, ramp_rate;
     Lane<W> bend, twist;
     Vec3<W> joint[2], dir[2];
     Vec3<W> upper_x, upper_y, hinge;
-    Turning<W> fan_offset, fan_normal, fan_x, fan_y;  // about the bend axis, from the fan's start
-    Turning<W> twist_x, twist_y;                      // about the lower bone
+    LaneTurning<W> fan_offset, fan_normal, fan_x, fan_y, twist_x, twist_y;
 
-    SectionBasis(const Limb& limb, const LimbPose& pose)
-        : rest_upper(W::set1(limb.rest_length[0])),
-          upper_along(W::set1(pose.length[0] / limb.rest_length[0])),
-          lower_along(W::set1(pose.length[1] / limb.rest_length[1])),
-          middle(W::set1(pose.length[0])),
-          fan_start(W::set1(pose.length[0] - pose.fan_half_length)),
-          fan_end(W::set1(pose.length[0] + pose.fan_half_length)),
-          fan_rate(W::set1(pose.fan_half_length > 0.0f ? 0.5f / pose.fan_half_length : 0.0f)),
-          ramp_rate(W::set1(1.0f / std::max(pose.length[1] - pose.fan_half_length, 1e-6f))),
-          bend(W::set1(pose.bend_angle)),
-          twist(W::set1(pose.twist)),
-          joint{splat<W>(pose.joint[0]), splat<W>(pose.joint[1])},
-          dir{splat<W>(pose.dir[0]), splat<W>(pose.dir[1])},
-          upper_x(splat<W>(pose.frame_x[0])),
-          upper_y(splat<W>(glm::cross(pose.dir[0], pose.frame_x[0]))),
-          hinge(splat<W>(pose.hinge)),
-          fan_offset(pose.joint[1] - pose.fan_half_length * pose.dir[0] - pose.hinge,
-                     pose.bend_axis),
-          fan_normal(pose.dir[0], pose.bend_axis),
-          fan_x(pose.frame_x[0], pose.bend_axis),
-          fan_y(glm::cross(pose.dir[0], pose.frame_x[0]), pose.bend_axis),
-          twist_x(pose.frame_x[1], pose.dir[1]),
-          twist_y(glm::cross(pose.dir[1], pose.frame_x[1]), pose.dir[1]) {}
+    explicit SectionBasis(const PlaneBasis& b)
+        : rest_upper(W::set1(b.rest_upper)),
+          upper_along(W::set1(b.upper_along)),
+          lower_along(W::set1(b.lower_along)),
+          middle(W::set1(b.middle)),
+          fan_start(W::set1(b.fan_start)),
+          fan_end(W::set1(b.fan_end)),
+          fan_rate(W::set1(b.fan_rate)),
+          ramp_rate(W::set1(b.ramp_rate)),
+          bend(W::set1(b.bend)),
+          twist(W::set1(b.twist)),
+          joint{splat<W>(b.joint[0]), splat<W>(b.joint[1])},
+          dir{splat<W>(b.dir[0]), splat<W>(b.dir[1])},
+          upper_x(splat<W>(b.upper_x)),
+          upper_y(splat<W>(b.upper_y)),
+          hinge(splat<W>(b.hinge)),
+          fan_offset(b.fan_offset),
+          fan_normal(b.fan_normal),
+          fan_x(b.fan_x),
+          fan_y(b.fan_y),
+          twist_x(b.twist_x),
+          twist_y(b.twist_y) {}
 };
 
 // SectionFrame across W's lanes, and where each plane lies in the bend fan: 0 at its start, 1
@@ -85,21 +98,6 @@ struct Frames {
     Lane<W> along, turn_rate, fan;
 };
 
-template <class W>
-Vec3<W> select3(typename W::Mask mask, const Vec3<W>& a, const Vec3<W>& b) {
-    return {W::select(mask, a.x, b.x), W::select(mask, a.y, b.y), W::select(mask, a.z, b.z)};
-}
-
-template <class W>
-Vec3<W> plus(const Vec3<W>& a, const Vec3<W>& b) {
-    return {W::add(a.x, b.x), W::add(a.y, b.y), W::add(a.z, b.z)};
-}
-
-template <class W>
-Vec3<W> scaled(const Vec3<W>& v, Lane<W> a) {
-    return {W::mul(v.x, a), W::mul(v.y, a), W::mul(v.z, a)};
-}
-
 // base + a v.
 template <class W>
 Vec3<W> madd3(Lane<W> a, const Vec3<W>& v, const Vec3<W>& base) {
@@ -107,7 +105,7 @@ Vec3<W> madd3(Lane<W> a, const Vec3<W>& v, const Vec3<W>& base) {
 }
 
 template <class W>
-Vec3<W> turned(const Turning<W>& t, Lane<W> c, Lane<W> s) {
+Vec3<W> turned(const LaneTurning<W>& t, Lane<W> c, Lane<W> s) {
     return plus<W>(t.along, plus<W>(scaled<W>(t.across, c), scaled<W>(t.normal_to, s)));
 }
 
@@ -177,7 +175,7 @@ Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s) {
         return W::select(past_upper, W::select(before_lower, fan, lower), upper);
     };
     const auto pick3 = [&](const Vec3<W>& upper, const Vec3<W>& fan, const Vec3<W>& lower) {
-        return select3<W>(past_upper, select3<W>(before_lower, fan, lower), upper);
+        return select<W>(past_upper, select<W>(before_lower, fan, lower), upper);
     };
 
     Frames<W> f;

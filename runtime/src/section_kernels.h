@@ -43,34 +43,6 @@ void blend_seam_pairs_avx(const SectionTransform* table, const SweepRig::SeamBlo
 namespace sweepskin::detail {
 namespace {  // internal linkage, as in simd.h: built for several instruction sets
 
-template <class W>
-typename W::V dot(const Vec3<W>& a, const Vec3<W>& b) {
-    return madd<W>(a.z, b.z, madd<W>(a.y, b.y, W::mul(a.x, b.x)));
-}
-template <class W>
-Vec3<W> scaled(const Vec3<W>& a, typename W::V s) {
-    return {W::mul(a.x, s), W::mul(a.y, s), W::mul(a.z, s)};
-}
-template <class W>
-Vec3<W> plus(const Vec3<W>& a, const Vec3<W>& b) {
-    return {W::add(a.x, b.x), W::add(a.y, b.y), W::add(a.z, b.z)};
-}
-template <class W>
-Vec3<W> minus(const Vec3<W>& a, const Vec3<W>& b) {
-    return {W::sub(a.x, b.x), W::sub(a.y, b.y), W::sub(a.z, b.z)};
-}
-template <class W>
-typename W::V lerp(typename W::V a, typename W::V b, typename W::V w) {
-    return madd<W>(w, W::sub(b, a), a);
-}
-template <class W>
-Vec3<W> lerp(const Vec3<W>& a, const Vec3<W>& b, typename W::V w) {
-    return {lerp<W>(a.x, b.x, w), lerp<W>(a.y, b.y, w), lerp<W>(a.z, b.z, w)};
-}
-template <class W>
-Vec3<W> select(typename W::V mask, const Vec3<W>& a, const Vec3<W>& b) {
-    return {W::select(mask, a.x, b.x), W::select(mask, a.y, b.y), W::select(mask, a.z, b.z)};
-}
 // a / |a| where |a| > floor, else `otherwise`.
 template <class W>
 Vec3<W> unit_or(const Vec3<W>& a, float floor, const Vec3<W>& otherwise) {

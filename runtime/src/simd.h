@@ -59,6 +59,35 @@ Vec3<W> cross(const Vec3<W>& a, const Vec3<W>& b) {
     return {sub_mul(a.y, b.z, a.z, b.y), sub_mul(a.z, b.x, a.x, b.z), sub_mul(a.x, b.y, a.y, b.x)};
 }
 
+template <class W>
+typename W::V dot(const Vec3<W>& a, const Vec3<W>& b) {
+    return madd<W>(a.z, b.z, madd<W>(a.y, b.y, W::mul(a.x, b.x)));
+}
+template <class W>
+Vec3<W> scaled(const Vec3<W>& a, typename W::V s) {
+    return {W::mul(a.x, s), W::mul(a.y, s), W::mul(a.z, s)};
+}
+template <class W>
+Vec3<W> plus(const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::add(a.x, b.x), W::add(a.y, b.y), W::add(a.z, b.z)};
+}
+template <class W>
+Vec3<W> minus(const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::sub(a.x, b.x), W::sub(a.y, b.y), W::sub(a.z, b.z)};
+}
+template <class W>
+typename W::V lerp(typename W::V a, typename W::V b, typename W::V w) {
+    return madd<W>(w, W::sub(b, a), a);
+}
+template <class W>
+Vec3<W> lerp(const Vec3<W>& a, const Vec3<W>& b, typename W::V w) {
+    return {lerp<W>(a.x, b.x, w), lerp<W>(a.y, b.y, w), lerp<W>(a.z, b.z, w)};
+}
+template <class W>
+Vec3<W> select(typename W::Mask mask, const Vec3<W>& a, const Vec3<W>& b) {
+    return {W::select(mask, a.x, b.x), W::select(mask, a.y, b.y), W::select(mask, a.z, b.z)};
+}
+
 // flatten inlines every helper, which GCC's size heuristics otherwise leave as calls in large
 // kernels written with these traits.
 #if defined(__GNUC__)

@@ -4,7 +4,7 @@
 #include "sweepskin/lattice_evaluator.h"
 
 #include "section_blend.h"
-#include "section_frames.h"
+#include "section_table.h"
 #include "vertex_stream.h"
 
 #include <algorithm>
@@ -82,129 +82,32 @@ std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
     return out;
 }
 
-// The table's lanes: four sections per step with SSE2 (one without), and how they meet memory:
-// W records of four floats, one per lane, read as four registers (field f of every lane in
-// row[f]) and written back.
-#if defined(__SSE2__)
-using TableLanes = detail::Sse;
-void load_records(const float* p, __m128 (&row)[4]) {
-    __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4), c = _mm_loadu_ps(p + 8),
-           d = _mm_loadu_ps(p + 12);
-    _MM_TRANSPOSE4_PS(a, b, c, d);
-    row[0] = a, row[1] = b, row[2] = c, row[3] = d;
-}
-void store_records(__m128 a, __m128 b, __m128 c, __m128 d, float* p, size_t stride) {
-    _MM_TRANSPOSE4_PS(a, b, c, d);
-    _mm_storeu_ps(p, a), _mm_storeu_ps(p + stride, b), _mm_storeu_ps(p + 2 * stride, c);
-    _mm_storeu_ps(p + 3 * stride, d);
-}
-#else
-using TableLanes = detail::Scalar;
-void load_records(const float* p, float (&row)[4]) {
-    for (int f = 0; f < 4; ++f) row[f] = p[f];
-}
-void store_records(float a, float b, float c, float d, float* p, size_t) {
-    p[0] = a, p[1] = b, p[2] = c, p[3] = d;
-}
-#endif
-
 // One limb's table under `pose`: each posed section with the controls (scaling about the
-// ellipse's center) and the volume bulge (stretching the bend region along x about the rest
-// centroid) folded in, and the stretch across the planes as a linear function of the plane
-// coordinates.
-SWEEPSKIN_FLATTEN void fill_sections(const Limb& limb, const LimbPose& pose,
-                                     const LimbControls& controls, float bulge,
-                                     const SweepRig::RestSection* rest, SectionTransform* out) {
-    using W = TableLanes;
-    using V = W::V;
-    using Vec3 = detail::Vec3<W>;
+// ellipse's center) and the volume bulge folded in, and the stretch across the planes as a linear
+// function of the plane coordinates (section_table.h).
+void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
+                   float bulge, const SweepRig::RestSection* rest, SectionTransform* out) {
+    detail::TableLimb t{detail::plane_basis(limb, pose), controls, bulge};
+    t.scale[0] = pose.scale[0], t.scale[1] = pose.scale[1];
+    std::memcpy(t.axis, &pose.bend_axis.x, sizeof(t.axis));
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
     // facing the lower bone: the upper bone's flesh stays behind it, the lower bone's in front.
-    // The two sides stop a little short of it, so that they touch without crossing.
-    glm::vec4 contact(0.0f);  // binds nothing: with the hinge outside no plane crosses another
-    float gap = 0.0f;
+    // The two sides stop a little short of it, so that they touch without crossing. Zero binds
+    // nothing: with the hinge outside no plane crosses another.
     const glm::vec3 sum = pose.dir[0] + pose.dir[1];
     if (pose.hinge_inside && glm::length(sum) > 1e-6f) {
-        const glm::vec3 n = glm::normalize(sum);
-        contact = glm::vec4(n, -glm::dot(n, pose.hinge));
-        gap = kContactGap * limb.hinge_offset;
+        const glm::vec4 contact(glm::normalize(sum), -glm::dot(glm::normalize(sum), pose.hinge));
+        std::memcpy(t.contact, &contact.x, sizeof(t.contact));
+        t.contact_gap = kContactGap * limb.hinge_offset;
     }
-    const detail::SectionBasis<W> basis(limb, pose);
     // In the fan, the unit m from the hinge line toward a plane's origin (perpendicular to the
     // line) is that origin's offset from the line over its length, which the fan's turn keeps.
-    const glm::vec3 fan_start = pose.joint[1] - pose.fan_half_length * pose.dir[0];
-    const glm::vec3 offset = fan_start - pose.hinge;
+    const glm::vec3 offset = pose.joint[1] - pose.fan_half_length * pose.dir[0] - pose.hinge;
     const float offset_length =
         glm::length(offset - glm::dot(offset, pose.bend_axis) * pose.bend_axis);
-    const float to_unit = offset_length > 0.0f ? 1.0f / offset_length : 0.0f;
-
-    const auto scaled = detail::scaled<W>;
-    const auto plus = detail::plus<W>;
-    const auto from_hinge = [&](const Vec3& p) {
-        return Vec3{W::sub(p.x, W::set1(pose.hinge.x)), W::sub(p.y, W::set1(pose.hinge.y)),
-                    W::sub(p.z, W::set1(pose.hinge.z))};
-    };
-    const auto dot = [](const Vec3& a, const Vec3& b) {
-        return detail::madd<W>(a.z, b.z, detail::madd<W>(a.y, b.y, W::mul(a.x, b.x)));
-    };
-    const Vec3 axis = detail::splat<W>(pose.bend_axis);
-    static_assert(kSectionsPerLimb % W::kLanes == 0 && sizeof(SweepRig::RestSection) == 16);
-    float lane_s[W::kLanes];
-    for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
-        for (int i = 0; i < W::kLanes; ++i) lane_s[i] = section_s(limb, k + uint32_t(i));
-        V s;
-        std::memcpy(&s, lane_s, sizeof(s));
-        const detail::Frames<W> f = detail::section_frames<W>(basis, s);
-        const V bone = W::select(W::greater(s, W::set1(limb.rest_length[0])),
-                                 W::set1(pose.scale[1]), W::set1(pose.scale[0]));
-        const Vec3 x = scaled(f.x, bone), y = scaled(f.y, bone);
-        V r[4];  // center_x, center_y, muscle, centroid_x
-        load_records(&rest[k].center_x, r);
-        const V scale = detail::madd<W>(W::set1(controls.scale * controls.muscle), r[2],
-                                        W::set1(controls.scale));
-        const V kx = W::mul(scale, W::set1(controls.scale_x)),
-                ky = W::mul(scale, W::set1(controls.scale_y));
-        // The volume bulge: 1 + bulge sin^2(pi fan) over the fan, 1 elsewhere.
-        V b = W::set1(1.0f);
-        const auto in_fan = W::greater(f.turn_rate, W::zero());
-        if (bulge != 0.0f && W::any(in_fan)) {
-            V sine, cosine;
-            detail::sin_cos<W>(W::mul(f.fan, W::set1(kPi)), &sine, &cosine);
-            b = W::select(in_fan, detail::madd<W>(W::set1(bulge), W::mul(sine, sine), b), b);
-        }
-        // x' = g + b (c + kx (x - c) - g) with g the rest centroid's x; y' = c + ky (y - c).
-        const V one = W::set1(1.0f);
-        const V shift_x =
-            detail::madd<W>(r[3], W::sub(one, b), W::mul(W::mul(b, r[0]), W::sub(one, kx)));
-        Vec3 tx = scaled(x, W::mul(kx, b)), ty = scaled(y, ky);
-        Vec3 origin =
-            plus(f.origin, plus(scaled(x, shift_x), scaled(y, W::mul(r[1], W::sub(one, ky)))));
-        // In the fan the distance from the hinge line is linear across the plane: along the
-        // unit m in the plane perpendicular to the hinge, from the hinge toward the skeleton.
-        V stretch0 = f.along, stretch_x = W::zero(), stretch_y = W::zero();
-        if (W::any(in_fan)) {
-            const Vec3 h = from_hinge(f.origin);
-            const Vec3 m =
-                scaled(plus(h, scaled(axis, W::sub(W::zero(), dot(h, axis)))), W::set1(to_unit));
-            // The bulge also stretches the plane by b along m, away from the hinge line.
-            const V more = W::sub(b, one);
-            const auto along_m = [&](const Vec3& v, V along) {
-                return plus(v, scaled(m, W::mul(more, along)));
-            };
-            origin = along_m(origin, dot(from_hinge(origin), m));
-            tx = along_m(tx, dot(tx, m)), ty = along_m(ty, dot(ty, m));
-            stretch0 = W::select(in_fan, W::mul(f.turn_rate, dot(from_hinge(origin), m)), stretch0);
-            stretch_x = W::select(in_fan, W::mul(f.turn_rate, dot(tx, m)), stretch_x);
-            stretch_y = W::select(in_fan, W::mul(f.turn_rate, dot(ty, m)), stretch_y);
-        }
-
-        constexpr size_t kStride = sizeof(SectionTransform) / sizeof(float);
-        store_records(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
-        store_records(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
-        store_records(f.normal.x, f.normal.y, f.normal.z, stretch_y, &out[k].normal.x, kStride);
-        store_records(origin.x, origin.y, origin.z, W::set1(gap), &out[k].origin.x, kStride);
-        for (int i = 0; i < W::kLanes; ++i) out[k + uint32_t(i)].contact = contact;
-    }
+    t.to_unit = offset_length > 0.0f ? 1.0f / offset_length : 0.0f;
+    for (uint32_t k = 0; k < kSectionsPerLimb; ++k) t.arc[k] = section_s(limb, k);
+    detail::fill_table(t, rest, out);
 }
 
 // The table entry at or below rest arc length s, and the weight of the next one.

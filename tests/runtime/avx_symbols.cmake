@@ -1,6 +1,6 @@
 # Fails unless the object of section_blend_avx.cpp, among the runtime's OBJECTS ("|"-separated),
-# defines nothing with external linkage but its two kernels. It is built with -mavx: an inline
-# function emitted there (a std:: or glm template, say) could be the copy the linker keeps for
+# defines nothing with external linkage but its entry points (named *_avx). It is built with
+# -mavx: an inline function emitted there (a std:: or glm template, say) could be the copy the linker keeps for
 # the SSE2 code too, which would then fault on a CPU without AVX.
 string(REPLACE "|" ";" objects "${OBJECTS}")
 foreach(object IN LISTS objects)
@@ -19,8 +19,8 @@ endif()
 # Code only (nm's T and W): data such as a sanitizer build's DW.ref.__gxx_personality_v0 is no
 # instruction set's.
 string(REGEX MATCHALL "[^\n]* [TW] [^\n]*" code "${symbols}")
-list(FILTER code EXCLUDE REGEX "_pairs_avx")
+list(FILTER code EXCLUDE REGEX "_avxE")  # mangled names: the function's name ends in _avx
 if(code)
   list(JOIN code "\n" listed)
-  message(FATAL_ERROR "section_blend_avx.cpp defines more than its two kernels:\n${listed}")
+  message(FATAL_ERROR "section_blend_avx.cpp defines more than its entry points:\n${listed}")
 endif()

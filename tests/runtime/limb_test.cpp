@@ -127,7 +127,7 @@ TEST(Limb, FourLanesGiveSectionAtsBits) {
     const Limb limb = make_limb();
     const Chain c = bend(150.0f, 170.0f);
     const LimbPose pose = pose_limb(limb, c.models, c.bind);
-    const detail::SectionBasis<detail::Sse> basis(limb, pose);
+    const detail::SectionBasis<detail::Sse> basis(detail::plane_basis(limb, pose));
     const float t = pose.fan_half_length;
     std::vector<float> arcs = {0.1f, 1.0f - t, 1.0f, 1.0f + t, 1.9f, 2.0f, 1.0f - t - 1e-6f};
     for (float s = 0.1f; s < 1.9f; s += 0.0137f) arcs.push_back(s);

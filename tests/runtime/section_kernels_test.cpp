@@ -99,6 +99,23 @@ TEST(SectionKernels, EightAndFourLanesGiveTheSameBits) {
     }
 }
 
+// The section table (section_table.h) too: its entries, controls and volume bulge included.
+TEST(SectionKernels, TableGetsTheSameBitsAtEveryWidth) {
+    Posed p = posed_character();
+    detail::set_kernel_lanes(8);
+    if (detail::kernel_lanes() != 8) GTEST_SKIP() << "this CPU has no AVX: only four lanes run";
+    update_sweep(p.asset, p.rig, p.pose, p.state);
+    const std::vector<SectionTransform> wide = p.state.sections;
+    detail::set_kernel_lanes(4);
+    update_sweep(p.asset, p.rig, p.pose, p.state);
+    detail::set_kernel_lanes(8);
+    ASSERT_EQ(wide.size(), p.state.sections.size());
+    EXPECT_EQ(std::memcmp(wide.data(), p.state.sections.data(), wide.size() * sizeof(wide[0])), 0);
+    bool bulged = false;
+    for (float g : p.state.bulge) bulged |= g > 0.0f;
+    EXPECT_TRUE(bulged);
+}
+
 TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
     const Posed p = posed_character();
     const Output kernels = deform(p, 1);

@@ -1,0 +1,137 @@
+// Internal to the runtime: one limb's per-frame section table (SectionTransform, sweep_deformer.h)
+// W::kLanes consecutive entries at a time: the posed planes (section_frames.h) with the limb's
+// controls and volume bulge folded in. section_blend.cpp runs it at SSE's width, or AVX's where
+// the CPU has it (section_blend_avx.cpp); every lane does the same arithmetic at every width.
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+
+#include "section_frames.h"
+#include "sweepskin/sweep_deformer.h"
+
+namespace sweepskin::detail {
+
+// What one limb's table is made from, besides its rest sections: plain numbers (see PlaneBasis).
+struct TableLimb {
+    PlaneBasis basis;
+    LimbControls controls;
+    float bulge = 0.0f;               // the volume option's gain
+    float scale[2] = {1, 1};          // LimbPose::scale
+    float axis[3] = {0, 0, 0};        // LimbPose::bend_axis
+    float contact[4] = {0, 0, 0, 0};  // SectionTransform::contact and contact_gap
+    float contact_gap = 0.0f;
+    float to_unit = 0.0f;              // 1 / the fan's distance from the hinge line to the skeleton
+    float arc[kSectionsPerLimb] = {};  // each entry's rest arc length
+};
+
+// The whole table of one limb: `rest` and `out` hold kSectionsPerLimb entries. Eight lanes where
+// the CPU has AVX and set_kernel_lanes (section_blend.h) allows them, else four (one without
+// SSE2); the entries get the same bits at every width.
+void fill_table(const TableLimb& t, const SweepRig::RestSection* rest, SectionTransform* out);
+#if defined(SWEEPSKIN_AVX_KERNELS)
+void fill_table_avx(const TableLimb& t, const SweepRig::RestSection* rest, SectionTransform* out);
+#endif
+
+namespace {
+
+// How W's lanes meet memory: W records of four floats, one per lane, read as four registers
+// (field f of every lane in row[f]), and written back `stride` floats apart.
+template <class W>
+struct Records;
+
+template <>
+struct Records<Scalar> {
+    static void load(const float* p, float (&row)[4]) { std::memcpy(row, p, sizeof(row)); }
+    static void store(float a, float b, float c, float d, float* p, size_t) {
+        p[0] = a, p[1] = b, p[2] = c, p[3] = d;
+    }
+};
+
+#if defined(__SSE2__)
+template <>
+struct Records<Sse> {
+    static void load(const float* p, __m128 (&row)[4]) {
+        __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4), c = _mm_loadu_ps(p + 8),
+               d = _mm_loadu_ps(p + 12);
+        _MM_TRANSPOSE4_PS(a, b, c, d);
+        row[0] = a, row[1] = b, row[2] = c, row[3] = d;
+    }
+    static void store(__m128 a, __m128 b, __m128 c, __m128 d, float* p, size_t stride) {
+        _MM_TRANSPOSE4_PS(a, b, c, d);
+        _mm_storeu_ps(p, a), _mm_storeu_ps(p + stride, b), _mm_storeu_ps(p + 2 * stride, c);
+        _mm_storeu_ps(p + 3 * stride, d);
+    }
+};
+#endif
+
+template <class W>
+SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::RestSection* rest,
+                                        SectionTransform* out) {
+    using V = typename W::V;
+    using Vec = Vec3<W>;
+    static_assert(kSectionsPerLimb % W::kLanes == 0 && sizeof(SweepRig::RestSection) == 16);
+    constexpr float kPi = 3.14159265358979f;
+    const LimbControls& controls = t.controls;
+    const SectionBasis<W> basis(t.basis);
+    const Vec axis = {W::set1(t.axis[0]), W::set1(t.axis[1]), W::set1(t.axis[2])};
+    const Vec hinge = basis.hinge;
+    const V one = W::set1(1.0f);
+    for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
+        V s;
+        std::memcpy(&s, &t.arc[k], sizeof(s));
+        const Frames<W> f = section_frames<W>(basis, s);
+        const V bone =
+            W::select(W::greater(s, basis.rest_upper), W::set1(t.scale[1]), W::set1(t.scale[0]));
+        const Vec x = scaled<W>(f.x, bone), y = scaled<W>(f.y, bone);
+        V r[4];  // center_x, center_y, muscle, centroid_x
+        Records<W>::load(&rest[k].center_x, r);
+        const V scale =
+            madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
+        const V kx = W::mul(scale, W::set1(controls.scale_x)),
+                ky = W::mul(scale, W::set1(controls.scale_y));
+        // The volume bulge: 1 + bulge sin^2(pi fan) over the fan, 1 elsewhere.
+        V b = one;
+        const auto in_fan = W::greater(f.turn_rate, W::zero());
+        if (t.bulge != 0.0f && W::any(in_fan)) {
+            V sine, cosine;
+            sin_cos<W>(W::mul(f.fan, W::set1(kPi)), &sine, &cosine);
+            b = W::select(in_fan, madd<W>(W::set1(t.bulge), W::mul(sine, sine), b), b);
+        }
+        // x' = g + b (c + kx (x - c) - g) with g the rest centroid's x; y' = c + ky (y - c).
+        const V shift_x = madd<W>(r[3], W::sub(one, b), W::mul(W::mul(b, r[0]), W::sub(one, kx)));
+        Vec tx = scaled<W>(x, W::mul(kx, b)), ty = scaled<W>(y, ky);
+        Vec origin = plus<W>(
+            f.origin, plus<W>(scaled<W>(x, shift_x), scaled<W>(y, W::mul(r[1], W::sub(one, ky)))));
+        // In the fan the distance from the hinge line is linear across the plane: along the
+        // unit m in the plane perpendicular to the hinge, from the hinge toward the skeleton.
+        V stretch0 = f.along, stretch_x = W::zero(), stretch_y = W::zero();
+        if (W::any(in_fan)) {
+            const Vec h = minus<W>(f.origin, hinge);
+            const Vec m = scaled<W>(plus<W>(h, scaled<W>(axis, W::sub(W::zero(), dot<W>(h, axis)))),
+                                    W::set1(t.to_unit));
+            // The bulge also stretches the plane by b along m, away from the hinge line.
+            const V more = W::sub(b, one);
+            const auto along_m = [&](const Vec& v, V along) {
+                return plus<W>(v, scaled<W>(m, W::mul(more, along)));
+            };
+            origin = along_m(origin, dot<W>(minus<W>(origin, hinge), m));
+            tx = along_m(tx, dot<W>(tx, m)), ty = along_m(ty, dot<W>(ty, m));
+            stretch0 = W::select(in_fan, W::mul(f.turn_rate, dot<W>(minus<W>(origin, hinge), m)),
+                                 stretch0);
+            stretch_x = W::select(in_fan, W::mul(f.turn_rate, dot<W>(tx, m)), stretch_x);
+            stretch_y = W::select(in_fan, W::mul(f.turn_rate, dot<W>(ty, m)), stretch_y);
+        }
+        constexpr size_t kStride = sizeof(SectionTransform) / sizeof(float);
+        Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
+        Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
+        Records<W>::store(f.normal.x, f.normal.y, f.normal.z, stretch_y, &out[k].normal.x, kStride);
+        Records<W>::store(origin.x, origin.y, origin.z, W::set1(t.contact_gap), &out[k].origin.x,
+                          kStride);
+        for (int i = 0; i < W::kLanes; ++i)
+            std::memcpy(&out[k + uint32_t(i)].contact, t.contact, sizeof(t.contact));
+    }
+}
+
+}  // namespace
+}  // namespace sweepskin::detail
