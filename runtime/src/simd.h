@@ -90,6 +90,22 @@ inline void store3(char* p, __m128 v) {
     _mm_store_ss(reinterpret_cast<float*>(p) + 2, _mm_movehl_ps(v, v));
 }
 
+// Four vertices anywhere, lane by lane: one 12-byte access each and a transpose.
+inline Soa3 load4(const char* p0, const char* p1, const char* p2, const char* p3) {
+    __m128 v0 = load3(p0), v1 = load3(p1), v2 = load3(p2), v3 = load3(p3);
+    _MM_TRANSPOSE4_PS(v0, v1, v2, v3);
+    return {v0, v1, v2};
+}
+inline void store4(char* p0, char* p1, char* p2, char* p3, const Soa3& s) {
+    const __m128 xy_lo = _mm_unpacklo_ps(s.x, s.y);  // x0 y0 x1 y1
+    const __m128 xy_hi = _mm_unpackhi_ps(s.x, s.y);  // x2 y2 x3 y3
+    const __m128 z_lo = _mm_unpacklo_ps(s.z, s.z), z_hi = _mm_unpackhi_ps(s.z, s.z);
+    store3(p0, _mm_movelh_ps(xy_lo, z_lo));
+    store3(p1, _mm_movehl_ps(z_lo, xy_lo));
+    store3(p2, _mm_movelh_ps(xy_hi, z_hi));
+    store3(p3, _mm_movehl_ps(z_hi, xy_hi));
+}
+
 // Four consecutive vertices. A packed stream (stride 12, the common case) is read as the three
 // 16-byte words x0y0z0x1 y1z1x2y2 z2x3y3z3 and shuffled to SoA, the AoS-to-SoA conversion of
 // Intel's "3D Vector Normalization Using 256-Bit Intel AVX" at SSE width; other strides gather.
@@ -103,16 +119,13 @@ inline Soa3 load4(const char* p, size_t stride) {
                 _mm_shuffle_ps(u, t, _MM_SHUFFLE(3, 1, 2, 0)),
                 _mm_shuffle_ps(u, c, _MM_SHUFFLE(3, 0, 3, 1))};
     }
-    __m128 v0 = load3(p), v1 = load3(p + stride), v2 = load3(p + 2 * stride),
-           v3 = load3(p + 3 * stride);
-    _MM_TRANSPOSE4_PS(v0, v1, v2, v3);
-    return {v0, v1, v2};
+    return load4(p, p + stride, p + 2 * stride, p + 3 * stride);
 }
 
 inline void store4(char* p, size_t stride, const Soa3& s) {
-    const __m128 xy_lo = _mm_unpacklo_ps(s.x, s.y);  // x0 y0 x1 y1
-    const __m128 xy_hi = _mm_unpackhi_ps(s.x, s.y);  // x2 y2 x3 y3
     if (stride == kFloat3) {
+        const __m128 xy_lo = _mm_unpacklo_ps(s.x, s.y);  // x0 y0 x1 y1
+        const __m128 xy_hi = _mm_unpackhi_ps(s.x, s.y);  // x2 y2 x3 y3
         auto* f = reinterpret_cast<float*>(p);
         const __m128 zx = _mm_shuffle_ps(s.z, s.x, _MM_SHUFFLE(1, 1, 0, 0));     // z0 z0 x1 x1
         const __m128 yz = _mm_shuffle_ps(s.y, s.z, _MM_SHUFFLE(1, 1, 1, 1));     // y1 y1 z1 z1
@@ -122,11 +135,7 @@ inline void store4(char* p, size_t stride, const Soa3& s) {
         _mm_storeu_ps(f + 8, _mm_shuffle_ps(zxy, zxy, _MM_SHUFFLE(1, 3, 2, 0)));
         return;
     }
-    const __m128 z_lo = _mm_unpacklo_ps(s.z, s.z), z_hi = _mm_unpackhi_ps(s.z, s.z);
-    store3(p, _mm_movelh_ps(xy_lo, z_lo));
-    store3(p + stride, _mm_movehl_ps(z_lo, xy_lo));
-    store3(p + 2 * stride, _mm_movelh_ps(xy_hi, z_hi));
-    store3(p + 3 * stride, _mm_movehl_ps(z_hi, xy_hi));
+    store4(p, p + stride, p + 2 * stride, p + 3 * stride, s);
 }
 
 template <class W>

@@ -85,48 +85,98 @@ struct Streams {
     size_t out_n_stride;
 };
 
-// Skins vertices v..v+3. All inputs are loaded before any output is stored, so in-place normals
-// (out_normals == in_normals) read their own old values.
-template <bool kNormals>
-inline void skin4(const Soa34& s, const Streams& io, size_t v) {
+// The four vertices of a step, lane i holding vertex at[i]: consecutive ones (within a run of
+// a window) take load4/store4's packed path where a stream is packed; others (a step that spans
+// runs) go lane by lane, one 12-byte access each. The arithmetic is the same either way.
+struct Consecutive {
+    size_t v;
+    size_t operator[](size_t i) const { return v + i; }
+};
+struct Scattered {
+    const size_t* v;  // four vertices
+    size_t operator[](size_t i) const { return v[i]; }
+};
+
+inline Soa3 load_lanes(const char* base, size_t stride, Consecutive at) {
+    return load4(base + at.v * stride, stride);
+}
+inline Soa3 load_lanes(const char* base, size_t stride, Scattered at) {
+    return load4(base + at[0] * stride, base + at[1] * stride, base + at[2] * stride,
+                 base + at[3] * stride);
+}
+inline void store_lanes(char* base, size_t stride, Consecutive at, const Soa3& s) {
+    store4(base + at.v * stride, stride, s);
+}
+inline void store_lanes(char* base, size_t stride, Scattered at, const Soa3& s) {
+    store4(base + at[0] * stride, base + at[1] * stride, base + at[2] * stride,
+           base + at[3] * stride, s);
+}
+
+// Skins the vertices at[0..3]. All inputs are loaded before any output is stored, so in-place
+// normals (out_normals == in_normals) read their own old values.
+template <bool kNormals, typename Lanes>
+inline void skin4(const Soa34& s, const Streams& io, Lanes at) {
     const auto& m = s.m;
-    const Soa3 p = load4(io.in_p + v * io.in_p_stride, io.in_p_stride);
+    const Soa3 p = load_lanes(io.in_p, io.in_p_stride, at);
     const Soa3 op = {madd(m[0][2], p.z, madd(m[0][1], p.y, madd(m[0][0], p.x, m[0][3]))),
                      madd(m[1][2], p.z, madd(m[1][1], p.y, madd(m[1][0], p.x, m[1][3]))),
                      madd(m[2][2], p.z, madd(m[2][1], p.y, madd(m[2][0], p.x, m[2][3])))};
     if constexpr (!kNormals) {
-        store4(io.out_p + v * io.out_p_stride, io.out_p_stride, op);
+        store_lanes(io.out_p, io.out_p_stride, at, op);
         return;
     }
 
-    const Soa3 n = load4(io.in_n + v * io.in_n_stride, io.in_n_stride);
+    const Soa3 n = load_lanes(io.in_n, io.in_n_stride, at);
     const Soa3 on =
         cofactor_normal(Soa3{m[0][0], m[1][0], m[2][0]}, Soa3{m[0][1], m[1][1], m[2][1]},
                         Soa3{m[0][2], m[1][2], m[2][2]}, n);
-    store4(io.out_p + v * io.out_p_stride, io.out_p_stride, op);
-    store4(io.out_n + v * io.out_n_stride, io.out_n_stride, on);
+    store_lanes(io.out_p, io.out_p_stride, at, op);
+    store_lanes(io.out_n, io.out_n_stride, at, on);
 }
 
-// The last 1..3 vertices run through the same four-lane code on a local packed copy (the blend
-// of the last vertex fills the spare lanes), so they get exactly the bits a block would give.
-// Out of line: it runs once per call, and inlining it would double every kernel's code.
+// The last 1..3 vertices v[0..rest) run through the same four-lane code on a local packed copy
+// (the blend of the last vertex fills the spare lanes), so they get exactly the bits a full step
+// would give. Out of line: it runs once per call, and inlining it would double every kernel's
+// code.
 template <bool kNormals>
-[[gnu::noinline]] void skin_tail(const Soa34& s, const Streams& io, size_t v, size_t rest) {
+[[gnu::noinline]] void skin_tail(const Soa34& s, const Streams& io, const size_t* v, size_t rest) {
     alignas(16) float in_p[12] = {}, in_n[12] = {}, out_p[12], out_n[12];
     for (size_t i = 0; i < rest; ++i) {
-        std::memcpy(in_p + 3 * i, io.in_p + (v + i) * io.in_p_stride, kFloat3);
-        if constexpr (kNormals)
-            std::memcpy(in_n + 3 * i, io.in_n + (v + i) * io.in_n_stride, kFloat3);
+        std::memcpy(in_p + 3 * i, io.in_p + v[i] * io.in_p_stride, kFloat3);
+        if constexpr (kNormals) std::memcpy(in_n + 3 * i, io.in_n + v[i] * io.in_n_stride, kFloat3);
     }
     const Streams local = {
         reinterpret_cast<const char*>(in_p), kFloat3, reinterpret_cast<const char*>(in_n), kFloat3,
         reinterpret_cast<char*>(out_p),      kFloat3, reinterpret_cast<char*>(out_n),      kFloat3};
-    skin4<kNormals>(s, local, 0);
+    skin4<kNormals>(s, local, Consecutive{0});
     for (size_t i = 0; i < rest; ++i) {
-        std::memcpy(io.out_p + (v + i) * io.out_p_stride, out_p + 3 * i, kFloat3);
+        std::memcpy(io.out_p + v[i] * io.out_p_stride, out_p + 3 * i, kFloat3);
         if constexpr (kNormals)
-            std::memcpy(io.out_n + (v + i) * io.out_n_stride, out_n + 3 * i, kFloat3);
+            std::memcpy(io.out_n + v[i] * io.out_n_stride, out_n + 3 * i, kFloat3);
     }
+}
+
+// The window's vertices four to a step, in order and across its runs: step(Consecutive) within
+// a run, step(Scattered) for four that span runs (a partial step costs a whole one, so a run's
+// last vertices fill their step with the next run's first), and tail(v, rest) for the window's
+// last 1..3, v[rest..4) repeating v[rest - 1].
+template <typename Step, typename Tail>
+inline void for_each_step(const Window& window, Step&& step, Tail&& tail) {
+    size_t lanes[4], n = 0;  // a step that spans runs, its first n vertices so far
+    window.for_each([&](size_t begin, size_t end) {
+        size_t v = begin;
+        if (n > 0) {
+            while (n < 4 && v < end) lanes[n++] = v++;
+            if (n < 4) return;
+            step(Scattered{lanes});
+            n = 0;
+        }
+        for (; v + 4 <= end; v += 4) step(Consecutive{v});
+        while (v < end) lanes[n++] = v++;
+    });
+    if (n == 0) return;
+    for (size_t i = n; i < 4; ++i) lanes[i] = lanes[n - 1];
+    tail(lanes, n);
 }
 
 // w[k] in every lane, for k < count (at most 8). Groups of four are one load and pshufd, which
@@ -228,21 +278,19 @@ SWEEPSKIN_KERNEL void skin_blended(const SkinningJob& job, const Streams& io,
     const uint16_t* const joints = job.joint_indices.data;
     const float* const weights = job.joint_weights.data;
     const uint32_t influences = kInfluences != kAnyCount ? kInfluences : job.influences;
-    // Vertices v..v+3, the last of the first n repeated in the spare lanes of a tail.
-    const auto blend4 = [&](size_t v, size_t n) {
+    // The blended matrices of vertices at[0..3].
+    const auto blend4 = [&](auto at) {
         __m128 aos[4][4];
-        for (size_t i = 0; i < 4; ++i) {
-            const size_t src = v + (i < n ? i : n - 1);
-            palette.blend(joints + src * influences, weights + src * influences, influences,
+        for (size_t i = 0; i < 4; ++i)
+            palette.blend(joints + at[i] * influences, weights + at[i] * influences, influences,
                           aos[i]);
-        }
         return Palette::to_soa(aos);
     };
-    window.for_each([&](size_t begin, size_t end) {
-        size_t v = begin;
-        for (; v + 4 <= end; v += 4) skin4<kNormals>(blend4(v, 4), io, v);
-        if (v < end) skin_tail<kNormals>(blend4(v, end - v), io, v, end - v);
-    });
+    for_each_step(
+        window, [&](auto at) { skin4<kNormals>(blend4(at), io, at); },
+        [&](const size_t* v, size_t rest) {
+            skin_tail<kNormals>(blend4(Scattered{v}), io, v, rest);
+        });
 }
 
 // influences == 0: one matrix for every vertex, broadcast to SoA once.
@@ -252,11 +300,9 @@ SWEEPSKIN_KERNEL void skin_rigid(const SkinningJob& job, const Streams& io, cons
     Soa34 s;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) s.m[r][c] = _mm_set1_ps(m[c][r]);
-    window.for_each([&](size_t begin, size_t end) {
-        size_t v = begin;
-        for (; v + 4 <= end; v += 4) skin4<kNormals>(s, io, v);
-        if (v < end) skin_tail<kNormals>(s, io, v, end - v);
-    });
+    for_each_step(
+        window, [&](auto at) { skin4<kNormals>(s, io, at); },
+        [&](const size_t* v, size_t rest) { skin_tail<kNormals>(s, io, v, rest); });
 }
 
 template <bool kNormals>

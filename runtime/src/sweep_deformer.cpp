@@ -384,19 +384,16 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             set_seam_vertex(b, b.seam_count - 1, c.vertex);
         }
     }
-    // Skinning runs in blocks of four vertices: a block with any vertex to skin is skinned whole
-    // (the sweep then overwrites its swept vertices), which is cheaper than a partial block.
+    // Skinning moves exactly the vertices the sweep does not: its four-lane steps run across the
+    // gaps between runs (skin_window), so a run need not fill whole blocks of four.
     for (size_t p = 0; p < primitive_sizes.size(); ++p) {
         std::vector<VertexRange>& runs = rig.primitives[p].skinned;
-        for (uint32_t block = 0; block < primitive_sizes[p]; block += 4) {
-            const uint32_t end = std::min(block + 4, primitive_sizes[p]);
-            if (std::all_of(bound[p].begin() + block, bound[p].begin() + end,
-                            [](bool swept) { return swept; }))
-                continue;
-            if (!runs.empty() && runs.back().end == block)
-                runs.back().end = end;
+        for (uint32_t v = 0; v < primitive_sizes[p]; ++v) {
+            if (bound[p][v]) continue;
+            if (!runs.empty() && runs.back().end == v)
+                runs.back().end = v + 1;
             else
-                runs.push_back({block, end});
+                runs.push_back({v, v + 1});
         }
     }
     return rig;

@@ -52,8 +52,9 @@ struct Window {
 };
 
 // SkinningJob::run for the vertices of `window` only (job.vertex_count == window.count): the
-// joint palette is built once for all its parts. False, writing nothing, if the job does not
-// validate.
+// joint palette is built once for all its parts, and the SIMD steps of four vertices run on
+// across them (only the window's last step is partial). Each vertex gets the bits SkinningJob
+// gives it. False, writing nothing, if the job does not validate.
 bool skin_window(const SkinningJob& job, const Window& window);
 
 }  // namespace sweepskin::detail

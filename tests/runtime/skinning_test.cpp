@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <iterator>
 #include <random>
@@ -9,6 +10,8 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+
+#include "vertex_stream.h"  // detail::skin_window: the sweep's skinning of scattered runs
 
 namespace sweepskin {
 namespace {
@@ -352,6 +355,93 @@ TEST_P(SkinningFastPath, RangesGiveBitIdenticalResults) {
     EXPECT_EQ(p2, p);
     EXPECT_EQ(n2, n);
 }
+// Streams of a SkinMesh `floats` floats apart (3: packed), each attribute in its own buffer;
+// the outputs start as a sentinel that marks what the job did not write.
+struct StridedStreams {
+    size_t floats;
+    std::vector<float> in_p, in_n, out_p, out_n;
+
+    StridedStreams(const SkinMesh& m, size_t floats_per_vertex)
+        : floats(floats_per_vertex),
+          in_p(m.positions.size() * floats, 0.5f),
+          in_n(in_p.size(), 0.5f),
+          out_p(in_p.size(), -7.0f),
+          out_n(in_p.size(), -7.0f) {
+        for (size_t v = 0; v < m.positions.size(); ++v)
+            for (int c = 0; c < 3; ++c)
+                in_p[v * floats + c] = m.positions[v][c], in_n[v * floats + c] = m.normals[v][c];
+    }
+
+    // A job over vertices [first, first + count).
+    SkinningJob job(const SkinMesh& m, size_t first, size_t count) {
+        const size_t k = m.influences, bytes = floats * sizeof(float), at = first * floats;
+        SkinningJob job;
+        job.joint_matrices = m.joints;
+        job.influences = m.influences;
+        job.joint_indices = Span<const uint16_t>(m.indices).subspan(first * k, count * k);
+        job.joint_weights = Span<const float>(m.weights).subspan(first * k, count * k);
+        job.vertex_count = count;
+        job.in_positions = {&in_p[at], bytes};
+        job.in_normals = {&in_n[at], bytes};
+        job.out_positions = {&out_p[at], bytes};
+        job.out_normals = {&out_n[at], bytes};
+        return job;
+    }
+};
+
+// The sweep skins scattered runs of a primitive (the vertices off the limbs) in one
+// skin_window, whose steps of four lanes take vertices from two or more runs, lane by lane.
+// Whichever lane and step a vertex lands in, it gets the bits of a job over it alone and of
+// the job over the whole mesh, and no vertex outside the runs is written; with windows that
+// start inside a run, packed and interleaved strides, both palettes.
+TEST_P(SkinningFastPath, ScatteredRunsGiveEachVertexItsOwnBits) {
+    const uint32_t k = GetParam();
+    const size_t count = 40;
+    // Lengths 1, 2, 3, 5, 1, 8 (two whole steps), 2, 4 and 3 with gaps of 1 to 3; the last
+    // ends at the mesh's end.
+    const std::vector<VertexRange> runs = {{0, 1},   {2, 4},   {7, 10},  {11, 16}, {17, 18},
+                                           {19, 27}, {28, 30}, {31, 35}, {37, 40}};
+    const std::pair<size_t, size_t> windows[] = {{0, 40}, {1, 39}, {3, 30}, {8, 9}, {12, 27}};
+    for (const size_t joints : {size_t(20), size_t(300)})
+        for (const size_t floats : {size_t(3), size_t(8)}) {
+            const SkinMesh m = make_mesh(count, k, joints, unsigned(31 + k + joints + floats));
+            StridedStreams whole(m, floats), alone(m, floats);
+            ASSERT_TRUE(whole.job(m, 0, count).run());
+            for (size_t v = 0; v < count; ++v) ASSERT_TRUE(alone.job(m, v, 1).run());
+            for (const auto& [first, n] : windows) {
+                SCOPED_TRACE(testing::Message() << joints << " joints, stride " << floats
+                                                << ", window " << first << " + " << n);
+                StridedStreams runs_only(m, floats);
+                ASSERT_TRUE(detail::skin_window(runs_only.job(m, first, n),
+                                                {Span<const VertexRange>(runs), first, n}));
+                for (size_t v = 0; v < count; ++v) {
+                    const bool skinned =
+                        v >= first && v < first + n &&
+                        std::any_of(runs.begin(), runs.end(), [&](const VertexRange& r) {
+                            return v >= r.begin && v < r.end;
+                        });
+                    const size_t at = v * floats;
+                    for (const auto& [out, expected] :
+                         {std::pair(&runs_only.out_p, &alone.out_p),
+                          std::pair(&runs_only.out_n, &alone.out_n)}) {
+                        const float* got = &(*out)[at];
+                        if (!skinned) {
+                            EXPECT_TRUE(got[0] == -7.0f && got[1] == -7.0f && got[2] == -7.0f)
+                                << "wrote vertex " << v;
+                            continue;
+                        }
+                        EXPECT_EQ(std::memcmp(got, &(*expected)[at], 3 * sizeof(float)), 0)
+                            << "vertex " << v;
+                    }
+                    if (skinned) {
+                        EXPECT_EQ(std::memcmp(&runs_only.out_p[at], &whole.out_p[at], 12), 0) << v;
+                        EXPECT_EQ(std::memcmp(&runs_only.out_n[at], &whole.out_n[at], 12), 0) << v;
+                    }
+                }
+            }
+        }
+}
+
 INSTANTIATE_TEST_SUITE_P(Counts, SkinningFastPath, ::testing::Range(0u, 9u));
 
 TEST(Skinning, SingularBlendKeepsTheInputNormal) {

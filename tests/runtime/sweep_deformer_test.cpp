@@ -360,6 +360,50 @@ TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
     EXPECT_FALSE(bad.run());
 }
 
+// The skinning moves exactly the vertices the sweep does not: each primitive's skinned runs are
+// sorted, disjoint and merged, and hold every vertex but the swept ones (seams included), with
+// no rounding out to blocks of four.
+TEST(SweepRig, SkinnedRunsAreExactlyTheVerticesOffTheSweep) {
+    for (const char* file : {"mannequiny.glb", "RobotExpressive.glb"}) {
+        SCOPED_TRACE(file);
+        Scene scene;
+        std::string error;
+        ASSERT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/" + file, &scene, &error))
+            << error;
+        const SweepAsset asset = bake(scene);
+        const SweepRig rig = make_sweep_rig(asset);
+        size_t primitive = 0, swept_total = 0, unaligned = 0;
+        for (size_t i = 0; i < asset.scene.instances.size(); ++i)
+            for (const Primitive& prim :
+                 asset.scene.meshes[asset.scene.instances[i].mesh].primitives) {
+                const SweepRig::Binding& b = rig.primitives[primitive++];
+                const size_t n = prim.positions.size();
+                std::vector<bool> swept(n, false), skinned(n, false);
+                for (uint32_t k = 0; k < b.swept_count; ++k) {
+                    uint32_t local;
+                    swept_vertex(b, k, &local);
+                    swept[local] = true;
+                }
+                for (size_t r = 0; r < b.skinned.size(); ++r) {
+                    const VertexRange& run = b.skinned[r];
+                    ASSERT_LT(run.begin, run.end);
+                    ASSERT_LE(run.end, n);
+                    if (r > 0) {
+                        ASSERT_LT(b.skinned[r - 1].end, run.begin);  // touching runs are merged
+                    }
+                    unaligned += run.begin % 4 != 0 || (run.end % 4 != 0 && run.end != n);
+                    for (uint32_t v = run.begin; v < run.end; ++v) skinned[v] = true;
+                }
+                for (size_t v = 0; v < n; ++v)
+                    ASSERT_NE(skinned[v], swept[v])
+                        << "primitive " << primitive - 1 << ", vertex " << v;
+                swept_total += b.swept_count;
+            }
+        EXPECT_GT(swept_total, 0u);
+        EXPECT_GT(unaligned, 0u);  // runs that blocks of four would have rounded out
+    }
+}
+
 // Multi-resolution editing: unit weights give back the baked surface (through OpenSubdiv), and
 // dropping the finest level's detail changes it, by no more than that level holds.
 TEST(SweepDeformer, DetailScalingPerLevel) {
