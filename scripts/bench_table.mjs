@@ -36,7 +36,15 @@ for (const b of medians) {
 }
 console.log('| character | characters (vertices) | threads | LBS | sweep (× LBS) | DQS (× LBS) |');
 console.log('|---|---|---|---|---|---|');
-for (const r of cpu.values())
+// Repetitions run interleaved, so the medians arrive in no set order: by character, then one
+// thread before all, then crowd size.
+const order = (r) => [r.character, r.threads, Number(r.count)];
+const before = (a, b) => {
+  const [x, y] = [order(a), order(b)];
+  for (let i = 0; i < x.length; ++i) if (x[i] !== y[i]) return x[i] < y[i] ? -1 : 1;
+  return 0;
+};
+for (const r of [...cpu.values()].sort(before))
   console.log(`| ${r.character} | ${size(r.count, r)} | ${r.threads} | ${format(r.LinearBlend)} | ` +
               `${ratioTo(r, 'Sweep')} | ${ratioTo(r, 'DualQuaternion')} |`);
 
@@ -53,7 +61,7 @@ if (gpu.size > 0) {
   console.log('| characters (vertices) | LBS | sweep (× LBS) | DQS (× LBS) | LBS vertices/s | ' +
               'CPU in update(): LBS / sweep / DQS |');
   console.log('|---|---|---|---|---|---|');
-  for (const [characters, r] of gpu) {
+  for (const [characters, r] of [...gpu].sort((a, b) => Number(a[0]) - Number(b[0]))) {
     const c = gpuCpu.get(characters);
     const rate = (r.vertices / (r.LinearBlend * 1e-6) / 1e6).toFixed(0);
     const host = ['LinearBlend', 'Sweep', 'DualQuaternion']

@@ -2,7 +2,8 @@
 # Regenerates the README's pictures in docs/images/ with `sweepskin render` (needs a build,
 # scripts/setup.sh): mannequiny's walk, the rest pose with its key ellipsoids, the base and the
 # displaced surface, bent elbows and knees and twisted forearms under the sweep, linear blend
-# and dual quaternion skinning (mannequiny and quaternius_men_casual), the paper's scaling, and
+# and dual quaternion skinning (mannequiny and quaternius_men_casual), quaternius' elbow at 150
+# degrees with the volume option, the paper's scaling, and
 # the viewer (under xvfb-run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,6 +41,14 @@ for mode in sweep lbs dqs; do
     render "${base[@]}" --backend cpu --mode "$mode" --twist arm_left=180 --size 240x240 \
       --camera yaw=0,pitch=15,zoom=3,joint=$wrist -o "$images/twist_${character}_$mode.png"
   done
+done
+
+# An acute elbow, 150 degrees, where the sweep keeps its volume (--volume) without flattening it.
+for mode in sweep lbs dqs; do
+  volume=()
+  [ "$mode" = sweep ] && volume=(--volume)
+  render "${q[@]}" --backend cpu --mode "$mode" "${volume[@]}" --bend arm_left=150 --size 240x240 \
+    --camera yaw=20,pitch=55,zoom=3.5,joint=LowerArm.L -o "$images/elbow150_quaternius_$mode.png"
 done
 
 # The paper's scaling figure: every limb's moving ellipse as baked, 120 %, 80 % and muscular.

@@ -24,6 +24,7 @@ struct Avx {
     static V mul(V a, V b) { return _mm256_mul_ps(a, b); }
     static V div(V a, V b) { return _mm256_div_ps(a, b); }
     static V sqrt(V a) { return _mm256_sqrt_ps(a); }
+    static V round(V a) { return _mm256_cvtepi32_ps(_mm256_cvtps_epi32(a)); }
     static V min(V a, V b) { return _mm256_min_ps(a, b); }
     static V max(V a, V b) { return _mm256_max_ps(a, b); }
     // The predicates of SSE's cmpgt and cmplt.

@@ -109,19 +109,11 @@ Vec3<W> turned(const LaneTurning<W>& t, Lane<W> c, Lane<W> s) {
     return plus<W>(t.along, plus<W>(scaled<W>(t.across, c), scaled<W>(t.normal_to, s)));
 }
 
-// The nearest integer to x, |x| < 2^22: adding 1.5 * 2^23 leaves no bits below the unit.
-template <class W>
-Lane<W> round_nearest(Lane<W> x) {
-    const Lane<W> magic = W::set1(12582912.0f);
-    return W::sub(W::add(x, magic), magic);
-}
-
 // x - 4 floor(x / 4) for an integer x, as 4 (x / 4 - the nearest integer to x / 4 - 3 / 8).
 template <class W>
 Lane<W> modulo4(Lane<W> x) {
     const Lane<W> quarter = W::mul(x, W::set1(0.25f));
-    return W::mul(W::sub(quarter, round_nearest<W>(W::sub(quarter, W::set1(0.375f)))),
-                  W::set1(4.0f));
+    return W::mul(W::sub(quarter, W::round(W::sub(quarter, W::set1(0.375f)))), W::set1(4.0f));
 }
 
 // sin x and cos x for |x| < 2^15, within 1e-7 (Cephes' sinf and cosf): x less the nearest
@@ -132,7 +124,7 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
     const auto poly = [](Lane<W> z, float c0, float c1, float c2) {
         return madd<W>(madd<W>(W::set1(c0), z, W::set1(c1)), z, W::set1(c2));
     };
-    const Lane<W> q = round_nearest<W>(W::mul(x, W::set1(0.636619772367581f)));
+    const Lane<W> q = W::round(W::mul(x, W::set1(0.636619772367581f)));
     Lane<W> r = W::sub(x, W::mul(q, W::set1(1.5703125f)));
     r = W::sub(r, W::mul(q, W::set1(4.837512969970703125e-4f)));
     r = W::sub(r, W::mul(q, W::set1(7.54978995489188216e-8f)));
@@ -150,8 +142,8 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
     // 1 and 2, where (m - 3/2)^2 < 1.
     const Lane<W> m = modulo4<W>(q);
     const auto odd = W::greater(
-        W::sub(m, W::mul(W::set1(2.0f),
-                         round_nearest<W>(W::sub(W::mul(m, W::set1(0.5f)), W::set1(0.25f))))),
+        W::sub(m,
+               W::mul(W::set1(2.0f), W::round(W::sub(W::mul(m, W::set1(0.5f)), W::set1(0.25f))))),
         W::set1(0.5f));
     const Lane<W> s = W::select(odd, cos_r, sin_r), c = W::select(odd, sin_r, cos_r);
     const Lane<W> centered = W::sub(m, W::set1(1.5f));
@@ -162,7 +154,7 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
 // The planes at rest arc lengths s, one per lane. Up to the fan the upper bone's; in the fan
 // turned about the hinge line in proportion to the arc length; past it the lower bone's,
 // twisted about it by the twist times a smooth ramp that reaches all of it at the end joint.
-// Each part is computed only where a lane is in it (the table's lanes are consecutive planes).
+// A part no lane can be in is skipped (the table's lanes are consecutive planes).
 template <class W>
 Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s) {
     const auto on_lower = W::greater(s, b.rest_upper);

@@ -77,6 +77,17 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const Vec axis = {W::set1(t.axis[0]), W::set1(t.axis[1]), W::set1(t.axis[2])};
     const Vec hinge = basis.hinge;
     const V one = W::set1(1.0f);
+    const auto store = [&](uint32_t k, const Vec& tx, const Vec& ty, const Vec& normal,
+                           const Vec& origin, V stretch0, V stretch_x, V stretch_y) {
+        constexpr size_t kStride = sizeof(SectionTransform) / sizeof(float);
+        Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
+        Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
+        Records<W>::store(normal.x, normal.y, normal.z, stretch_y, &out[k].normal.x, kStride);
+        Records<W>::store(origin.x, origin.y, origin.z, W::set1(t.contact_gap), &out[k].origin.x,
+                          kStride);
+        for (int i = 0; i < W::kLanes; ++i)
+            std::memcpy(&out[k + uint32_t(i)].contact, t.contact, sizeof(t.contact));
+    };
     for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
         V s;
         std::memcpy(&s, &t.arc[k], sizeof(s));
@@ -90,46 +101,43 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
             madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
         const V kx = W::mul(scale, W::set1(controls.scale_x)),
                 ky = W::mul(scale, W::set1(controls.scale_y));
-        // The volume bulge: 1 + bulge sin^2(pi fan) over the fan, 1 elsewhere.
-        V b = one;
+        // x' = c + kx (x - c), y' = c + ky (y - c) about the ellipse's center c.
+        Vec tx = scaled<W>(x, kx), ty = scaled<W>(y, ky);
+        Vec origin = plus<W>(f.origin, plus<W>(scaled<W>(x, W::mul(r[0], W::sub(one, kx))),
+                                               scaled<W>(y, W::mul(r[1], W::sub(one, ky)))));
+        V stretch0 = f.along, stretch_x = W::zero(), stretch_y = W::zero();
         const auto in_fan = W::greater(f.turn_rate, W::zero());
-        if (t.bulge != 0.0f && W::any(in_fan)) {
-            V sine, cosine;
-            sin_cos<W>(W::mul(f.fan, W::set1(kPi)), &sine, &cosine);
-            b = W::select(in_fan, madd<W>(W::set1(t.bulge), W::mul(sine, sine), b), b);
+        if (!W::any(in_fan)) {
+            store(k, tx, ty, f.normal, origin, stretch0, stretch_x, stretch_y);
+            continue;
         }
-        // x' = g + b (c + kx (x - c) - g) with g the rest centroid's x; y' = c + ky (y - c).
-        const V shift_x = madd<W>(r[3], W::sub(one, b), W::mul(W::mul(b, r[0]), W::sub(one, kx)));
-        Vec tx = scaled<W>(x, W::mul(kx, b)), ty = scaled<W>(y, ky);
-        Vec origin = plus<W>(
-            f.origin, plus<W>(scaled<W>(x, shift_x), scaled<W>(y, W::mul(r[1], W::sub(one, ky)))));
         // In the fan the distance from the hinge line is linear across the plane: along the
         // unit m in the plane perpendicular to the hinge, from the hinge toward the skeleton.
-        V stretch0 = f.along, stretch_x = W::zero(), stretch_y = W::zero();
-        if (W::any(in_fan)) {
-            const Vec h = minus<W>(f.origin, hinge);
-            const Vec m = scaled<W>(plus<W>(h, scaled<W>(axis, W::sub(W::zero(), dot<W>(h, axis)))),
-                                    W::set1(t.to_unit));
-            // The bulge also stretches the plane by b along m, away from the hinge line.
-            const V more = W::sub(b, one);
-            const auto along_m = [&](const Vec& v, V along) {
-                return plus<W>(v, scaled<W>(m, W::mul(more, along)));
-            };
-            origin = along_m(origin, dot<W>(minus<W>(origin, hinge), m));
-            tx = along_m(tx, dot<W>(tx, m)), ty = along_m(ty, dot<W>(ty, m));
-            stretch0 = W::select(in_fan, W::mul(f.turn_rate, dot<W>(minus<W>(origin, hinge), m)),
-                                 stretch0);
-            stretch_x = W::select(in_fan, W::mul(f.turn_rate, dot<W>(tx, m)), stretch_x);
-            stretch_y = W::select(in_fan, W::mul(f.turn_rate, dot<W>(ty, m)), stretch_y);
+        const Vec h = minus<W>(f.origin, hinge);
+        const Vec m = scaled<W>(minus<W>(h, scaled<W>(axis, dot<W>(h, axis))), W::set1(t.to_unit));
+        if (t.bulge != 0.0f) {
+            // The volume bulge, e = bulge sin^2(pi fan) over the fan: each section stretched by
+            // 1 + e along x about the rest centroid g (x' = g + (1 + e) (x - g)) and away from the
+            // hinge line along m. Linear in the gain, so that update_sweep can draw any gain's
+            // table from those of gains 0 and 1. Selected rather than added where e = 0, which
+            // could turn a -0 into +0 and make a lane's bits depend on its neighbours.
+            V sine, cosine;
+            sin_cos<W>(W::mul(f.fan, W::set1(kPi)), &sine, &cosine);
+            const V e = W::mul(W::set1(t.bulge), W::mul(sine, sine));
+            const auto away = [&](V along) { return scaled<W>(m, W::mul(e, along)); };
+            const Vec bulged_x = plus<W>(tx, plus<W>(scaled<W>(tx, e), away(dot<W>(tx, m))));
+            const Vec bulged_y = plus<W>(ty, away(dot<W>(ty, m)));
+            const V widen = W::mul(e, W::sub(W::mul(r[0], W::sub(one, kx)), r[3]));
+            const Vec bulged_origin = plus<W>(
+                origin, plus<W>(scaled<W>(x, widen), away(dot<W>(minus<W>(origin, hinge), m))));
+            tx = select<W>(in_fan, bulged_x, tx), ty = select<W>(in_fan, bulged_y, ty);
+            origin = select<W>(in_fan, bulged_origin, origin);
         }
-        constexpr size_t kStride = sizeof(SectionTransform) / sizeof(float);
-        Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
-        Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
-        Records<W>::store(f.normal.x, f.normal.y, f.normal.z, stretch_y, &out[k].normal.x, kStride);
-        Records<W>::store(origin.x, origin.y, origin.z, W::set1(t.contact_gap), &out[k].origin.x,
-                          kStride);
-        for (int i = 0; i < W::kLanes; ++i)
-            std::memcpy(&out[k + uint32_t(i)].contact, t.contact, sizeof(t.contact));
+        stretch0 =
+            W::select(in_fan, W::mul(f.turn_rate, dot<W>(minus<W>(origin, hinge), m)), stretch0);
+        stretch_x = W::select(in_fan, W::mul(f.turn_rate, dot<W>(tx, m)), stretch_x);
+        stretch_y = W::select(in_fan, W::mul(f.turn_rate, dot<W>(ty, m)), stretch_y);
+        store(k, tx, ty, f.normal, origin, stretch0, stretch_x, stretch_y);
     }
 }
 

@@ -1,6 +1,7 @@
 // Internal to the runtime: the SSE2 building blocks of the vertex kernels (skinning.cpp,
 // section_kernels.h): four vertices per step in structure-of-arrays form, one per lane, and the
-// lane traits (Scalar, Sse) through which the sweep's kernels are written for any width.
+// lane traits (Scalar, Sse) through which the sweep's kernels and section table
+// (section_frames.h, section_table.h) are written for any width.
 #pragma once
 
 #include <cmath>
@@ -31,6 +32,7 @@ struct Scalar {
     static V mul(V a, V b) { return a * b; }
     static V div(V a, V b) { return a / b; }
     static V sqrt(V a) { return std::sqrt(a); }
+    static V round(V a) { return std::nearbyint(a); }  // to nearest, ties to even
     static V min(V a, V b) { return a < b ? a : b; }
     static V max(V a, V b) { return a > b ? a : b; }
     static bool greater(V a, V b) { return a > b; }
@@ -124,6 +126,7 @@ struct Sse {
     static V mul(V a, V b) { return _mm_mul_ps(a, b); }
     static V div(V a, V b) { return _mm_div_ps(a, b); }
     static V sqrt(V a) { return _mm_sqrt_ps(a); }
+    static V round(V a) { return _mm_cvtepi32_ps(_mm_cvtps_epi32(a)); }  // |a| < 2^31
     static V min(V a, V b) { return _mm_min_ps(a, b); }
     static V max(V a, V b) { return _mm_max_ps(a, b); }
     static V greater(V a, V b) { return _mm_cmpgt_ps(a, b); }

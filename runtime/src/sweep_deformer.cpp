@@ -96,15 +96,14 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
     // nothing: with the hinge outside no plane crosses another.
     const glm::vec3 sum = pose.dir[0] + pose.dir[1];
     if (pose.hinge_inside && glm::length(sum) > 1e-6f) {
-        const glm::vec4 contact(glm::normalize(sum), -glm::dot(glm::normalize(sum), pose.hinge));
+        const glm::vec3 n = glm::normalize(sum);
+        const glm::vec4 contact(n, -glm::dot(n, pose.hinge));
         std::memcpy(t.contact, &contact.x, sizeof(t.contact));
         t.contact_gap = kContactGap * limb.hinge_offset;
     }
     // In the fan, the unit m from the hinge line toward a plane's origin (perpendicular to the
     // line) is that origin's offset from the line over its length, which the fan's turn keeps.
-    const glm::vec3 offset = pose.joint[1] - pose.fan_half_length * pose.dir[0] - pose.hinge;
-    const float offset_length =
-        glm::length(offset - glm::dot(offset, pose.bend_axis) * pose.bend_axis);
+    const float offset_length = glm::length(t.basis.fan_offset.across);
     t.to_unit = offset_length > 0.0f ? 1.0f / offset_length : 0.0f;
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) t.arc[k] = section_s(limb, k);
     detail::fill_table(t, rest, out);
@@ -527,8 +526,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         state.bulge[l] =
             solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
                        state.target_volume[l]);
-        // A section is linear in the gain (its x axis, origin and stretch), so the gain-g table
-        // lies on the line through the gain-0 and gain-1 tables: no third pass of section_at.
+        // A section is linear in the gain (its axes, origin and stretch), so the gain-g table
+        // lies on the line through the gain-0 and gain-1 tables: no third fill_sections.
         const float g = state.bulge[l];
         if (g > 0.0f)
             for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {

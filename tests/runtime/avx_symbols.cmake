@@ -19,7 +19,8 @@ endif()
 # Code only (nm's T and W): data such as a sanitizer build's DW.ref.__gxx_personality_v0 is no
 # instruction set's.
 string(REGEX MATCHALL "[^\n]* [TW] [^\n]*" code "${symbols}")
-list(FILTER code EXCLUDE REGEX "_avxE")  # mangled names: the function's name ends in _avx
+# The entry points: sweepskin::detail::*_avx functions (mangled), defined here (T), not weak.
+list(FILTER code EXCLUDE REGEX " T _ZN9sweepskin6detail[0-9]+[a-z_]+_avxE")
 if(code)
   list(JOIN code "\n" listed)
   message(FATAL_ERROR "section_blend_avx.cpp defines more than its entry points:\n${listed}")

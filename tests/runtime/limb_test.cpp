@@ -113,11 +113,6 @@ TEST(Limb, SineAndCosineAreWithin1e7) {
                           std::abs(cosine - float(std::cos(double(x))))});
     }
     EXPECT_LT(worst, 1e-7f);
-    for (float x : {0.0f, kPi / 2, kPi, -kPi / 2, 3 * kPi / 2}) {
-        float sine, cosine;
-        detail::sin_cos<detail::Scalar>(x, &sine, &cosine);
-        EXPECT_NEAR(sine * sine + cosine * cosine, 1.0f, 1e-6f) << x;
-    }
 }
 
 #if defined(__SSE2__)

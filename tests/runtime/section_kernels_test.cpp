@@ -102,18 +102,24 @@ TEST(SectionKernels, EightAndFourLanesGiveTheSameBits) {
 // The section table (section_table.h) too: its entries, controls and volume bulge included.
 TEST(SectionKernels, TableGetsTheSameBitsAtEveryWidth) {
     Posed p = posed_character();
+    // A fresh state per width, so that each computes its bind-pose volume target too.
+    const auto table = [&](int lanes) {
+        detail::set_kernel_lanes(lanes);
+        SweepState state = make_sweep_state(p.asset);
+        state.keep_volume = true;
+        state.controls = p.state.controls;
+        update_sweep(p.asset, p.rig, p.pose, state);
+        bool bulged = false;
+        for (float g : state.bulge) bulged |= g > 0.0f;
+        EXPECT_TRUE(bulged);
+        return state.sections;
+    };
+    const std::vector<SectionTransform> narrow = table(4), wide = table(8);
+    const bool avx = detail::kernel_lanes() == 8;
     detail::set_kernel_lanes(8);
-    if (detail::kernel_lanes() != 8) GTEST_SKIP() << "this CPU has no AVX: only four lanes run";
-    update_sweep(p.asset, p.rig, p.pose, p.state);
-    const std::vector<SectionTransform> wide = p.state.sections;
-    detail::set_kernel_lanes(4);
-    update_sweep(p.asset, p.rig, p.pose, p.state);
-    detail::set_kernel_lanes(8);
-    ASSERT_EQ(wide.size(), p.state.sections.size());
-    EXPECT_EQ(std::memcmp(wide.data(), p.state.sections.data(), wide.size() * sizeof(wide[0])), 0);
-    bool bulged = false;
-    for (float g : p.state.bulge) bulged |= g > 0.0f;
-    EXPECT_TRUE(bulged);
+    if (!avx) GTEST_SKIP() << "this CPU has no AVX: only four lanes run";
+    ASSERT_EQ(wide.size(), narrow.size());
+    EXPECT_EQ(std::memcmp(wide.data(), narrow.data(), wide.size() * sizeof(wide[0])), 0);
 }
 
 TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
