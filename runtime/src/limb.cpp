@@ -85,9 +85,9 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
         p.length[k] = glm::length(bone);
         p.dir[k] = p.length[k] > 0.0f ? bone / p.length[k] : glm::vec3(0, 1, 0);
     }
-    for (int k = 0; k < 2; ++k)
-        p.scale[k] = std::cbrt(std::abs(
-            glm::determinant(glm::mat3(models[k]) * glm::inverse(glm::mat3(bind_models[k])))));
+    for (int k = 0; k < 2; ++k)  // det(M B^-1) = det M / det B
+        p.scale[k] = std::cbrt(std::abs(glm::determinant(glm::mat3(models[k])) /
+                                        glm::determinant(glm::mat3(bind_models[k]))));
     const glm::quat upper = delta_rotation(models[0], bind_models[0]);
     const glm::quat lower = delta_rotation(models[1], bind_models[1]);
     const glm::quat end = delta_rotation(models[2], bind_models[2]);
