@@ -43,11 +43,12 @@ for mode in sweep lbs dqs; do
   done
 done
 
-# An acute elbow, 150 degrees, where the sweep keeps its volume (--volume) without flattening it.
+# An acute elbow, 150 degrees between the bones, where the sweep keeps its volume (--volume)
+# without flattening it.
 for mode in sweep lbs dqs; do
   volume=()
   [ "$mode" = sweep ] && volume=(--volume)
-  render "${q[@]}" --backend cpu --mode "$mode" "${volume[@]}" --bend arm_left=150 --size 240x240 \
+  render "${q[@]}" --backend cpu --mode "$mode" "${volume[@]}" --flex arm_left=150 --size 240x240 \
     --camera yaw=20,pitch=55,zoom=3.5,joint=LowerArm.L -o "$images/elbow150_quaternius_$mode.png"
 done
 

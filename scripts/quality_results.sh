@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces the README's deformation table: the left elbow and knee of quaternius_men_casual and
-# CesiumMan bent 30-150 degrees (`--bend`: forward for the elbow, backward for the knee, about the
-# axis across the limb whatever the rig's local axes), and the forearms of quaternius and
+# CesiumMan bent until 30-150 degrees lie between their bones (`--flex`: forward for the elbow,
+# backward for the knee, about the axis across the limb whatever the rig's local axes; the bind
+# poses bend them 8 and 25-29 degrees already), and the forearms of quaternius and
 # mannequiny twisted 180 degrees at the wrist, in every mode: sweep (with its volume option),
 # linear blend and dual quaternion skinning. Needs a build (scripts/setup.sh).
 set -euo pipefail
@@ -14,8 +15,8 @@ for f in quaternius_men_casual CesiumMan mannequiny; do
 done
 for f in quaternius_men_casual CesiumMan; do
   for degrees in 30 60 90 120 150; do
-    echo "== $f, left elbow and knee bent $degrees degrees"
-    "$tool" quality "$out/$f.sweep" --volume --bend "arm_left=$degrees" --bend "leg_left=$degrees" |
+    echo "== $f, left elbow and knee bent to $degrees degrees between the bones"
+    "$tool" quality "$out/$f.sweep" --volume --flex "arm_left=$degrees" --flex "leg_left=$degrees" |
       grep -E '^limb|^(arm|leg)_left'
   done
 done

@@ -139,9 +139,8 @@ TEST_F(Pose, BendAndTwistMatchTheRigsOwnAxes) {
 // the mesh nor the base surface under it crosses itself.
 TEST_F(Pose, QualityOfABentElbow) {
     std::string out;
-    ASSERT_EQ(sweepskin("quality " + shell_word(asset_) + " --volume --bend arm_left=90 --json",
-                        &out),
-              0)
+    ASSERT_EQ(
+        sweepskin("quality " + shell_word(asset_) + " --volume --bend arm_left=90 --json", &out), 0)
         << out;
     const nlohmann::json j = nlohmann::json::parse(out);
     bool found = false;
@@ -159,6 +158,26 @@ TEST_F(Pose, QualityOfABentElbow) {
     EXPECT_TRUE(found) << out;
 }
 
+// --flex bends until the bones are that far apart, whatever the bind pose's bend (quaternius'
+// elbow rests at 8 degrees), and prints the angle it reached.
+TEST_F(Pose, FlexBendsToTheAngleBetweenTheBones) {
+    for (const char* degrees : {"20", "120", "150"}) {
+        std::string out;
+        ASSERT_EQ(sweepskin("quality " + shell_word(asset_) + " --flex arm_left=" + degrees +
+                                " --flex leg_left=" + degrees + " --json",
+                            &out),
+                  0)
+            << out;
+        const nlohmann::json j = nlohmann::json::parse(out);
+        for (const nlohmann::json& limb : j["limbs"]) {
+            const double rest = limb["bend_deg"]["rest"], posed = limb["bend_deg"]["posed"];
+            const bool flexed = limb["name"] == "arm_left" || limb["name"] == "leg_left";
+            EXPECT_NEAR(posed, flexed ? std::stod(degrees) : rest, flexed ? 0.01 : 1e-4)
+                << limb["name"] << " " << degrees;
+        }
+    }
+}
+
 TEST_F(Pose, BadArgumentsFailWithOneSentenceAndNoOutput) {
     const fs::path out = dir_ / "never.json";
     const std::string glb = std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb";
@@ -171,6 +190,7 @@ TEST_F(Pose, BadArgumentsFailWithOneSentenceAndNoOutput) {
         {shell_word(asset_) + " --rotate '#9999=0,0,1,90'", "has no joint named '#9999'"},
         {shell_word(asset_) + " --bend elbow=90", "has no limb named 'elbow' (limbs: arm_left"},
         {shell_word(asset_) + " --twist arm_left=x", "is not of the form LIMB=DEGREES"},
+        {shell_word(asset_) + " --flex arm_left=200", "from 0 to 180 degrees"},
         {shell_word(glb) + " --bend arm_left=90", "no limbs: bake it first"},
     };
     for (const auto& [args, message] : cases) {

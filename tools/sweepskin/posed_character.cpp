@@ -51,6 +51,12 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     command
+        ->add_option("--flex", o.flexes,
+                     "LIMB=DEG: bend a limb's elbow or knee as --bend does until DEG lie between "
+                     "its bones, after --bend")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    command
         ->add_option("--twist", o.twists,
                      "LIMB=DEG: turn a limb's wrist or ankle about the forearm or shin")
         ->expected(1)
@@ -113,6 +119,8 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
     for (const std::string& b : options.bends)
         motions_.push_back(parse_limb_motion(asset, b, LimbMotion::bend));
+    for (const std::string& f : options.flexes)
+        motions_.push_back(parse_limb_motion(asset, f, LimbMotion::flex));
     for (const std::string& t : options.twists)
         motions_.push_back(parse_limb_motion(asset, t, LimbMotion::twist));
     std::string error;

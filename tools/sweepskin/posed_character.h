@@ -27,10 +27,10 @@ struct PoseOptions {
     bool bind = false;
     std::string mode = "lbs";  // lbs | dqs | sweep
     std::string backend = "cpu";
-    std::string pose_file;                   // many rotations (rotate_option.h), before --rotate
-    std::vector<std::string> rotations;      // JOINT=x,y,z,DEG (rotate_option.h)
-    std::vector<std::string> bends, twists;  // LIMB=DEG
-    std::vector<std::string> scales;         // LIMB=FACTOR[,muscle=AMOUNT]
+    std::string pose_file;               // many rotations (rotate_option.h), before --rotate
+    std::vector<std::string> rotations;  // JOINT=x,y,z,DEG (rotate_option.h)
+    std::vector<std::string> bends, flexes, twists;  // LIMB=DEG
+    std::vector<std::string> scales;                 // LIMB=FACTOR[,muscle=AMOUNT]
     bool keep_volume = false;
 };
 

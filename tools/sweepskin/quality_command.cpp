@@ -1,6 +1,7 @@
 // `sweepskin quality`: how well each deformer keeps every limb's shape under a pose, measured on
 // the limb's own triangles against the bind pose: enclosed volume, the smallest cross-section,
 // self-intersections and the largest jump of the normal across an edge.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -34,7 +35,7 @@ constexpr float kJointRegion = 1.5f;
 
 struct QualityOptions {
     std::string input;
-    std::vector<std::string> rotations, bends, twists;
+    std::vector<std::string> rotations, bends, flexes, twists;
     bool keep_volume = false;
     bool json = false;
 };
@@ -312,6 +313,7 @@ void run_quality(const QualityOptions& o) {
     set_bind_pose(scene, pose);
     for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
     for (const std::string& b : o.bends) apply_limb_motion(asset, b, LimbMotion::bend, pose);
+    for (const std::string& f : o.flexes) apply_limb_motion(asset, f, LimbMotion::flex, pose);
     for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
     update_matrices(scene, pose);
     SweepState state = make_sweep_state(asset);
@@ -324,6 +326,7 @@ void run_quality(const QualityOptions& o) {
     nlohmann::ordered_json json = {{"input", o.input},
                                    {"rotations", o.rotations},
                                    {"bends", o.bends},
+                                   {"flexes", o.flexes},
                                    {"twists", o.twists},
                                    {"keep_volume", o.keep_volume},
                                    {"sections_per_limb", kSections},
@@ -350,9 +353,18 @@ void run_quality(const QualityOptions& o) {
         const size_t base = base_self_intersections(asset, rig, state, l);
         limb_json["base_surface"] = {
             {"rows", kBaseRows}, {"columns", kBaseColumns}, {"self_intersections", base}};
-        if (!o.json)
+        // The angle between the bones, which --bend changes from the bind pose's.
+        const auto between = [](const LimbPose& p) {
+            return std::acos(std::clamp(glm::dot(p.dir[0], p.dir[1]), -1.0f, 1.0f)) * kDegrees;
+        };
+        const double bent = between(state.limbs[l]), bent_at_rest = between(bind_state.limbs[l]);
+        limb_json["bend_deg"] = {{"rest", bent_at_rest}, {"posed", bent}};
+        if (!o.json) {
             std::printf("%-11s %-6s %8s %9s %7s %9s %9zu %10s %10s\n", limb.name.c_str(), "base",
                         "-", "-", "-", "-", base, "-", "-");
+            std::printf("%-11s %-6s %.1f degrees between the bones (%.1f at rest)\n",
+                        limb.name.c_str(), "bent", bent, bent_at_rest);
+        }
         json["limbs"].push_back(std::move(limb_json));
     }
     if (o.json) std::printf("%s\n", json.dump(2).c_str());
@@ -374,6 +386,11 @@ void add_quality_command(CLI::App& app) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("--bend", o->bends,
                     "LIMB=DEG: bend a limb's elbow (forward) or knee (backward), after --rotate")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--flex", o->flexes,
+                    "LIMB=DEG: bend a limb's elbow or knee as --bend does until DEG lie between "
+                    "its bones, after --bend")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("--twist", o->twists,

@@ -1,5 +1,6 @@
 #include "rotate_option.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -59,6 +60,15 @@ JointRotation joint_rotation(const Scene& scene, const std::string& joint, const
     return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
 }
 
+// The angle between the limb's two bones under `pose`, in degrees (update_matrices first).
+float angle_between_bones(const Scene& scene, const Limb& limb, ScenePose& pose) {
+    update_matrices(scene, pose);
+    const glm::vec3 root = position(pose, limb.joints[0]), middle = position(pose, limb.joints[1]),
+                    end = position(pose, limb.joints[2]);
+    const float c = glm::dot(glm::normalize(middle - root), glm::normalize(end - middle));
+    return glm::degrees(std::acos(std::clamp(c, -1.0f, 1.0f)));
+}
+
 }  // namespace
 
 LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spec,
@@ -66,11 +76,16 @@ LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spe
     const size_t eq = spec.rfind('=');
     float deg;
     char tail;
-    const char* option = motion == LimbMotion::bend ? "--bend" : "--twist";
+    const char* option = motion == LimbMotion::bend   ? "--bend"
+                         : motion == LimbMotion::flex ? "--flex"
+                                                      : "--twist";
     if (eq == std::string::npos || std::sscanf(spec.c_str() + eq + 1, "%f%c", &deg, &tail) != 1 ||
         !std::isfinite(deg))
         throw CommandError(std::string(option) + " '" + spec +
                            "' is not of the form LIMB=DEGREES.");
+    if (motion == LimbMotion::flex && !(deg >= 0.0f && deg <= 180.0f))
+        throw CommandError(std::string(option) + " '" + spec +
+                           "' needs an angle between the bones from 0 to 180 degrees.");
     const std::string name = spec.substr(0, eq);
     std::string names;
     for (size_t l = 0; l < asset.limbs.size(); ++l) {
@@ -83,6 +98,19 @@ LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spe
 
 void apply_limb_motion(const SweepAsset& asset, const LimbMotionSpec& motion, ScenePose& pose) {
     const Limb* limb = &asset.limbs[motion.limb];
+    if (motion.motion == LimbMotion::flex) {
+        // Bends by what is missing, then again: once where the bind pose bends in the same
+        // plane, a few times where it bends sideways.
+        for (int step = 0; step < 16; ++step) {
+            const float missing = motion.degrees - angle_between_bones(asset.scene, *limb, pose);
+            if (std::abs(missing) < 1e-3f) return;
+            apply_limb_motion(asset, {motion.limb, LimbMotion::bend, missing}, pose);
+        }
+        char angle[32];
+        std::snprintf(angle, sizeof angle, "%g", double(motion.degrees));
+        throw CommandError("--flex '" + limb->name + "=" + angle +
+                           "': bending the middle joint does not bring its bones to that angle.");
+    }
     update_matrices(asset.scene, pose);
     const glm::vec3 root = position(pose, limb->joints[0]),
                     middle = position(pose, limb->joints[1]), end = position(pose, limb->joints[2]);

@@ -35,7 +35,8 @@ void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose
 std::vector<JointRotation> read_pose_file(const Scene& scene, const std::string& path);
 
 enum class LimbMotion {
-    bend,   // the middle joint flexes: an elbow bends forward, a knee backward
+    bend,   // the middle joint flexes by the angle: an elbow bends forward, a knee backward
+    flex,   // the same until the angle lies between the two bones (0 to 180)
     twist,  // the end joint (wrist, ankle) turns about the lower bone, right-handed
 };
 
