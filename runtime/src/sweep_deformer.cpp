@@ -82,12 +82,9 @@ std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
     return out;
 }
 
-// One limb's table under `pose`: each posed section with the controls (scaling about the
-// ellipse's center) and the volume bulge folded in, and the stretch across the planes as a linear
-// function of the plane coordinates (section_table.h).
-void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
-                   float bulge, const SweepRig::RestSection* rest, SectionTransform* out) {
-    detail::TableLimb t{detail::plane_basis(limb, pose), controls, bulge};
+// What one limb's table under `pose` is made from (section_table.h), without volume bulge.
+detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbControls& controls) {
+    detail::TableLimb t{detail::plane_basis(limb, pose), controls};
     t.scale[0] = pose.scale[0], t.scale[1] = pose.scale[1];
     std::memcpy(t.axis, &pose.bend_axis.x, sizeof(t.axis));
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
@@ -106,7 +103,15 @@ void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& c
     const float offset_length = glm::length(t.basis.fan_offset.across);
     t.to_unit = offset_length > 0.0f ? 1.0f / offset_length : 0.0f;
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) t.arc[k] = section_s(limb, k);
-    detail::fill_table(t, rest, out);
+    return t;
+}
+
+// One limb's table under `pose`: each posed section with the controls (scaling about the
+// ellipse's center) folded in, and the stretch across the planes as a linear function of the
+// plane coordinates.
+void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
+                   const SweepRig::RestSection* rest, SectionTransform* out) {
+    detail::fill_table(table_limb(limb, pose, controls), rest, out);
 }
 
 // The table entry at or below rest arc length s, and the weight of the next one.
@@ -144,7 +149,7 @@ void place_normal(const SectionTransform* rest, const glm::vec3& n, SweepRig::Bo
 std::vector<SectionTransform> rest_table(const SweepAsset& asset, const SweepRig& rig) {
     std::vector<SectionTransform> table(asset.limbs.size() * kSectionsPerLimb);
     for (size_t l = 0; l < asset.limbs.size(); ++l)
-        fill_sections(asset.limbs[l], rig.rest_limbs[l], LimbControls(), 0.0f,
+        fill_sections(asset.limbs[l], rig.rest_limbs[l], LimbControls(),
                       &rig.sections[l * kSectionsPerLimb], &table[l * kSectionsPerLimb]);
     return table;
 }
@@ -502,7 +507,9 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         const LimbControls& controls = state.controls[l];
         const SweepRig::RestSection* rest = &rig.sections[l * kSectionsPerLimb];
         SectionTransform* table = &state.sections[l * kSectionsPerLimb];
-        fill_sections(limb, lp, controls, 0.0f, rest, table);
+        // The gain-1 table below differs from this one only in its bulge.
+        detail::TableLimb inputs = table_limb(limb, lp, controls);
+        detail::fill_table(inputs, rest, table);
         state.bulge[l] = 0.0f;
         const SweepRig::LimbSurface& surface = rig.surfaces[l];
         if (!state.keep_volume || lp.fan_half_length <= 0.0f || surface.vertices.empty() ||
@@ -510,14 +517,15 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             continue;
         if (!same(controls, state.target_controls[l])) {  // the bind pose with these controls
             SectionTransform at_bind[kSectionsPerLimb];
-            fill_sections(limb, rig.rest_limbs[l], controls, 0.0f, rest, at_bind);
+            fill_sections(limb, rig.rest_limbs[l], controls, rest, at_bind);
             surface_points(surface, at_bind, nullptr, state.volume_positions.data(), nullptr);
             state.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
                                                      rig.rest_limbs[l].joint[1])[0];
             state.target_controls[l] = controls;
         }
         SectionTransform bulged[kSectionsPerLimb];
-        fill_sections(limb, lp, controls, 1.0f, rest, bulged);
+        inputs.bulge = 1.0f;
+        detail::fill_table(inputs, rest, bulged);
         surface_points(surface, table, bulged, state.volume_positions.data(),
                        state.volume_motions.data());
         const Span<const glm::vec3> positions(state.volume_positions.data(),
@@ -527,7 +535,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
                        state.target_volume[l]);
         // A section is linear in the gain (its axes, origin and stretch), so the gain-g table
-        // lies on the line through the gain-0 and gain-1 tables: no third fill_sections.
+        // lies on the line through the gain-0 and gain-1 tables: no third fill.
         const float g = state.bulge[l];
         if (g > 0.0f)
             for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
