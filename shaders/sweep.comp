@@ -17,9 +17,9 @@ struct SweepVertex {
 };
 
 // SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: the
-// contact gap), contact.
+// contact gap), contact, lift.
 struct Section {
-    vec4 x, y, normal, origin, contact;
+    vec4 x, y, normal, origin, contact, lift;
 };
 
 struct OutVertex {
@@ -51,11 +51,26 @@ void main() {
     // The lower bone's vertices keep to the other side of the contact plane.
     const vec4 contact =
         (a.contact + w * (b.contact - a.contact)) * ((v.section & 0x80000000u) != 0u ? -1.0 : 1.0);
-    const float stretch = max(x.w + y.w * v.qx + normal.w * v.qy, 1e-4);
+    // The flesh near the hinge line lifted off it (section_blend.cpp's `lifted`, with kLiftStart
+    // of runtime/src/section_kernels.h): rho below it becomes kLiftStart^2 / (2 kLiftStart - rho).
+    const float kLiftStart = 1.0;
+    const vec4 lift = a.lift + w * (b.lift - a.lift);
+    vec2 q = vec2(v.qx, v.qy);
+    vec3 nl = vec3(v.nx, v.ny, v.nz);
+    const float rho = lift.x + lift.y * q.x + lift.z * q.y;
+    if (lift.w > 0.0 && rho < kLiftStart) {
+        const float lifted = kLiftStart * kLiftStart / (2.0 * kLiftStart - rho);
+        const float slope = lifted * lifted / (kLiftStart * kLiftStart);
+        const vec2 gradient = lift.yz;
+        const float inverse_g2 = 1.0 / max(dot(gradient, gradient), 1e-30);
+        q += (lift.w * (lifted - rho) * inverse_g2) * gradient;
+        const float along = 1.0 / (1.0 + lift.w * (slope - 1.0)) - 1.0;
+        nl.xy += (along * dot(gradient, nl.xy) * inverse_g2) * gradient;
+    }
+    const float stretch = max(x.w + y.w * q.x + normal.w * q.y, 1e-4);
     const vec3 across = stretch * normal.xyz;
-    vec3 p = origin.xyz + v.qx * x.xyz + v.qy * y.xyz + v.qz * across;
+    vec3 p = origin.xyz + q.x * x.xyz + q.y * y.xyz + v.qz * across;
     // The cofactor of (x, y, across), outward under mirroring (vertex_stream.h's cofactor_normal).
-    const vec3 nl = vec3(v.nx, v.ny, v.nz);
     const vec3 c0 = cross(y.xyz, across);
     vec3 r = c0 * nl.x + cross(across, x.xyz) * nl.y + cross(x.xyz, y.xyz) * nl.z;
     if (dot(x.xyz, c0) < 0.0) r = -r;

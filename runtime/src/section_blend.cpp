@@ -27,20 +27,6 @@ SectionTransform interpolate_section(const SectionTransform* table,
     return t;
 }
 
-glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v, bool* pressed) {
-    bool unused;
-    if (!pressed) pressed = &unused;
-    const float stretch =
-        std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
-    const glm::vec3 p = t.origin + v.q[0] * t.x + v.q[1] * t.y + (v.q[2] * stretch) * t.normal;
-    const float side = v.section & SweepRig::kLowerBone ? -1.0f : 1.0f;
-    const glm::vec3 n = side * glm::vec3(t.contact);
-    const float depth = side * (glm::dot(glm::vec3(t.contact), p) + t.contact.w);
-    const float n2 = glm::dot(n, n);
-    *pressed = depth > 0.0f && n2 > 0.0f;
-    return *pressed ? p - ((1.0f + kSquash) * depth / n2 + t.contact_gap / std::sqrt(n2)) * n : p;
-}
-
 namespace {
 
 glm::vec3 unit_or(const glm::vec3& a, float floor, const glm::vec3& otherwise) {
@@ -48,19 +34,97 @@ glm::vec3 unit_or(const glm::vec3& a, float floor, const glm::vec3& otherwise) {
     return len > floor ? a / len : otherwise;
 }
 
+// The lift of plane coordinates q (SectionTransform::lift): the distance rho from the hinge line
+// below kLiftStart becomes kLiftStart^2 / (2 kLiftStart - rho), which keeps the value and slope
+// at kLiftStart and stays positive, eased in by the lift's weight w; q moves along rho's
+// gradient. rho' = rho + w (lifted - rho) rises with rho (its slope 1 + w (lifted' - 1) > 0).
+struct Lift {
+    bool active = false;
+    glm::vec2 gradient{0.0f};
+    float g2 = 1.0f, rho = 0.0f, lifted = 0.0f, slope = 1.0f;  // slope: of rho' in rho
+};
+
+Lift lift_at(const SectionTransform& t, const glm::vec2& q) {
+    Lift l;
+    l.rho = t.lift.x + t.lift.y * q.x + t.lift.z * q.y;
+    if (!(t.lift.w > 0.0f && l.rho < kLiftStart)) return l;
+    l.active = true;
+    l.gradient = {t.lift.y, t.lift.z};
+    l.g2 = std::max(glm::dot(l.gradient, l.gradient), 1e-30f);
+    l.lifted = l.rho + t.lift.w * (kLiftStart * kLiftStart / (2.0f * kLiftStart - l.rho) - l.rho);
+    const float f = kLiftStart / (2.0f * kLiftStart - l.rho);
+    l.slope = 1.0f + t.lift.w * (f * f - 1.0f);
+    return l;
+}
+
+glm::vec3 place(const SectionTransform& t, const glm::vec3& q, bool lower, bool* pressed) {
+    const float stretch = std::max(t.stretch0 + t.stretch_x * q.x + t.stretch_y * q.y, kMinStretch);
+    const glm::vec3 p = t.origin + q.x * t.x + q.y * t.y + (q.z * stretch) * t.normal;
+    const float side = lower ? -1.0f : 1.0f;
+    const glm::vec3 n = side * glm::vec3(t.contact);
+    const float depth = side * (glm::dot(glm::vec3(t.contact), p) + t.contact.w);
+    const float n2 = glm::dot(n, n);
+    *pressed = depth > 0.0f && n2 > 0.0f;
+    return *pressed ? p - ((1.0f + kSquash) * depth / n2 + t.contact_gap / std::sqrt(n2)) * n : p;
+}
+
 }  // namespace
+
+Lifted lifted(const SectionTransform& t, const SweepRig::BoundVertex& v) {
+    Lifted out{{v.q[0], v.q[1], v.q[2]}, {v.normal[0], v.normal[1], v.normal[2]}};
+    const Lift l = lift_at(t, out.q);
+    if (!l.active) return out;
+    const glm::vec2 move = ((l.lifted - l.rho) / l.g2) * l.gradient;
+    out.q.x += move.x, out.q.y += move.y;
+    // The normal through the inverse transpose of I + (slope - 1) g g^T / |g|^2.
+    const glm::vec2 turn = ((1.0f / l.slope - 1.0f) *
+                            (l.gradient.x * out.normal.x + l.gradient.y * out.normal.y) / l.g2) *
+                           l.gradient;
+    out.normal.x += turn.x, out.normal.y += turn.y;
+    return out;
+}
+
+glm::vec2 unlifted(const SectionTransform& t, const glm::vec2& c) {
+    Lift l = lift_at(t, c);
+    if (!l.active) return c;
+    // rho' is convex in rho and at least rho: Newton's steps from rho' itself descend onto
+    // the root. Below what a full lift can reach (rho' <= 0) the nearest reachable is taken.
+    const float target = t.lift.w < 1.0f ? l.rho : std::max(l.rho, 1e-3f * kLiftStart);
+    float rho = target;
+    for (int i = 0; i < 32; ++i) {
+        const glm::vec2 q = c + ((rho - l.rho) / l.g2) * l.gradient;
+        const Lift at = lift_at(t, q);
+        const float step = (at.lifted - target) / at.slope;
+        rho -= step;
+        if (!(std::abs(step) > 1e-7f * kLiftStart)) break;
+    }
+    return c + ((rho - l.rho) / l.g2) * l.gradient;
+}
+
+glm::vec3 unlifted_normal(const SectionTransform& t, const glm::vec2& q, const glm::vec3& n) {
+    const Lift l = lift_at(t, q);
+    if (!l.active) return n;
+    const glm::vec2 turn =
+        ((l.slope - 1.0f) * (l.gradient.x * n.x + l.gradient.y * n.y) / l.g2) * l.gradient;
+    return {n.x + turn.x, n.y + turn.y, n.z};
+}
+
+glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v, bool* pressed) {
+    bool unused;
+    return place(t, lifted(t, v).q, v.section & SweepRig::kLowerBone, pressed ? pressed : &unused);
+}
 
 void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
                    glm::vec3* n) {
+    const Lifted l = lifted(t, v);
     const float stretch =
-        std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], kMinStretch);
+        std::max(t.stretch0 + t.stretch_x * l.q.x + t.stretch_y * l.q.y, kMinStretch);
     const glm::vec3 across = stretch * t.normal;
+    const bool lower = v.section & SweepRig::kLowerBone;
     bool pressed;
-    *p = point_on(t, v, &pressed);
-    const glm::vec3 rest(v.normal[0], v.normal[1], v.normal[2]);
-    *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), rest), 0.0f, rest);
-    const float side = v.section & SweepRig::kLowerBone ? -1.0f : 1.0f;
-    if (pressed) *n = unit_or(side * glm::vec3(t.contact), 0.0f, *n);
+    *p = place(t, l.q, lower, &pressed);
+    *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), l.normal), 0.0f, l.normal);
+    if (pressed) *n = unit_or((lower ? -1.0f : 1.0f) * glm::vec3(t.contact), 0.0f, *n);
 }
 
 #if defined(__SSE2__)

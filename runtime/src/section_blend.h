@@ -15,6 +15,16 @@ namespace sweepskin::detail {
 // The section at v's rest plane: table[v.section] and the next entry blended by v.weight.
 SectionTransform interpolate_section(const SectionTransform* table, const SweepRig::BoundVertex& v);
 
+// v's plane coordinates and rest normal as t's lift moves them off the hinge line
+// (SectionTransform::lift; unchanged where t does not lift), and the inverses the binding uses:
+// the coordinates the lift takes to c, and the rest normal at coordinates q that it takes to n.
+struct Lifted {
+    glm::vec3 q, normal;
+};
+Lifted lifted(const SectionTransform& t, const SweepRig::BoundVertex& v);
+glm::vec2 unlifted(const SectionTransform& t, const glm::vec2& c);
+glm::vec3 unlifted_normal(const SectionTransform& t, const glm::vec2& q, const glm::vec3& n);
+
 // The posed position of v on its interpolated section t (the normal's cofactor is skipped), and
 // whether the contact plane moved it (`pressed`, optional).
 glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,

@@ -78,6 +78,15 @@ struct Io<Avx> {
         for (int k = 0; k < 4; ++k) c[k] = join(lo[k], hi[k]);
         return true;
     }
+    static bool lifts(const SectionTransform* table, const uint32_t* section, __m256 weight,
+                      __m256 lift[4]) {
+        __m128 lo[4] = {}, hi[4] = {};
+        const bool any_low = transposed_lifts(table, section, low(weight), lo);
+        const bool any_high = transposed_lifts(table, section + 4, high(weight), hi);
+        if (!any_low && !any_high) return false;
+        for (int k = 0; k < 4; ++k) lift[k] = join(lo[k], hi[k]);
+        return true;
+    }
     static void scatter(const Vec3<Avx>& s, const uint32_t* const local[2], VertexOutput out,
                         uint32_t first, uint32_t end) {
         scatter4(half(s, 0), local[0], out, first, end);

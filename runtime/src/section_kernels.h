@@ -17,11 +17,17 @@
 namespace sweepskin::detail {
 
 constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
-constexpr int kRows = 5;              // of four floats in a SectionTransform
+constexpr int kRows = 6;              // of four floats in a SectionTransform
 // Flesh pressed a depth d past the contact plane ends up contact_gap + kSquash d behind it: what
 // crossed the plane is mirrored back and squashed, so its layers keep their order (moved onto
 // the plane itself they would overlap). shaders/sweep.comp has the same constant.
 constexpr float kSquash = 0.3f;
+// In a fan whose hinge line is inside the flesh, the planes through it all cross the surface on
+// it: the flesh nearer than kLiftStart (of the skeleton's distance) is lifted off the line so
+// that it never reaches it, all of it inside the fan and eased in over kLiftRamp of the fan at
+// each end. shaders/sweep.comp has the same constants.
+constexpr float kLiftStart = 1.0f, kLiftRamp = 0.1f;
+constexpr float kLiftBends[2] = {1.5707964f, 2.443461f};  // 90 and 140 degrees
 static_assert(sizeof(SectionTransform) == 4 * kRows * sizeof(float),
               "the kernels read sections as rows of four floats");
 
@@ -90,6 +96,27 @@ inline bool transposed_contacts(const SectionTransform* table, const uint32_t se
     return true;
 }
 
+// The lift rows of four lanes' sections, each its table entry section[i] and the next blended by
+// weight, as lanes (rho0, rho_x, rho_y, weight); false, leaving lift alone, where none of the
+// entries lifts (outside every bend fan).
+inline bool transposed_lifts(const SectionTransform* table, const uint32_t section[4],
+                             __m128 weight, __m128 lift[4]) {
+    __m128 a[4], b[4];
+    for (size_t i = 0; i < 4; ++i) {
+        const float* row = &table[section[i] & ~SweepRig::kLowerBone].lift.x;
+        a[i] = _mm_loadu_ps(row), b[i] = _mm_loadu_ps(row + 4 * kRows);
+    }
+    const __m128 any = _mm_or_ps(_mm_or_ps(_mm_or_ps(a[0], a[1]), _mm_or_ps(a[2], a[3])),
+                                 _mm_or_ps(_mm_or_ps(b[0], b[1]), _mm_or_ps(b[2], b[3])));
+    if ((_mm_movemask_ps(_mm_cmpneq_ps(any, _mm_setzero_ps())) & 8) == 0) return false;
+    alignas(16) float w[4];
+    _mm_store_ps(w, weight);
+    for (size_t i = 0; i < 4; ++i) a[i] = madd(_mm_set1_ps(w[i]), _mm_sub_ps(b[i], a[i]), a[i]);
+    _MM_TRANSPOSE4_PS(a[0], a[1], a[2], a[3]);
+    for (int k = 0; k < 4; ++k) lift[k] = a[k];
+    return true;
+}
+
 // Lanes of `s` to elements local[0..3] of `out`, those in [first, end) only: four consecutive
 // elements as one block (the common case: limb vertices come in runs), others one by one.
 inline void scatter4(const Soa3& s, const uint32_t local[4], VertexOutput out, uint32_t first,
@@ -128,6 +155,10 @@ struct Io<Sse> {
     static bool contacts(const SectionTransform* table, const uint32_t* section, __m128 c[4]) {
         return transposed_contacts(table, section, c);
     }
+    static bool lifts(const SectionTransform* table, const uint32_t* section, __m128 weight,
+                      __m128 lift[4]) {
+        return transposed_lifts(table, section, weight, lift);
+    }
     static void scatter(const Soa3& s, const uint32_t* const local[1], VertexOutput out,
                         uint32_t first, uint32_t end) {
         scatter4(s, local[0], out, first, end);
@@ -165,6 +196,31 @@ Bound<W> load_bound(const SweepRig::BoundBlock& first, size_t stride) {
     return v;
 }
 
+// q and the rest normal with the flesh near the hinge line lifted off it, where the lanes' lift
+// rows (rho0, rho_x, rho_y, weight) say (section_blend.cpp's `lifted`, whose formulas these are).
+template <class W>
+void lift(const typename W::V (&row)[4], Vec3<W>* q, Vec3<W>* normal) {
+    using V = typename W::V;
+    const V start = W::set1(kLiftStart);
+    const V rho = madd<W>(row[2], q->y, madd<W>(row[1], q->x, row[0]));
+    const auto lifting = W::bit_and(W::greater(row[3], W::zero()), W::less(rho, start));
+    if (!W::any(lifting)) return;
+    const V lifted = W::div(W::set1(kLiftStart * kLiftStart), W::sub(W::add(start, start), rho));
+    const V slope = W::mul(W::mul(lifted, lifted), W::set1(1.0f / (kLiftStart * kLiftStart)));
+    const V inverse_g2 = W::div(
+        W::set1(1.0f), W::max(madd<W>(row[1], row[1], W::mul(row[2], row[2])), W::set1(1e-30f)));
+    const V move = W::mul(W::mul(row[3], W::sub(lifted, rho)), inverse_g2);
+    const V along =
+        W::sub(W::div(W::set1(1.0f), madd<W>(row[3], W::sub(slope, W::set1(1.0f)), W::set1(1.0f))),
+               W::set1(1.0f));
+    const V turn =
+        W::mul(W::mul(along, madd<W>(row[2], normal->y, W::mul(row[1], normal->x))), inverse_g2);
+    q->x = W::select(lifting, madd<W>(move, row[1], q->x), q->x);
+    q->y = W::select(lifting, madd<W>(move, row[2], q->y), q->y);
+    normal->x = W::select(lifting, madd<W>(turn, row[1], normal->x), normal->x);
+    normal->y = W::select(lifting, madd<W>(turn, row[2], normal->y), normal->y);
+}
+
 // The lanes' interpolated sections and their posed positions and normals.
 template <class W>
 struct Lanes {
@@ -196,14 +252,16 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
     l.normal = {rows[2][0], rows[2][1], rows[2][2]};
     l.origin = {rows[3][0], rows[3][1], rows[3][2]};
-    const Vec3<W>& q = v.q;
+    Vec3<W> q = v.q, rest_normal = v.normal;
+    V lift_row[4];
+    if (Io<W>::lifts(table, v.section, v.weight, lift_row)) lift<W>(lift_row, &q, &rest_normal);
     const V stretch = W::max(madd<W>(rows[2][3], q.y, madd<W>(rows[1][3], q.x, rows[0][3])),
                              W::set1(kMinStretch));
     const Vec3<W> across = scaled(l.normal, stretch);
     l.p = {madd<W>(q.z, across.x, madd<W>(q.y, l.y.x, madd<W>(q.x, l.x.x, l.origin.x))),
            madd<W>(q.z, across.y, madd<W>(q.y, l.y.y, madd<W>(q.x, l.x.y, l.origin.y))),
            madd<W>(q.z, across.z, madd<W>(q.y, l.y.z, madd<W>(q.x, l.x.z, l.origin.z)))};
-    l.n = cofactor_normal(l.x, l.y, across, v.normal);
+    l.n = cofactor_normal(l.x, l.y, across, rest_normal);
     // Pressed against the bisector plane: back behind it, facing along its normal. A limb's
     // sections share one plane (row 4, zero while no flesh can cross it), so it needs no
     // interpolation. The lower bone's vertices (kLowerBone: the sign bit of the section's bits)

@@ -4,10 +4,12 @@
 // the CPU has it (section_blend_avx.cpp); every lane does the same arithmetic at every width.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 
 #include "section_frames.h"
+#include "section_kernels.h"
 #include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin::detail {
@@ -78,16 +80,24 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const Vec hinge = basis.hinge;
     const V one = W::set1(1.0f);
     const auto store = [&](uint32_t k, const Vec& tx, const Vec& ty, const Vec& normal,
-                           const Vec& origin, V stretch0, V stretch_x, V stretch_y) {
+                           const Vec& origin, V stretch0, V stretch_x, V stretch_y,
+                           const V(&lift)[4]) {
         constexpr size_t kStride = sizeof(SectionTransform) / sizeof(float);
         Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
         Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
         Records<W>::store(normal.x, normal.y, normal.z, stretch_y, &out[k].normal.x, kStride);
         Records<W>::store(origin.x, origin.y, origin.z, W::set1(t.contact_gap), &out[k].origin.x,
                           kStride);
+        Records<W>::store(lift[0], lift[1], lift[2], lift[3], &out[k].lift.x, kStride);
         for (int i = 0; i < W::kLanes; ++i)
             std::memcpy(&out[k + uint32_t(i)].contact, t.contact, sizeof(t.contact));
     };
+    const V no_lift[4] = {W::zero(), W::zero(), W::zero(), W::zero()};
+    // Up to kLiftBends[0] the planes meet the hinge line over too small a turn for the surface
+    // to cross itself there: the lift grows from none to all of it by kLiftBends[1].
+    const float bend_edge =
+        std::clamp((t.basis.bend - kLiftBends[0]) / (kLiftBends[1] - kLiftBends[0]), 0.0f, 1.0f);
+    const V bend_lift = W::set1(bend_edge * bend_edge * (3.0f - 2.0f * bend_edge));
     for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
         V s;
         std::memcpy(&s, &t.arc[k], sizeof(s));
@@ -108,13 +118,26 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         V stretch0 = f.along, stretch_x = W::zero(), stretch_y = W::zero();
         const auto in_fan = W::greater(f.turn_rate, W::zero());
         if (!W::any(in_fan)) {
-            store(k, tx, ty, f.normal, origin, stretch0, stretch_x, stretch_y);
+            store(k, tx, ty, f.normal, origin, stretch0, stretch_x, stretch_y, no_lift);
             continue;
         }
         // In the fan the distance from the hinge line is linear across the plane: along the
         // unit m in the plane perpendicular to the hinge, from the hinge toward the skeleton.
         const Vec h = minus<W>(f.origin, hinge);
         const Vec m = scaled<W>(minus<W>(h, scaled<W>(axis, dot<W>(h, axis))), W::set1(t.to_unit));
+        // The lift (SectionTransform::lift): the distance from the hinge line before the bulge,
+        // which only moves the flesh further from it, so that the lifted points stay linear in
+        // the gain. All of it inside the fan, eased in and out over kLiftRamp of it at its ends.
+        const V edge = W::min(W::set1(1.0f),
+                              W::mul(W::min(f.fan, W::sub(one, f.fan)), W::set1(1.0f / kLiftRamp)));
+        const V ease = W::mul(W::mul(edge, edge), W::sub(W::set1(3.0f), W::add(edge, edge)));
+        // Distances in units of the skeleton's from the hinge line.
+        const V to_unit = W::set1(t.to_unit);
+        const auto in_lift = [&](V value) { return W::select(in_fan, value, W::zero()); };
+        const V lift[4] = {in_lift(W::mul(dot<W>(minus<W>(origin, hinge), m), to_unit)),
+                           in_lift(W::mul(dot<W>(tx, m), to_unit)),
+                           in_lift(W::mul(dot<W>(ty, m), to_unit)),
+                           in_lift(W::mul(ease, bend_lift))};
         if (t.bulge != 0.0f) {
             // The volume bulge, e = bulge sin^2(pi fan) over the fan: each section stretched by
             // 1 + e along x about the rest centroid g (x' = g + (1 + e) (x - g)) and away from the
@@ -137,7 +160,7 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
             W::select(in_fan, W::mul(f.turn_rate, dot<W>(minus<W>(origin, hinge), m)), stretch0);
         stretch_x = W::select(in_fan, W::mul(f.turn_rate, dot<W>(tx, m)), stretch_x);
         stretch_y = W::select(in_fan, W::mul(f.turn_rate, dot<W>(ty, m)), stretch_y);
-        store(k, tx, ty, f.normal, origin, stretch0, stretch_x, stretch_y);
+        store(k, tx, ty, f.normal, origin, stretch0, stretch_x, stretch_y, lift);
     }
 }
 

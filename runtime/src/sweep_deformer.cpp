@@ -129,20 +129,25 @@ glm::vec3 frame_coordinates(const SectionTransform& t, const glm::vec3& p) {
 }
 
 // Sets v.q so that the interpolated rest table `rest` (all limbs) takes v to `p`.
+// Where the rest table lifts flesh off a hinge line (a bind pose bent enough for its fan to reach
+// it), v.q is the point the lift takes to p.
 void place(const SectionTransform* rest, const glm::vec3& p, SweepRig::BoundVertex& v) {
     const SectionTransform t = detail::interpolate_section(rest, v);
     const glm::vec3 c = frame_coordinates(t, p);
     const float stretch = std::max(t.stretch0 + t.stretch_x * c.x + t.stretch_y * c.y, 1e-4f);
-    v.q[0] = c.x, v.q[1] = c.y, v.q[2] = c.z / stretch;
+    const glm::vec2 q = detail::unlifted(t, glm::vec2(c));
+    v.q[0] = q.x, v.q[1] = q.y, v.q[2] = c.z / stretch;
 }
 
 // The vertex's rest normal n in the interpolated rest frame (x, y, stretch * normal), whose
-// cofactor takes it back to n.
+// cofactor (after the lift) takes it back to n. After place.
 void place_normal(const SectionTransform* rest, const glm::vec3& n, SweepRig::BoundVertex& v) {
     const SectionTransform t = detail::interpolate_section(rest, v);
-    const float stretch = std::max(t.stretch0 + t.stretch_x * v.q[0] + t.stretch_y * v.q[1], 1e-4f);
-    v.normal[0] = glm::dot(t.x, n), v.normal[1] = glm::dot(t.y, n);
-    v.normal[2] = stretch * glm::dot(t.normal, n);
+    const glm::vec3 c = detail::lifted(t, v).q;
+    const float stretch = std::max(t.stretch0 + t.stretch_x * c.x + t.stretch_y * c.y, 1e-4f);
+    const glm::vec3 framed(glm::dot(t.x, n), glm::dot(t.y, n), stretch * glm::dot(t.normal, n));
+    const glm::vec3 rest_normal = detail::unlifted_normal(t, glm::vec2(v.q[0], v.q[1]), framed);
+    v.normal[0] = rest_normal.x, v.normal[1] = rest_normal.y, v.normal[2] = rest_normal.z;
 }
 
 // The rest table of every limb, without controls.

@@ -157,6 +157,7 @@ TEST(SectionKernels, PressedFleshKeepsItsLayersApart) {
         s.x = {1, 0, 0}, s.y = {0, 1, 0}, s.normal = {0, 0, 1}, s.origin = {0, 0, 0};
         s.stretch0 = 1.0f, s.stretch_x = s.stretch_y = 0.0f;
         s.contact = {0, 0, 1, -0.5f}, s.contact_gap = 0.01f;  // the plane z = 0.5
+        s.lift = glm::vec4(0.0f);
     }
     float last = 0.5f;
     for (float z : {0.4f, 0.55f, 0.7f, 0.9f}) {
@@ -185,6 +186,59 @@ TEST(SectionKernels, PressedFleshKeepsItsLayersApart) {
         EXPECT_EQ(out_n, glm::vec3(0, 0, 1)) << z;  // facing the plane, and the other side
     }
     EXPECT_LT(last, 0.5f - 0.01f - 0.1f);
+}
+
+// The flesh near a hinge line is lifted off it in order (nearer stays nearer, none reaches the
+// line), the binding's inverses undo the lift, and the kernels lift as the scalar formulas do.
+TEST(SectionKernels, LiftKeepsTheFleshOffTheHingeLineInOrder) {
+    for (float weight : {1.0f, 0.4f}) {
+        SectionTransform t;
+        t.x = {1, 0, 0}, t.y = {0, 1, 0}, t.normal = {0, 0, 1}, t.origin = {0, 0, 0};
+        t.stretch0 = 1.0f, t.stretch_x = t.stretch_y = 0.0f;
+        t.contact = glm::vec4(0.0f), t.contact_gap = 0.0f;
+        // The hinge line is x = 2: the skeleton (q = 0) one unit from it.
+        t.lift = {1.0f, -0.5f, 0.0f, weight};
+        const glm::vec3 rest_normal = glm::normalize(glm::vec3(0.6f, 0.3f, 0.2f));
+        float last = -1.0f;
+        for (float x : {3.0f, 2.5f, 1.9f, 1.0f, 0.0f, -1.0f}) {
+            SweepRig::BoundVertex v{{x, 0.3f, 0.1f}, 0.0f, {0, 0, 1}, 0};
+            const detail::Lifted l = detail::lifted(t, v);
+            const float rho = 1.0f - 0.5f * l.q.x;
+            if (weight == 1.0f) {
+                EXPECT_GT(rho, 0.0f) << x;
+            }
+            EXPECT_GT(rho, last) << x;  // in order
+            last = rho;
+            EXPECT_EQ(l.q.y, 0.3f);
+            if (x <= 0.0f) {
+                EXPECT_EQ(l.q.x, x);  // at and beyond kLiftStart: not lifted
+            }
+            const glm::vec2 back = detail::unlifted(t, glm::vec2(l.q));
+            EXPECT_NEAR(back.x, x, 1e-5f) << x;
+            EXPECT_NEAR(back.y, 0.3f, 1e-6f) << x;
+            // The binding's rest normal comes back through the lift.
+            const glm::vec3 bound = detail::unlifted_normal(t, glm::vec2(x, 0.3f), rest_normal);
+            for (int c = 0; c < 3; ++c) v.normal[c] = bound[c];
+            const glm::vec3 n = detail::lifted(t, v).normal;
+            EXPECT_LT(glm::distance(n, rest_normal), 1e-6f) << x;
+            // The kernels agree.
+            glm::vec3 p, normal;
+            detail::blend_section(t, v, &p, &normal);
+            SweepRig::Binding b;
+            b.swept.emplace_back();
+            for (uint32_t lane = 0; lane < 4; ++lane) {
+                for (int c = 0; c < 3; ++c)
+                    b.swept[0].q[c][lane] = v.q[c], b.swept[0].normal[c][lane] = v.normal[c];
+                b.swept[0].weight[lane] = 0.0f, b.swept[0].section[lane] = 0;
+                b.swept[0].local[lane] = 0;
+            }
+            SectionTransform table[2] = {t, t};
+            glm::vec3 out_p, out_n;
+            detail::blend_sections(table, b.swept.data(), 1, 0, 1, {&out_p.x}, {&out_n.x});
+            EXPECT_LT(glm::distance(out_p, p), 1e-6f) << x;
+            EXPECT_LT(glm::distance(out_n, normal), 1e-6f) << x;
+        }
+    }
 }
 
 }  // namespace

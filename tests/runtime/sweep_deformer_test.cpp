@@ -344,6 +344,52 @@ TEST(SweepDeformer, VolumeOptionKeepsAnAcuteElbowRound) {
     EXPECT_LT(bent, 1.7f * at_rest);
 }
 
+// At 150 degrees the fan's hinge line moves inside the flesh (the fan must fit on the bones), and
+// every plane of the fan crosses the surface on it unless the flesh near it is lifted off: each
+// point of the posed base surface in the fan lies in the fan's wedge, none behind the hinge line.
+TEST(SweepDeformer, AcuteBendKeepsTheBaseSurfaceOffTheHingeLine) {
+    Scene scene;
+    std::string error;
+    ASSERT_TRUE(
+        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb", &scene, &error))
+        << error;
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed p = bind_pose(asset, rig);
+    // The bind pose bends the elbow 8.4 degrees forward already.
+    rotate_joint(scene, p, "LowerArm.L", glm::vec3(0, 0, 1), -141.6f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.state);
+    const Limb& arm = asset.limbs[0];
+    const LimbPose& pose = p.state.limbs[0];
+    ASSERT_EQ(arm.name, "arm_left");
+    ASSERT_NEAR(glm::degrees(pose.bend_angle), 150.0f, 0.5f);
+    ASSERT_TRUE(pose.hinge_inside);
+    TriangleMesh base;
+    const uint32_t rows = 256;
+    tessellate_posed_base(asset, rig, p.state, 0, rows, 16, base);
+    const glm::vec3 axis = pose.bend_axis;
+    const auto across = [&](const glm::vec3& v) { return v - glm::dot(v, axis) * axis; };
+    // The wedge's first side: from the hinge line to the skeleton at the fan's start.
+    const glm::vec3 first =
+        glm::normalize(across(pose.joint[1] - pose.fan_half_length * pose.dir[0] - pose.hinge));
+    const float scale[2] = {pose.length[0] / arm.rest_length[0],
+                            pose.length[1] / arm.rest_length[1]};
+    size_t in_fan = 0, behind = 0;
+    for (size_t i = 0; i < base.positions.size(); ++i) {
+        const float s = arm.s_begin + base.uvs[i].y * (arm.s_end - arm.s_begin);
+        const float along = (s - arm.rest_length[0]) * scale[s < arm.rest_length[0] ? 0 : 1];
+        if (std::abs(along) >= 0.9f * pose.fan_half_length) continue;  // clear of the fan's ends
+        ++in_fan;
+        const glm::vec3 r = across(base.positions[i] - pose.hinge);
+        const float angle =
+            std::atan2(glm::dot(axis, glm::cross(first, r)), glm::dot(first, r));  // from `first`
+        if (angle < -0.01f || angle > pose.bend_angle + 0.01f) ++behind;
+    }
+    EXPECT_GT(in_fan, 500u);
+    EXPECT_EQ(behind, 0u) << "of " << in_fan;
+}
+
 // Jobs over vertex ranges on several threads give exactly what one call per primitive gives,
 // morph targets included (RobotExpressive's head, with its face weights set).
 TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {

@@ -158,6 +158,30 @@ TEST_F(Pose, QualityOfABentElbow) {
     EXPECT_TRUE(found) << out;
 }
 
+// At 150 degrees between the bones the hinge line is inside the arm; the base surface still does
+// not cross itself, the volume option keeps the volume, and the mesh crosses itself no more than
+// skinning's does.
+TEST_F(Pose, QualityOfAnAcuteElbow) {
+    std::string out;
+    ASSERT_EQ(
+        sweepskin("quality " + shell_word(asset_) + " --volume --flex arm_left=150 --json", &out),
+        0)
+        << out;
+    const nlohmann::json j = nlohmann::json::parse(out);
+    bool found = false;
+    for (const nlohmann::json& limb : j["limbs"]) {
+        if (limb["name"] != "arm_left") continue;
+        found = true;
+        EXPECT_NEAR(limb["bend_deg"]["posed"].get<double>(), 150.0, 0.5);
+        const nlohmann::json& modes = limb["modes"];
+        EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.03);
+        EXPECT_LE(modes["sweep"]["self_intersections"].get<int>(),
+                  modes["lbs"]["self_intersections"].get<int>());
+        EXPECT_EQ(limb["base_surface"]["self_intersections"].get<int>(), 0);
+    }
+    EXPECT_TRUE(found) << out;
+}
+
 // --flex bends until the bones are that far apart, whatever the bind pose's bend (quaternius'
 // elbow rests at 8 degrees), and prints the angle it reached.
 TEST_F(Pose, FlexBendsToTheAngleBetweenTheBones) {

@@ -47,7 +47,7 @@ struct OutVertex {
 
 // sweep.comp, binding 0: SweepRig::BoundVertex with its vertex's index in the output and, for a
 // SeamVertex, its seam weight and ellipse center (seam 1 for the others). Binding 1 holds the
-// frame's SectionTransform table as it is on the CPU (80 bytes an entry, std430 vec4 rows).
+// frame's SectionTransform table as it is on the CPU (96 bytes an entry, std430 vec4 rows).
 struct SweepVertex {
     float q[3], weight;
     float normal[3];

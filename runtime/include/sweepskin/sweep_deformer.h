@@ -60,6 +60,7 @@ struct SectionTransform {
     glm::vec3 origin;
     float contact_gap;
     glm::vec4 contact;
+    glm::vec4 lift;
 };
 
 // What the runtime precomputes from an asset (the lattices evaluated once: the cached fast path).
