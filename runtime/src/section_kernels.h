@@ -22,10 +22,13 @@ constexpr int kRows = 6;              // of four floats in a SectionTransform
 // crossed the plane is mirrored back and squashed, so its layers keep their order (moved onto
 // the plane itself they would overlap). shaders/sweep.comp has the same constant.
 constexpr float kSquash = 0.3f;
-// In a fan whose hinge line is inside the flesh, the planes through it all cross the surface on
-// it: the flesh nearer than kLiftStart (of the skeleton's distance) is lifted off the line so
-// that it never reaches it, all of it inside the fan and eased in over kLiftRamp of the fan at
-// each end. shaders/sweep.comp has the same constants.
+// A fan's planes all meet on its hinge line, and where the surface reaches the line they all cross
+// it there (the line is inside the flesh once an acute bend's fan no longer fits on the bones):
+// the flesh nearer the line than kLiftStart (of the skeleton's distance) is lifted off it, in
+// order, all of it inside the fan and eased in over kLiftRamp of the fan at each end and over
+// kLiftBends of bend: a fan that appears as a limb leaves straight must start without it, or the
+// flesh would jump, and up to 120 degrees the surfaces measured do not cross without it.
+// shaders/sweep.comp has the same kLiftStart.
 constexpr float kLiftStart = 1.0f, kLiftRamp = 0.1f;
 constexpr float kLiftBends[2] = {1.5707964f, 2.443461f};  // 90 and 140 degrees
 static_assert(sizeof(SectionTransform) == 4 * kRows * sizeof(float),

@@ -39,7 +39,7 @@ struct LimbControls {
 constexpr uint32_t kSectionsPerLimb = 64;
 
 // A posed cross-section of the per-frame table, with the limb's controls and volume bulge in it,
-// as the vertex kernels read it (five rows of four floats; the GPU's std430 layout too). A
+// as the vertex kernels read it (six rows of four floats; the GPU's std430 layout too). A
 // vertex with coordinates q in its rest plane lands at p = origin + q.x x + q.y y + q.z c normal,
 // and its normal goes through the cofactor of (x, y, c normal), where c = stretch0 + stretch_x
 // q.x + stretch_y q.y is the stretch across the planes: the bone's on straight parts, in the
@@ -49,7 +49,11 @@ constexpr uint32_t kSectionsPerLimb = 64;
 // one; a point a depth d past it is moved back to contact_gap + 0.3 d behind it (so that the two
 // sides touch without crossing, and the pressed flesh keeps its layers apart), its normal along
 // side contact. All sections of a limb hold the same plane,
-// zero where no flesh can cross it (LimbPose::hinge_inside false).
+// zero where no flesh can cross it (LimbPose::hinge_inside false). In an acute bend fan (from 90
+// degrees, all of it from 140) the flesh nearer the hinge line than the skeleton is lifted off
+// the line before all this, so that the planes meeting on it never cross the surface there: with
+// rho = lift.x + lift.y q.x + lift.z q.y its distance from the line (1 at the skeleton), q moves
+// along rho's gradient until rho is rho + lift.w (1 / (2 - rho) - rho); lift is zero outside fans.
 struct SectionTransform {
     glm::vec3 x;
     float stretch0;
