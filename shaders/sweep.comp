@@ -16,8 +16,8 @@ struct SweepVertex {
     float center_x, center_y;
 };
 
-// SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: the
-// contact gap), contact, lift.
+// SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: extras),
+// contact (in units of the gap), lift.
 struct Section {
     vec4 x, y, normal, origin, contact, lift;
 };
@@ -77,13 +77,12 @@ void main() {
     const float len2 = dot(r, r);
     vec3 n = len2 > 0.0 ? r / sqrt(len2) : nl;
     // Pressed against the bent joint's bisector plane: mirrored back across it and squashed
-    // (kSquash of runtime/src/section_kernels.h), the gap (origin.w) further, facing along it.
+    // (kSquash of runtime/src/section_kernels.h), the gap (its unit) further, facing along it.
     const float kSquash = 0.3;
     const float depth = dot(contact.xyz, p) + contact.w;
     const float n2 = dot(contact.xyz, contact.xyz);
     if (depth > 0.0 && n2 > 0.0) {
-        p -= (depth / max(n2, 1e-30) * (1.0 + kSquash) + origin.w / sqrt(max(n2, 1e-30))) *
-             contact.xyz;
+        p -= ((1.0 + kSquash) * depth + 1.0) / max(n2, 1e-30) * contact.xyz;
         n = contact.xyz / sqrt(n2);
     }
     if (v.seam < 1.0) {  // in the torso's seam band: blend from skin.comp's skinning

@@ -65,7 +65,7 @@ glm::vec3 place(const SectionTransform& t, const glm::vec3& q, bool lower, bool*
     const float depth = side * (glm::dot(glm::vec3(t.contact), p) + t.contact.w);
     const float n2 = glm::dot(n, n);
     *pressed = depth > 0.0f && n2 > 0.0f;
-    return *pressed ? p - ((1.0f + kSquash) * depth / n2 + t.contact_gap / std::sqrt(n2)) * n : p;
+    return *pressed ? p - (((1.0f + kSquash) * depth + 1.0f) / n2) * n : p;
 }
 
 }  // namespace

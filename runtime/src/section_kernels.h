@@ -18,7 +18,7 @@ namespace sweepskin::detail {
 
 constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
 constexpr int kRows = 6;              // of four floats in a SectionTransform
-// Flesh pressed a depth d past the contact plane ends up contact_gap + kSquash d behind it: what
+// Flesh pressed a depth d past the contact plane ends up the gap + kSquash d behind it: what
 // crossed the plane is mirrored back and squashed, so its layers keep their order (moved onto
 // the plane itself they would overlap). shaders/sweep.comp has the same constant.
 constexpr float kSquash = 0.3f;
@@ -68,7 +68,7 @@ inline char* at(VertexOutput out, uint32_t i) {
 // SSE's memory side, which wider registers use a half at a time.
 
 // rows[r][c]: element c of row r (x.xyz, stretch0; y.xyz, stretch_x; normal.xyz, stretch_y;
-// origin.xyz, contact_gap) of four lanes' sections, each its table entry section[i] and the next
+// origin.xyz, extras) of four lanes' sections, each its table entry section[i] and the next
 // blended by weight: four rows per lane transposed.
 inline void transposed_rows(const SectionTransform* table, const uint32_t section[4], __m128 weight,
                             __m128 rows[4][4]) {
@@ -255,9 +255,12 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
     l.normal = {rows[2][0], rows[2][1], rows[2][2]};
     l.origin = {rows[3][0], rows[3][1], rows[3][2]};
+    // Contact planes and lifts only where some lane's blend of `extras` (rows[3][3]) says so.
+    const bool extras = W::any(W::greater(rows[3][3], W::zero()));
     Vec3<W> q = v.q, rest_normal = v.normal;
     V lift_row[4];
-    if (Io<W>::lifts(table, v.section, v.weight, lift_row)) lift<W>(lift_row, &q, &rest_normal);
+    if (extras && Io<W>::lifts(table, v.section, v.weight, lift_row))
+        lift<W>(lift_row, &q, &rest_normal);
     const V stretch = W::max(madd<W>(rows[2][3], q.y, madd<W>(rows[1][3], q.x, rows[0][3])),
                              W::set1(kMinStretch));
     const Vec3<W> across = scaled(l.normal, stretch);
@@ -270,20 +273,18 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     // interpolation. The lower bone's vertices (kLowerBone: the sign bit of the section's bits)
     // keep to its other side.
     V c[4];
-    if (!Io<W>::contacts(table, v.section, c)) return l;
+    if (!extras || !Io<W>::contacts(table, v.section, c)) return l;
     const V side = W::bit_and(v.bits, W::set1(-0.0f));
     const Vec3<W> contact = {W::bit_xor(c[0], side), W::bit_xor(c[1], side),
                              W::bit_xor(c[2], side)};
     const V depth = W::add(dot(contact, l.p), W::bit_xor(c[3], side)), n2 = dot(contact, contact);
     const V pressed = W::bit_and(W::greater(depth, W::zero()), W::greater(n2, W::zero()));
     if (W::any(pressed)) {
-        // Mirrored back across the plane and squashed (kSquash), then contact_gap (rows[3][3])
-        // further back.
-        // Selected rather than pushed by zero elsewhere, which could turn a -0 into +0 and make
-        // a lane's bits depend on its neighbours.
-        const V safe = W::max(n2, W::set1(1e-30f));
-        const V push = W::add(W::mul(W::set1(1.0f + kSquash), W::div(depth, safe)),
-                              W::div(rows[3][3], W::sqrt(safe)));
+        // Mirrored back across the plane and squashed (kSquash), then the gap (the plane's
+        // unit) further back. Selected rather than pushed by zero elsewhere, which could turn a
+        // -0 into +0 and make a lane's bits depend on its neighbours.
+        const V push = W::div(madd<W>(W::set1(1.0f + kSquash), depth, W::set1(1.0f)),
+                              W::max(n2, W::set1(1e-30f)));
         l.p = select<W>(pressed, minus(l.p, scaled(contact, push)), l.p);
         l.n = select<W>(pressed, unit_or(contact, 0.0f, l.n), l.n);
     }

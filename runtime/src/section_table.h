@@ -18,11 +18,10 @@ namespace sweepskin::detail {
 struct TableLimb {
     PlaneBasis basis;
     LimbControls controls;
-    float bulge = 0.0f;               // the volume option's gain
-    float scale[2] = {1, 1};          // LimbPose::scale
-    float axis[3] = {0, 0, 0};        // LimbPose::bend_axis
-    float contact[4] = {0, 0, 0, 0};  // SectionTransform::contact and contact_gap
-    float contact_gap = 0.0f;
+    float bulge = 0.0f;                // the volume option's gain
+    float scale[2] = {1, 1};           // LimbPose::scale
+    float axis[3] = {0, 0, 0};         // LimbPose::bend_axis
+    float contact[4] = {0, 0, 0, 0};   // SectionTransform::contact
     float to_unit = 0.0f;              // 1 / the fan's distance from the hinge line to the skeleton
     float arc[kSectionsPerLimb] = {};  // each entry's rest arc length
 };
@@ -79,6 +78,7 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const Vec axis = {W::set1(t.axis[0]), W::set1(t.axis[1]), W::set1(t.axis[2])};
     const Vec hinge = basis.hinge;
     const V one = W::set1(1.0f);
+    const bool contact = t.contact[0] != 0.0f || t.contact[1] != 0.0f || t.contact[2] != 0.0f;
     const auto store = [&](uint32_t k, const Vec& tx, const Vec& ty, const Vec& normal,
                            const Vec& origin, V stretch0, V stretch_x, V stretch_y,
                            const V(&lift)[4]) {
@@ -86,15 +86,14 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
         Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
         Records<W>::store(normal.x, normal.y, normal.z, stretch_y, &out[k].normal.x, kStride);
-        Records<W>::store(origin.x, origin.y, origin.z, W::set1(t.contact_gap), &out[k].origin.x,
-                          kStride);
+        const V extras = contact ? one : W::select(W::greater(lift[3], W::zero()), one, W::zero());
+        Records<W>::store(origin.x, origin.y, origin.z, extras, &out[k].origin.x, kStride);
         Records<W>::store(lift[0], lift[1], lift[2], lift[3], &out[k].lift.x, kStride);
         for (int i = 0; i < W::kLanes; ++i)
             std::memcpy(&out[k + uint32_t(i)].contact, t.contact, sizeof(t.contact));
     };
     const V no_lift[4] = {W::zero(), W::zero(), W::zero(), W::zero()};
-    // Up to kLiftBends[0] the planes meet the hinge line over too small a turn for the surface
-    // to cross itself there: the lift grows from none to all of it by kLiftBends[1].
+    // The lift grows from none at kLiftBends[0] to all of it at kLiftBends[1] (section_kernels.h).
     const float bend_edge =
         std::clamp((t.basis.bend - kLiftBends[0]) / (kLiftBends[1] - kLiftBends[0]), 0.0f, 1.0f);
     const V bend_lift = W::set1(bend_edge * bend_edge * (3.0f - 2.0f * bend_edge));

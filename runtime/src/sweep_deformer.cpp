@@ -94,9 +94,9 @@ detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbC
     const glm::vec3 sum = pose.dir[0] + pose.dir[1];
     if (pose.hinge_inside && glm::length(sum) > 1e-6f) {
         const glm::vec3 n = glm::normalize(sum);
-        const glm::vec4 contact(n, -glm::dot(n, pose.hinge));
+        const glm::vec4 contact =
+            glm::vec4(n, -glm::dot(n, pose.hinge)) / (kContactGap * limb.hinge_offset);
         std::memcpy(t.contact, &contact.x, sizeof(t.contact));
-        t.contact_gap = kContactGap * limb.hinge_offset;
     }
     // In the fan, the unit m from the hinge line toward a plane's origin (perpendicular to the
     // line) is that origin's offset from the line over its length, which the fan's turn keeps.

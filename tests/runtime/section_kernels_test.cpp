@@ -156,7 +156,8 @@ TEST(SectionKernels, PressedFleshKeepsItsLayersApart) {
     for (SectionTransform& s : t) {
         s.x = {1, 0, 0}, s.y = {0, 1, 0}, s.normal = {0, 0, 1}, s.origin = {0, 0, 0};
         s.stretch0 = 1.0f, s.stretch_x = s.stretch_y = 0.0f;
-        s.contact = {0, 0, 1, -0.5f}, s.contact_gap = 0.01f;  // the plane z = 0.5
+        s.contact = glm::vec4(0, 0, 1, -0.5f) / 0.01f;  // the plane z = 0.5, a gap of 0.01
+        s.extras = 1.0f;
         s.lift = glm::vec4(0.0f);
     }
     float last = 0.5f;
@@ -195,7 +196,7 @@ TEST(SectionKernels, LiftKeepsTheFleshOffTheHingeLineInOrder) {
         SectionTransform t;
         t.x = {1, 0, 0}, t.y = {0, 1, 0}, t.normal = {0, 0, 1}, t.origin = {0, 0, 0};
         t.stretch0 = 1.0f, t.stretch_x = t.stretch_y = 0.0f;
-        t.contact = glm::vec4(0.0f), t.contact_gap = 0.0f;
+        t.contact = glm::vec4(0.0f), t.extras = 1.0f;
         // The hinge line is x = 2: the skeleton (q = 0) one unit from it.
         t.lift = {1.0f, -0.5f, 0.0f, weight};
         const glm::vec3 rest_normal = glm::normalize(glm::vec3(0.6f, 0.3f, 0.2f));

@@ -46,14 +46,17 @@ constexpr uint32_t kSectionsPerLimb = 64;
 // bend fan the planes' turn times the distance from the hinge line. Where an acute bend presses
 // the two bones' flesh together, p is kept on its bone's side of the joint's bisector plane,
 // side (contact.xyz . p + contact.w) <= 0 with side 1 for the upper bone and -1 for the lower
-// one; a point a depth d past it is moved back to contact_gap + 0.3 d behind it (so that the two
-// sides touch without crossing, and the pressed flesh keeps its layers apart), its normal along
-// side contact. All sections of a limb hold the same plane,
-// zero where no flesh can cross it (LimbPose::hinge_inside false). In an acute bend fan (from 90
+// one, the plane's equation scaled so that its unit is the gap the two sides keep: a point a
+// depth d past it is moved back to 1 + 0.3 d behind it (so that the two sides touch without
+// crossing, and the pressed flesh keeps its layers apart), its normal along side contact. All
+// sections of a limb hold the same plane, zero where no flesh can cross it
+// (LimbPose::hinge_inside false). In an acute bend fan (from 90
 // degrees, all of it from 140) the flesh nearer the hinge line than the skeleton is lifted off
 // the line before all this, so that the planes meeting on it never cross the surface there: with
 // rho = lift.x + lift.y q.x + lift.z q.y its distance from the line (1 at the skeleton), q moves
 // along rho's gradient until rho is rho + lift.w (1 / (2 - rho) - rho); lift is zero outside fans.
+// `extras` is 1 where the limb has a contact plane or the entry lifts, else 0: where its blend
+// is 0 for all of a batch of vertices the kernels read neither.
 struct SectionTransform {
     glm::vec3 x;
     float stretch0;
@@ -62,7 +65,7 @@ struct SectionTransform {
     glm::vec3 normal;
     float stretch_y;
     glm::vec3 origin;
-    float contact_gap;
+    float extras;
     glm::vec4 contact;
     glm::vec4 lift;
 };
