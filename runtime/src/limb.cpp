@@ -15,6 +15,7 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kStraight = 1e-4f;  // bend angles below this have no fan
 constexpr float kMaxBend = 3.0f;    // radians; keeps tan(theta / 2) finite
+constexpr float kFanReach = 0.7f;   // of the shorter bone, that the bend fan may cover on each
 
 glm::vec3 perpendicular_unit(const glm::vec3& v, const glm::vec3& axis, const glm::vec3& fallback) {
     const glm::vec3 p = v - glm::dot(v, axis) * axis;
@@ -107,10 +108,12 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
         const float scale =
             0.5f * (p.length[0] / limb.rest_length[0] + p.length[1] / limb.rest_length[1]);
         // The fan must fit on the bones: at acute bends the hinge moves in toward the joint
-        // (a tighter arc) rather than the planes leaving the hinge line.
+        // (a tighter arc) rather than the planes leaving the hinge line. It keeps to kFanReach
+        // of the shorter bone, out of the seam band at the torso cut, which blends straight
+        // sections into the skinning (turned ones made creases there).
         const float tangent = std::tan(0.5f * p.bend_angle);
         const float offset = std::min(limb.hinge_offset * scale,
-                                      0.95f * std::min(p.length[0], p.length[1]) / tangent);
+                                      kFanReach * std::min(p.length[0], p.length[1]) / tangent);
         const glm::vec3 inner = glm::normalize(p.dir[1] - p.dir[0]);
         p.hinge = p.joint[1] + inner * (offset / std::cos(0.5f * p.bend_angle));
         p.fan_half_length = offset * tangent;

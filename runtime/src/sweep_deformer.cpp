@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <queue>
 
 #include <glm/geometric.hpp>
 
@@ -18,12 +20,60 @@ namespace {
 
 constexpr float kTwoPi = 6.28318530717959f;
 constexpr float kPi = 3.14159265358979f;
-constexpr float kSeamBand = 0.08f;    // of the limb's length, at the torso cut
+constexpr float kSeamBand = 0.08f;  // of the limb's length, at the torso cut
+// The band starts on the vertices that touch the rest of the mesh within this many bands past
+// s_begin: a cut is ragged (quaternius' hip), but a stray torso vertex deep in an armpit
+// (CesiumMan's, 2.3 bands in) would hold the limb to the skinning inside the bend fan.
+constexpr float kSeamSources = 1.5f;
 constexpr float kContactGap = 0.01f;  // of the hinge offset, between pressed flesh and the plane
 
 float smoothstep01(float x) {
     x = std::clamp(x, 0.0f, 1.0f);
     return x * x * (3.0f - 2.0f * x);
+}
+
+// How far each vertex of `limb` (as limb.vertices) lies inside it from the torso cut, along its
+// rest surface: 0 on the vertices that share an edge with the rest of the mesh on the upper
+// bone's side, growing with the shortest path over the edges from them (a cut is ragged: on
+// quaternius' leg the vertices touching the hip reach 3 seam bands past s_begin). A vertex whose
+// piece of surface never meets the cut keeps its arc length past s_begin. `weld` maps each mesh
+// vertex to its welded representative, so that the copies of a vertex along a UV or normal seam
+// get one distance.
+std::vector<float> depth_from_cut(const Limb& limb, const std::vector<glm::vec3>& positions,
+                                  const std::vector<uint32_t>& weld,
+                                  const std::vector<Triangle>& triangles, float reach) {
+    constexpr float kFar = HUGE_VALF;
+    std::vector<float> s(positions.size(), std::nanf(""));
+    for (const LimbVertex& v : limb.vertices) s[weld[v.vertex]] = v.s;
+    const auto on_limb = [&](uint32_t v) { return !std::isnan(s[v]); };
+    std::vector<std::vector<std::pair<uint32_t, float>>> edges(positions.size());
+    std::vector<float> depth(positions.size(), kFar);
+    using Entry = std::pair<float, uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    for (const Triangle& t : triangles)
+        for (int e = 0; e < 3; ++e) {
+            const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
+            if (a == b) continue;
+            if (on_limb(a) != on_limb(b)) {
+                const uint32_t inside = on_limb(a) ? a : b;
+                if (s[inside] < limb.s_begin + reach && depth[inside] > 0.0f)
+                    depth[inside] = 0.0f, open.push({0.0f, inside});
+            } else if (on_limb(a)) {
+                const float length = glm::distance(positions[a], positions[b]);
+                edges[a].push_back({b, length}), edges[b].push_back({a, length});
+            }
+        }
+    while (!open.empty()) {
+        const auto [d, v] = open.top();
+        open.pop();
+        if (d > depth[v]) continue;
+        for (const auto& [next, length] : edges[v])
+            if (d + length < depth[next]) depth[next] = d + length, open.push({d + length, next});
+    }
+    std::vector<float> out;
+    for (const LimbVertex& v : limb.vertices)
+        out.push_back(std::min(depth[weld[v.vertex]], std::max(v.s - limb.s_begin, 0.0f)));
+    return out;
 }
 
 float* element(VertexOutput out, size_t i) {
@@ -254,6 +304,20 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     }
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
 
+    // The mesh's triangles over all primitives, and its welded vertices.
+    std::vector<Triangle> triangles;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const uint32_t first = primitive_first[rig.first_primitive[i] + p];
+            const std::vector<uint32_t>& indices = mesh.primitives[p].indices;
+            for (size_t k = 0; k + 2 < indices.size(); k += 3)
+                triangles.push_back(
+                    {first + indices[k], first + indices[k + 1], first + indices[k + 2]});
+        }
+    }
+    const std::vector<uint32_t> welded = weld_positions(rest_positions);
+
     // Every binding of every limb to the interpolated rest table; then each vertex keeps its
     // deepest one.
     struct Candidate {
@@ -267,6 +331,8 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         first_candidate.push_back(candidates.size());
         const Limb& limb = asset.limbs[l];
         const float band = kSeamBand * (limb.rest_length[0] + limb.rest_length[1]);
+        const std::vector<float> depth =
+            depth_from_cut(limb, rest_positions, welded, triangles, kSeamSources * band);
         for (uint32_t i = 0; i < limb.vertices.size(); ++i) {
             const LimbVertex& lv = limb.vertices[i];
             const auto [entry, weight] = table_position(limb, lv.s);
@@ -282,7 +348,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
                 f.origin + limb.profile.center_x(lv.s) * f.x + limb.profile.center_y(lv.s) * f.y);
             c.vertex.center_x = center.x, c.vertex.center_y = center.y;
             c.vertex.local = where[lv.vertex].local;
-            c.vertex.seam = smoothstep01((lv.s - limb.s_begin) / band);
+            c.vertex.seam = smoothstep01(depth[i] / band);
             c.limb = l, c.index = i;
             int64_t& best = chosen[lv.vertex];
             if (best < 0 || candidates[size_t(best)].vertex.seam < c.vertex.seam)
@@ -292,17 +358,6 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     }
 
     // Each limb's closed surface over its welded vertices, as the volume option measures it.
-    std::vector<Triangle> triangles;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const uint32_t first = primitive_first[rig.first_primitive[i] + p];
-            const std::vector<uint32_t>& indices = mesh.primitives[p].indices;
-            for (size_t k = 0; k + 2 < indices.size(); k += 3)
-                triangles.push_back(
-                    {first + indices[k], first + indices[k + 1], first + indices[k + 2]});
-        }
-    }
     for (uint32_t l = 0; l < asset.limbs.size(); ++l) {
         const Limb& limb = asset.limbs[l];
         std::vector<glm::vec3> positions;

@@ -69,13 +69,17 @@ TEST(Limb, BendFanPivotsAboutAnInnerHingeAndInverts) {
         const Chain c = bend(degrees);
         const LimbPose pose = pose_limb(limb, c.models, c.bind);
         EXPECT_NEAR(pose.bend_angle, glm::radians(degrees), 1e-4f);
-        EXPECT_NEAR(pose.fan_half_length, 0.25f * std::tan(0.5f * pose.bend_angle), 1e-4f);
-        // Every fan plane passes through the hinge line, at hinge_offset from the skeleton arc.
+        // The fan fits on 0.7 of the shorter bone (length 1 here): the hinge line moves in
+        // from hinge_offset where it would not.
+        const float tangent = std::tan(0.5f * pose.bend_angle);
+        const float offset = std::min(0.25f, 0.7f / tangent);
+        EXPECT_NEAR(pose.fan_half_length, offset * tangent, 1e-4f);
+        // Every fan plane passes through the hinge line, at that offset from the skeleton arc.
         for (float s = 1.0f - pose.fan_half_length + 1e-3f; s < 1.0f + pose.fan_half_length;
              s += 0.01f) {
             const SectionFrame f = section_at(limb, pose, s);
             EXPECT_NEAR(glm::dot(pose.hinge - f.origin, f.normal), 0.0f, 1e-4f);
-            EXPECT_NEAR(glm::distance(pose.hinge, f.origin), 0.25f, 1e-4f);
+            EXPECT_NEAR(glm::distance(pose.hinge, f.origin), offset, 1e-4f);
             // A surface point of this plane maps back to the same arc length.
             const glm::vec3 p = sweep_point(limb, f, s, 0.3f, 0.0f);
             EXPECT_NEAR(section_of(limb, pose, p), s, 1e-3f) << degrees << " deg, s=" << s;

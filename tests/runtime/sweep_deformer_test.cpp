@@ -10,6 +10,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/closed_surface.h"
 #include "sweepskin/gltf/load.h"
 #include "synthetic_character.h"
 
@@ -379,7 +380,8 @@ TEST(SweepDeformer, AcuteBendKeepsTheBaseSurfaceOffTheHingeLine) {
     for (size_t i = 0; i < base.positions.size(); ++i) {
         const float s = arm.s_begin + base.uvs[i].y * (arm.s_end - arm.s_begin);
         const float along = (s - arm.rest_length[0]) * scale[s < arm.rest_length[0] ? 0 : 1];
-        if (std::abs(along) >= 0.9f * pose.fan_half_length) continue;  // clear of the fan's ends
+        // Clear of the fan's ends, where the lift eases in over a tenth of the fan.
+        if (std::abs(along) >= 0.8f * pose.fan_half_length) continue;
         ++in_fan;
         const glm::vec3 r = across(base.positions[i] - pose.hinge);
         const float angle =
@@ -446,6 +448,66 @@ TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
 // The skinning moves exactly the vertices the sweep does not: each primitive's skinned runs are
 // sorted, disjoint and merged, and hold every vertex but the swept ones (seams included), with
 // no rounding out to blocks of four.
+// The seam band starts on the vertices where a limb meets the rest of the mesh, however ragged
+// the cut (on quaternius' hip they reach three bands past s_begin): those follow the skinning, so
+// the surface stays continuous with the torso there whatever the limb does.
+TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
+    Scene scene;
+    std::string error;
+    ASSERT_TRUE(
+        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb", &scene, &error))
+        << error;
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    const Posed rest = bind_pose(asset, rig);
+    const Frame at_rest = deform(asset, rig, rest.pose, nullptr);
+    Posed p = bind_pose(asset, rig);
+    rotate_joint(scene, p, "LowerArm.L", glm::vec3(0, 0, 1), -140.0f);
+    rotate_joint(scene, p, "LowerLeg.L", glm::vec3(1, 0, 0), 140.0f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.state);
+    for (size_t l : {size_t(0), size_t(2)}) EXPECT_GT(p.state.limbs[l].bend_angle, 2.4f);
+    const Frame sweep = deform(asset, rig, p.pose, &p.state);
+    const Frame skinned = deform(asset, rig, p.pose, nullptr);
+    std::vector<Triangle> triangles;
+    size_t first = 0;
+    for (const MeshInstance& inst : asset.scene.instances)
+        for (const Primitive& prim : asset.scene.meshes[inst.mesh].primitives) {
+            for (size_t k = 0; k + 2 < prim.indices.size(); k += 3)
+                triangles.push_back({uint32_t(first + prim.indices[k]),
+                                     uint32_t(first + prim.indices[k + 1]),
+                                     uint32_t(first + prim.indices[k + 2])});
+            first += prim.positions.size();
+        }
+    const std::vector<uint32_t> weld = weld_positions(at_rest.positions);
+    for (const Limb& limb : asset.limbs) {
+        if (limb.name != "arm_left" && limb.name != "leg_left") continue;
+        SCOPED_TRACE(limb.name);
+        std::vector<float> s(weld.size(), std::nanf(""));
+        for (const LimbVertex& v : limb.vertices) s[weld[v.vertex]] = v.s;
+        const float band = 0.08f * (limb.rest_length[0] + limb.rest_length[1]);
+        std::vector<bool> ring(weld.size(), false);
+        for (const Triangle& t : triangles)
+            for (int e = 0; e < 3; ++e) {
+                const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
+                if (std::isnan(s[a]) == std::isnan(s[b])) continue;
+                const uint32_t inside = std::isnan(s[a]) ? b : a;
+                if (s[inside] < limb.s_begin + 1.5f * band) ring[inside] = true;
+            }
+        size_t count = 0, past_one_band = 0;
+        for (const LimbVertex& v : limb.vertices) {
+            if (!ring[weld[v.vertex]]) continue;
+            ++count, past_one_band += v.s > limb.s_begin + band;
+            EXPECT_LT(glm::distance(sweep.positions[v.vertex], skinned.positions[v.vertex]),
+                      1e-6f * asset.height);
+        }
+        EXPECT_GT(count, 20u);
+        if (limb.name == "leg_left") {
+            EXPECT_GT(past_one_band, 0u);
+        }
+    }
+}
+
 TEST(SweepRig, SkinnedRunsAreExactlyTheVerticesOffTheSweep) {
     for (const char* file : {"mannequiny.glb", "RobotExpressive.glb"}) {
         SCOPED_TRACE(file);
