@@ -127,6 +127,20 @@ void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, gl
     if (pressed) *n = unit_or((lower ? -1.0f : 1.0f) * glm::vec3(t.contact), 0.0f, *n);
 }
 
+glm::vec3 seam_point(const SectionTransform& t, float center_x, float center_y, float seam,
+                     const glm::vec3& skinned, const glm::vec3& swept) {
+    const glm::vec3 center = t.origin + center_x * t.x + center_y * t.y;
+    const glm::vec3 axis = unit_or(t.normal, 0.0f, glm::vec3(0.0f));
+    const glm::vec3 from = skinned - center, to = swept - center;
+    const float a0 = glm::dot(from, axis), a1 = glm::dot(to, axis);
+    const glm::vec3 e0 = from - a0 * axis, e1 = to - a1 * axis;
+    const float r0 = glm::length(e0), r1 = glm::length(e1);
+    const glm::vec3 around =
+        unit_or(glm::mix(e0 / std::max(r0, 1e-20f), e1 / std::max(r1, 1e-20f), seam), 1e-6f,
+                glm::vec3(0.0f));
+    return center + glm::mix(a0, a1, seam) * axis + glm::mix(r0, r1, seam) * around;
+}
+
 #if defined(__SSE2__)
 
 namespace {
@@ -250,18 +264,9 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
             const SectionTransform t = interpolate_section(table, v);
             glm::vec3 p, n;
             blend_section(t, v, &p, &n);
-            const glm::vec3 center =
-                t.origin + block.center_x[lane] * t.x + block.center_y[lane] * t.y;
-            const glm::vec3 axis = unit_or(t.normal, 0.0f, glm::vec3(0.0f));
             float* po = at(out_positions, local);
-            const glm::vec3 from = glm::vec3(po[0], po[1], po[2]) - center, to = p - center;
-            const float a0 = glm::dot(from, axis), a1 = glm::dot(to, axis);
-            const glm::vec3 e0 = from - a0 * axis, e1 = to - a1 * axis;
-            const float r0 = glm::length(e0), r1 = glm::length(e1);
-            const glm::vec3 around =
-                unit_or(glm::mix(e0 / std::max(r0, 1e-20f), e1 / std::max(r1, 1e-20f), seam), 1e-6f,
-                        glm::vec3(0.0f));
-            p = center + glm::mix(a0, a1, seam) * axis + glm::mix(r0, r1, seam) * around;
+            p = seam_point(t, block.center_x[lane], block.center_y[lane], seam,
+                           glm::vec3(po[0], po[1], po[2]), p);
             std::memcpy(po, &p.x, kFloat3);
             if (out_normals.data) {
                 float* no = at(out_normals, local);

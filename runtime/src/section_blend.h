@@ -35,6 +35,12 @@ glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
 void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
                    glm::vec3* n);
 
+// A seam vertex's point between its skinned point and its point `swept` on section t, by its
+// seam weight, about the ellipse's center (center_x, center_y in t's plane): along the axis and
+// the radius linearly, around by the shorter turn (blend_seams' formula for one vertex).
+glm::vec3 seam_point(const SectionTransform& t, float center_x, float center_y, float seam,
+                     const glm::vec3& skinned, const glm::vec3& swept);
+
 // The lanes blend_sections, blend_seams and the section table (section_table.h) use: 8 where the
 // CPU has AVX (the default), else 4 (1 without SSE2); asking for 8 without AVX keeps 4. For tests
 // comparing the widths: set it while no job runs.

@@ -20,11 +20,7 @@ namespace {
 
 constexpr float kTwoPi = 6.28318530717959f;
 constexpr float kPi = 3.14159265358979f;
-constexpr float kSeamBand = 0.08f;  // of the limb's length, at the torso cut
-// The band starts on the vertices that touch the rest of the mesh within this many bands past
-// s_begin: a cut is ragged (quaternius' hip), but a stray torso vertex deep in an armpit
-// (CesiumMan's, 2.3 bands in) would hold the limb to the skinning inside the bend fan.
-constexpr float kSeamSources = 1.5f;
+constexpr float kSeamBand = 0.08f;    // of the limb's length, at the torso cut
 constexpr float kContactGap = 0.01f;  // of the hinge offset, between pressed flesh and the plane
 
 float smoothstep01(float x) {
@@ -41,7 +37,7 @@ float smoothstep01(float x) {
 // get one distance.
 std::vector<float> depth_from_cut(const Limb& limb, const std::vector<glm::vec3>& positions,
                                   const std::vector<uint32_t>& weld,
-                                  const std::vector<Triangle>& triangles, float reach) {
+                                  const std::vector<Triangle>& triangles) {
     constexpr float kFar = HUGE_VALF;
     std::vector<float> s(positions.size(), std::nanf(""));
     for (const LimbVertex& v : limb.vertices) s[weld[v.vertex]] = v.s;
@@ -56,7 +52,7 @@ std::vector<float> depth_from_cut(const Limb& limb, const std::vector<glm::vec3>
             if (a == b) continue;
             if (on_limb(a) != on_limb(b)) {
                 const uint32_t inside = on_limb(a) ? a : b;
-                if (s[inside] < limb.s_begin + reach && depth[inside] > 0.0f)
+                if (s[inside] < limb.rest_length[0] && depth[inside] > 0.0f)
                     depth[inside] = 0.0f, open.push({0.0f, inside});
             } else if (on_limb(a)) {
                 const float length = glm::distance(positions[a], positions[b]);
@@ -256,12 +252,37 @@ SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i) {
             block.center_x[lane], block.center_y[lane]};
 }
 
+// Seam vertex v, vertex `local` of (instance, primitive) `source` and `index` in the limb
+// surface, as the volume option blends it (SweepRig::LimbSurface::SeamPoint).
+void add_seam_point(const Scene& scene, std::pair<uint32_t, uint32_t> source, uint32_t local,
+                    const SweepRig::SeamVertex& v, uint32_t index, SweepRig::LimbSurface& surface) {
+    const MeshInstance& inst = scene.instances[source.first];
+    const Primitive& prim = scene.meshes[inst.mesh].primitives[source.second];
+    if (inst.skin < 0 || prim.influences == 0) return;  // rigid: it has no seam to blend
+    SweepRig::LimbSurface::SeamPoint point{index,
+                                           v.seam,
+                                           v.center_x,
+                                           v.center_y,
+                                           prim.positions[local],
+                                           uint32_t(inst.skin),
+                                           uint32_t(surface.influences.size()),
+                                           0};
+    for (uint32_t k = 0; k < prim.influences; ++k) {
+        const float weight = prim.weights[local * prim.influences + k];
+        if (weight == 0.0f) continue;
+        surface.influences.push_back({prim.joints[local * prim.influences + k], weight});
+        ++point.influence_count;
+    }
+    surface.seams.push_back(point);
+}
+
 SweepRig make_sweep_rig(const SweepAsset& asset) {
     const Scene& scene = asset.scene;
     SweepRig rig;
     ScenePose pose = make_pose(scene);
     set_bind_pose(scene, pose);
     rig.bind_models = pose.models;
+    rig.bind_skin_matrices = pose.skin_matrices;
 
     // The bind-pose positions and normals of every vertex, and where each global index lands.
     struct Location {
@@ -269,7 +290,8 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     };
     std::vector<Location> where;
     std::vector<glm::vec3> rest_positions, rest_normals, scratch_p, scratch_n;
-    std::vector<uint32_t> primitive_sizes, primitive_first;  // per (instance, primitive)
+    std::vector<uint32_t> primitive_sizes, primitive_first;       // per (instance, primitive)
+    std::vector<std::pair<uint32_t, uint32_t>> primitive_source;  // its instance and primitive
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         rig.first_primitive.push_back(uint32_t(primitive_sizes.size()));
         const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
@@ -283,6 +305,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
                 where.push_back({uint32_t(primitive_sizes.size()), uint32_t(v)});
             primitive_sizes.push_back(uint32_t(n));
             primitive_first.push_back(uint32_t(first));
+            primitive_source.push_back({uint32_t(i), uint32_t(p)});
         }
     }
     // The rest sections, from the vertices in their exact rest planes (the baker's binding).
@@ -331,8 +354,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         first_candidate.push_back(candidates.size());
         const Limb& limb = asset.limbs[l];
         const float band = kSeamBand * (limb.rest_length[0] + limb.rest_length[1]);
-        const std::vector<float> depth =
-            depth_from_cut(limb, rest_positions, welded, triangles, kSeamSources * band);
+        const std::vector<float> depth = depth_from_cut(limb, rest_positions, welded, triangles);
         for (uint32_t i = 0; i < limb.vertices.size(); ++i) {
             const LimbVertex& lv = limb.vertices[i];
             const auto [entry, weight] = table_position(limb, lv.s);
@@ -369,7 +391,12 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         for (uint32_t i = 0; i < limb.vertices.size(); ++i)
             if (weld[i] == i) {
                 compact[i] = uint32_t(surface.vertices.size());
-                surface.vertices.push_back(candidates[first_candidate[l] + i].vertex.bound);
+                const SweepRig::SeamVertex& v = candidates[first_candidate[l] + i].vertex;
+                if (v.seam < 1.0f)
+                    add_seam_point(scene,
+                                   primitive_source[where[limb.vertices[i].vertex].primitive],
+                                   where[limb.vertices[i].vertex].local, v, compact[i], surface);
+                surface.vertices.push_back(v.bound);
                 surface_rest.push_back(positions[i]);
             }
         std::vector<int64_t> on_limb(rest_positions.size(), -1);
@@ -523,18 +550,47 @@ bool same(const LimbControls& a, const LimbControls& b) {
            a.muscle == b.muscle;
 }
 
+// s.vertices[i] with its section entry relative to the limb's own table.
+SweepRig::BoundVertex limb_local(const SweepRig::LimbSurface& s, size_t i) {
+    SweepRig::BoundVertex v = s.vertices[i];
+    v.section =
+        (v.section & SweepRig::kLowerBone) | (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
+    return v;
+}
+
 // The limb's surface under `table` (this limb's entries) into `positions`, and with `bulged`
 // (the same pose with gain 1) the motion per unit of gain into `motions`: linear, since the
-// bulge stretches each section linearly in the gain.
+// bulge stretches each section linearly in the gain (nearly so in the seam band, which blends
+// the sweep into the skinning by `skin_matrices`, laid out as ScenePose's by `skin_offsets`).
 void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* table,
-                    const SectionTransform* bulged, glm::vec3* positions, glm::vec3* motions) {
+                    const SectionTransform* bulged, const glm::mat4* skin_matrices,
+                    const std::vector<uint32_t>& skin_offsets, glm::vec3* positions,
+                    glm::vec3* motions) {
     for (size_t i = 0; i < s.vertices.size(); ++i) {
-        SweepRig::BoundVertex v = s.vertices[i];
-        v.section = (v.section & SweepRig::kLowerBone) |
-                    (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
+        const SweepRig::BoundVertex v = limb_local(s, i);
         positions[i] = detail::point_on(detail::interpolate_section(table, v), v);
         if (motions)
             motions[i] = detail::point_on(detail::interpolate_section(bulged, v), v) - positions[i];
+    }
+    for (const SweepRig::LimbSurface::SeamPoint& point : s.seams) {
+        const glm::mat4* joints = skin_matrices + skin_offsets[point.skin];
+        glm::vec3 skinned(0.0f);
+        for (uint32_t k = 0; k < point.influence_count; ++k) {
+            const SweepRig::LimbSurface::Influence& in = s.influences[point.first_influence + k];
+            skinned += in.weight * glm::vec3(joints[in.joint] * glm::vec4(point.bind, 1.0f));
+        }
+        const SweepRig::BoundVertex v = limb_local(s, point.vertex);
+        const auto blended = [&](const SectionTransform* t, const glm::vec3& swept) {
+            return detail::seam_point(detail::interpolate_section(t, v), point.center_x,
+                                      point.center_y, point.seam, skinned, swept);
+        };
+        glm::vec3& p = positions[point.vertex];
+        const glm::vec3 at_zero = blended(table, p);
+        if (motions) {
+            glm::vec3& m = motions[point.vertex];
+            m = blended(bulged, p + m) - at_zero;
+        }
+        p = at_zero;
     }
 }
 
@@ -578,7 +634,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         if (!same(controls, state.target_controls[l])) {  // the bind pose with these controls
             SectionTransform at_bind[kSectionsPerLimb];
             fill_sections(limb, rig.rest_limbs[l], controls, rest, at_bind);
-            surface_points(surface, at_bind, nullptr, state.volume_positions.data(), nullptr);
+            surface_points(surface, at_bind, nullptr, rig.bind_skin_matrices.data(),
+                           pose.skin_offsets, state.volume_positions.data(), nullptr);
             state.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
                                                      rig.rest_limbs[l].joint[1])[0];
             state.target_controls[l] = controls;
@@ -586,8 +643,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         SectionTransform bulged[kSectionsPerLimb];
         inputs.bulge = 1.0f;
         detail::fill_table(inputs, rest, bulged);
-        surface_points(surface, table, bulged, state.volume_positions.data(),
-                       state.volume_motions.data());
+        surface_points(surface, table, bulged, pose.skin_matrices.data(), pose.skin_offsets,
+                       state.volume_positions.data(), state.volume_motions.data());
         const Span<const glm::vec3> positions(state.volume_positions.data(),
                                               surface.vertices.size()),
             motions(state.volume_motions.data(), surface.vertices.size());

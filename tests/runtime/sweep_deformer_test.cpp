@@ -492,7 +492,7 @@ TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
                 const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
                 if (std::isnan(s[a]) == std::isnan(s[b])) continue;
                 const uint32_t inside = std::isnan(s[a]) ? b : a;
-                if (s[inside] < limb.s_begin + 1.5f * band) ring[inside] = true;
+                if (s[inside] < limb.rest_length[0]) ring[inside] = true;
             }
         size_t count = 0, past_one_band = 0;
         for (const LimbVertex& v : limb.vertices) {

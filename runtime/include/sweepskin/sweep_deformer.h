@@ -122,8 +122,9 @@ struct SweepRig {
         std::vector<VertexRange>
             skinned;  // runs of vertices that skinning moves: not bound, or seams
     };
-    std::vector<glm::mat4> bind_models;  // per skeleton node
-    std::vector<LimbPose> rest_limbs;    // per limb, at the bind pose
+    std::vector<glm::mat4> bind_models;         // per skeleton node
+    std::vector<glm::mat4> bind_skin_matrices;  // ScenePose::skin_matrices at the bind pose
+    std::vector<LimbPose> rest_limbs;           // per limb, at the bind pose
     // Per limb, kSectionsPerLimb entries: what each frame's table needs of the rest sections: the
     // ellipse's center, the muscle control's weight, and the centroid (in the plane frame) of
     // the cross-section the limb's vertices sample, about which the volume option stretches it.
@@ -139,6 +140,21 @@ struct SweepRig {
         std::vector<BoundVertex> vertices;
         ClosedSurface surface;
         double rest_volume = 0;
+        // Its vertices in the torso seam band, which the volume option blends into their
+        // skinning as the deformer does: skinned from their bind positions (without morph
+        // targets) by `influences` [first_influence, + influence_count) of skin `skin`.
+        struct SeamPoint {
+            uint32_t vertex;  // in `vertices`
+            float seam, center_x, center_y;
+            glm::vec3 bind;
+            uint32_t skin, first_influence, influence_count;
+        };
+        struct Influence {
+            uint32_t joint;  // of the skin
+            float weight;
+        };
+        std::vector<SeamPoint> seams;
+        std::vector<Influence> influences;
     };
     std::vector<LimbSurface> surfaces;
     std::vector<uint32_t> first_primitive;  // per instance: its first entry in `primitives`
