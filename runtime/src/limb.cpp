@@ -15,7 +15,7 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kStraight = 1e-4f;  // bend angles below this have no fan
 constexpr float kMaxBend = 3.0f;    // radians; keeps tan(theta / 2) finite
-constexpr float kFanReach = 0.7f;   // of the shorter bone, that the bend fan may cover on each
+constexpr float kFanReach = 0.7f;   // the most of the shorter bone the fan covers on each side
 
 glm::vec3 perpendicular_unit(const glm::vec3& v, const glm::vec3& axis, const glm::vec3& fallback) {
     const glm::vec3 p = v - glm::dot(v, axis) * axis;
