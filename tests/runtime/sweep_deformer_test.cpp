@@ -26,6 +26,14 @@ SweepAsset bake(const Scene& scene) {
 }
 
 // Every vertex of the character, world space, deformed by the sweep or by skinning alone.
+// A fixture from tests/data, or (with a test failure) an empty scene.
+Scene load_fixture(const std::string& file) {
+    Scene scene;
+    std::string error;
+    EXPECT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/" + file, &scene, &error)) << error;
+    return scene;
+}
+
 struct Frame {
     std::vector<glm::vec3> positions, normals;
 };
@@ -72,10 +80,8 @@ class BindPose : public ::testing::TestWithParam<const char*> {};
 
 // Exact mode: the bind pose reproduces the source mesh to 1e-5 of the character's height.
 TEST_P(BindPose, ReproducesTheSourceMesh) {
-    Scene scene;
-    std::string error;
-    ASSERT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/" + GetParam(), &scene, &error))
-        << error;
+    const Scene scene = load_fixture(GetParam());
+    ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
@@ -349,11 +355,8 @@ TEST(SweepDeformer, VolumeOptionKeepsAnAcuteElbowRound) {
 // every plane of the fan crosses the surface on it unless the flesh near it is lifted off: each
 // point of the posed base surface in the fan lies in the fan's wedge, none behind the hinge line.
 TEST(SweepDeformer, AcuteBendKeepsTheBaseSurfaceOffTheHingeLine) {
-    Scene scene;
-    std::string error;
-    ASSERT_TRUE(
-        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb", &scene, &error))
-        << error;
+    const Scene scene = load_fixture("quaternius_men_casual.glb");
+    ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
@@ -395,11 +398,8 @@ TEST(SweepDeformer, AcuteBendKeepsTheBaseSurfaceOffTheHingeLine) {
 // Jobs over vertex ranges on several threads give exactly what one call per primitive gives,
 // morph targets included (RobotExpressive's head, with its face weights set).
 TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
-    Scene scene;
-    std::string error;
-    ASSERT_TRUE(
-        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/RobotExpressive.glb", &scene, &error))
-        << error;
+    const Scene scene = load_fixture("RobotExpressive.glb");
+    ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
@@ -452,11 +452,8 @@ TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
 // the cut (on quaternius' hip they reach three bands past s_begin): those follow the skinning, so
 // the surface stays continuous with the torso there whatever the limb does.
 TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
-    Scene scene;
-    std::string error;
-    ASSERT_TRUE(
-        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/quaternius_men_casual.glb", &scene, &error))
-        << error;
+    const Scene scene = load_fixture("quaternius_men_casual.glb");
+    ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     const Posed rest = bind_pose(asset, rig);
@@ -511,10 +508,8 @@ TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
 TEST(SweepRig, SkinnedRunsAreExactlyTheVerticesOffTheSweep) {
     for (const char* file : {"mannequiny.glb", "RobotExpressive.glb"}) {
         SCOPED_TRACE(file);
-        Scene scene;
-        std::string error;
-        ASSERT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/" + file, &scene, &error))
-            << error;
+        const Scene scene = load_fixture(file);
+        ASSERT_FALSE(scene.meshes.empty());
         const SweepAsset asset = bake(scene);
         const SweepRig rig = make_sweep_rig(asset);
         size_t primitive = 0, swept_total = 0, unaligned = 0;
@@ -637,11 +632,8 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
 };
 
 TEST_P(ClipPlayback, NeverPops) {
-    Scene scene;
-    std::string error;
-    ASSERT_TRUE(
-        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/" + GetParam().file, &scene, &error))
-        << error;
+    const Scene scene = load_fixture(GetParam().file);
+    ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     const int32_t index = asset.scene.find_clip(GetParam().clip);

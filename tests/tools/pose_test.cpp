@@ -21,6 +21,8 @@ using sweepskin::testing::sweepskin;
 
 class Pose : public sweepskin::testing::TempDirTest {
   protected:
+    nlohmann::json left_arm_quality(const std::string& options);
+
     void SetUp() override {
         TempDirTest::SetUp();
         asset_ = (dir_ / "q.sweep").string();
@@ -135,51 +137,48 @@ TEST_F(Pose, BendAndTwistMatchTheRigsOwnAxes) {
     }
 }
 
+// `sweepskin quality --json` of the fixture under `options`: its left arm's entry (null, with a
+// test failure, if it has none).
+nlohmann::json Pose::left_arm_quality(const std::string& options) {
+    std::string out;
+    EXPECT_EQ(sweepskin("quality " + shell_word(asset_) + " " + options + " --json", &out), 0)
+        << out;
+    const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
+    if (j.is_object() && j.contains("limbs"))
+        for (const nlohmann::json& limb : j["limbs"])
+            if (limb["name"] == "arm_left") return limb;
+    ADD_FAILURE() << "no arm_left in " << out;
+    return nullptr;
+}
+
 // At 90 degrees the volume option keeps the arm's volume where skinning loses some, and neither
 // the mesh nor the base surface under it crosses itself.
 TEST_F(Pose, QualityOfABentElbow) {
-    std::string out;
-    ASSERT_EQ(
-        sweepskin("quality " + shell_word(asset_) + " --volume --bend arm_left=90 --json", &out), 0)
-        << out;
-    const nlohmann::json j = nlohmann::json::parse(out);
-    bool found = false;
-    for (const nlohmann::json& limb : j["limbs"]) {
-        if (limb["name"] != "arm_left") continue;
-        found = true;
-        const nlohmann::json& modes = limb["modes"];
-        EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.005);
-        EXPECT_LT(modes["lbs"]["volume_ratio"].get<double>(), 0.97);
-        EXPECT_EQ(modes["sweep"]["self_intersections"].get<int>(), 0);
-        EXPECT_GT(modes["lbs"]["self_intersections"].get<int>(), 0);
-        EXPECT_EQ(limb["base_surface"]["self_intersections"].get<int>(), 0);
-        EXPECT_GT(limb["base_surface"]["rows"].get<int>(), 0);
-    }
-    EXPECT_TRUE(found) << out;
+    const nlohmann::json limb = left_arm_quality("--volume --bend arm_left=90");
+    ASSERT_FALSE(limb.is_null());
+    const nlohmann::json& modes = limb["modes"];
+    EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.005);
+    EXPECT_LT(modes["lbs"]["volume_ratio"].get<double>(), 0.97);
+    EXPECT_EQ(modes["sweep"]["self_intersections"].get<int>(), 0);
+    EXPECT_GT(modes["lbs"]["self_intersections"].get<int>(), 0);
+    EXPECT_EQ(limb["base_surface"]["self_intersections"].get<int>(), 0);
+    EXPECT_GT(limb["base_surface"]["rows"].get<int>(), 0);
 }
 
 // At 150 degrees between the bones the hinge line is inside the arm; the base surface still does
-// not cross itself, the volume option keeps the volume, and the mesh crosses itself no more than
-// skinning's does.
+// not cross itself, the volume option keeps the volume, the mesh crosses itself no more than
+// skinning's does, and the seams' normals jump no more than skinning's.
 TEST_F(Pose, QualityOfAnAcuteElbow) {
-    std::string out;
-    ASSERT_EQ(
-        sweepskin("quality " + shell_word(asset_) + " --volume --flex arm_left=150 --json", &out),
-        0)
-        << out;
-    const nlohmann::json j = nlohmann::json::parse(out);
-    bool found = false;
-    for (const nlohmann::json& limb : j["limbs"]) {
-        if (limb["name"] != "arm_left") continue;
-        found = true;
-        EXPECT_NEAR(limb["bend_deg"]["posed"].get<double>(), 150.0, 0.5);
-        const nlohmann::json& modes = limb["modes"];
-        EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.03);
-        EXPECT_LE(modes["sweep"]["self_intersections"].get<int>(),
-                  modes["lbs"]["self_intersections"].get<int>());
-        EXPECT_EQ(limb["base_surface"]["self_intersections"].get<int>(), 0);
-    }
-    EXPECT_TRUE(found) << out;
+    const nlohmann::json limb = left_arm_quality("--volume --flex arm_left=150");
+    ASSERT_FALSE(limb.is_null());
+    EXPECT_NEAR(limb["bend_deg"]["posed"].get<double>(), 150.0, 0.5);
+    const nlohmann::json& modes = limb["modes"];
+    EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.005);
+    EXPECT_LE(modes["sweep"]["self_intersections"].get<int>(),
+              modes["lbs"]["self_intersections"].get<int>());
+    EXPECT_EQ(limb["base_surface"]["self_intersections"].get<int>(), 0);
+    EXPECT_LT(modes["sweep"]["normal_jump_seam_deg"].get<double>(),
+              modes["lbs"]["normal_jump_seam_deg"].get<double>() + 0.5);
 }
 
 // --flex bends until the bones are that far apart, whatever the bind pose's bend (quaternius'
