@@ -62,13 +62,32 @@ struct Io<Avx> {
     static __m256 load(const float* p, size_t stride) {
         return join(_mm_load_ps(p), _mm_load_ps(p + stride));
     }
+    // transposed_rows for eight lanes at once: lane i and lane i + 4 share a register (a row of
+    // each in one half, loaded in place), so the blend and the in-half transpose take one
+    // instruction per two lanes and the halves need no joining. Two SSE transposes and their
+    // join were half the shuffles of a step, in a kernel bound by them (mannequiny's swept
+    // vertices 4.4 -> 3.7 ns each). The same arithmetic per lane as SSE's.
     static void rows(const SectionTransform* table, const uint32_t* section, __m256 weight,
                      __m256 rows[4][4]) {
-        __m128 lo[4][4], hi[4][4];
-        transposed_rows(table, section, low(weight), lo);
-        transposed_rows(table, section + 4, high(weight), hi);
-        for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) rows[r][c] = join(lo[r][c], hi[r][c]);
+        const float* a[8];
+        for (int i = 0; i < 8; ++i) a[i] = &table[section[i] & ~SweepRig::kLowerBone].x.x;
+        const __m256 w[4] = {_mm256_permute_ps(weight, 0x00), _mm256_permute_ps(weight, 0x55),
+                             _mm256_permute_ps(weight, 0xAA), _mm256_permute_ps(weight, 0xFF)};
+        for (int r = 0; r < 4; ++r) {
+            __m256 v[4];
+            for (int i = 0; i < 4; ++i) {
+                const __m256 ra = join(_mm_loadu_ps(a[i] + 4 * r), _mm_loadu_ps(a[i + 4] + 4 * r));
+                const __m256 rb = join(_mm_loadu_ps(a[i] + 4 * (kRows + r)),
+                                       _mm_loadu_ps(a[i + 4] + 4 * (kRows + r)));
+                v[i] = madd<Avx>(w[i], _mm256_sub_ps(rb, ra), ra);
+            }
+            const __m256 t0 = _mm256_unpacklo_ps(v[0], v[1]), t1 = _mm256_unpacklo_ps(v[2], v[3]);
+            const __m256 t2 = _mm256_unpackhi_ps(v[0], v[1]), t3 = _mm256_unpackhi_ps(v[2], v[3]);
+            rows[r][0] = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0));
+            rows[r][1] = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2));
+            rows[r][2] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0));
+            rows[r][3] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 2, 3, 2));
+        }
     }
     static bool contacts(const SectionTransform* table, const uint32_t* section, __m256 c[4]) {
         __m128 lo[4] = {}, hi[4] = {};
