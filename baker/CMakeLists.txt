@@ -14,7 +14,8 @@ add_library(sweepskin_baker STATIC
   src/scan_input.cpp
   src/scan_skeleton.cpp
   src/segment.cpp
-  src/skeleton.cpp)
+  src/skeleton.cpp
+  src/twist_profile.cpp)
 add_library(sweepskin::baker ALIAS sweepskin_baker)
 target_include_directories(sweepskin_baker PUBLIC include PRIVATE src)
 target_link_libraries(sweepskin_baker PUBLIC sweepskin::runtime PRIVATE sweepskin::gltf

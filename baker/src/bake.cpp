@@ -17,6 +17,7 @@
 #include "reconstruction.h"
 #include "segment.h"
 #include "skeleton.h"
+#include "twist_profile.h"
 
 namespace sweepskin::baker {
 namespace {
@@ -166,6 +167,8 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
     report->lattice_only = error_stats(lattice_err);
     report->with_residuals = error_stats(exact_err);
     clock.lap("mba");
+    rest.limb.twist_profile = fit_twist_profile(rest.limb, mesh);
+    clock.lap("twist_profile");
     *limb = std::move(rest.limb);
     return {};
 }

@@ -6,6 +6,7 @@
 // All integers and floats are little-endian; strings and arrays are a u32 count then the items.
 #include "sweepskin/asset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -312,6 +313,7 @@ void write_limbs(Writer& w, const SweepAsset& a) {
              {&l.profile.center_x, &l.profile.center_y, &l.profile.semi_x, &l.profile.semi_y})
             write_spline(w, *s);
         w.array(l.keys);
+        w.array(l.twist_profile);
     }
 }
 void read_limbs(Reader& r, SweepAsset& a) {
@@ -338,6 +340,11 @@ void read_limbs(Reader& r, SweepAsset& a) {
              {&l.profile.center_x, &l.profile.center_y, &l.profile.semi_x, &l.profile.semi_y})
             *s = read_spline(r);
         l.keys = r.array<KeyEllipsoid>();
+        l.twist_profile = r.array<float>();
+        const std::vector<float>& p = l.twist_profile;
+        if (!p.empty() && (p.size() < 2 || p.front() != 0.0f || p.back() != 1.0f ||
+                           !std::is_sorted(p.begin(), p.end())))
+            r.fail("has a twist profile that does not rise from 0 to 1");
         a.limbs.push_back(std::move(l));
     }
 }

@@ -150,7 +150,8 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
     b.middle = pose.length[0];
     b.fan_start = pose.length[0] - t, b.fan_end = pose.length[0] + t;
     b.fan_rate = t > 0.0f ? 0.5f / t : 0.0f;
-    b.ramp_rate = 1.0f / std::max(pose.length[1] - t, 1e-6f);
+    b.share_from = twist_share(limb, limb.rest_length[0] + t / b.lower_along);
+    b.share_rate = 1.0f / std::max(1.0f - b.share_from, 1e-6f);
     b.bend = pose.bend_angle, b.twist = pose.twist;
     for (int i = 0; i < 2; ++i) b.joint[i] = pose.joint[i], b.dir[i] = pose.dir[i];
     b.upper_x = pose.frame_x[0];
@@ -167,9 +168,19 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
 
 }  // namespace detail
 
+float twist_share(const Limb& limb, float s) {
+    const float x = std::clamp((s - limb.rest_length[0]) / limb.rest_length[1], 0.0f, 1.0f);
+    const std::vector<float>& p = limb.twist_profile;
+    if (p.size() < 2) return x;
+    const float k = x * float(p.size() - 1);
+    const size_t i = std::min(size_t(k), p.size() - 2);
+    return p[i] + (k - float(i)) * (p[i + 1] - p[i]);
+}
+
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {
     const detail::Frames<detail::Scalar> f = detail::section_frames<detail::Scalar>(
-        detail::SectionBasis<detail::Scalar>(detail::plane_basis(limb, pose)), s);
+        detail::SectionBasis<detail::Scalar>(detail::plane_basis(limb, pose)), s,
+        twist_share(limb, s));
     SectionFrame frame;
     frame.origin = {f.origin.x, f.origin.y, f.origin.z};
     frame.x = {f.x.x, f.x.y, f.x.z};

@@ -28,8 +28,10 @@ struct PlaneBasis {
     float upper_along, lower_along;  // posed over rest length, per bone
     float middle;                    // the middle joint
     float fan_start, fan_end;
-    float fan_rate;   // 1 / the fan's length: its position per unit
-    float ramp_rate;  // the twist ramp's, from the fan's end to the end joint
+    float fan_rate;  // 1 / the fan's length: its position per unit
+    // The twist's share (twist_share) at the fan's end, and 1 / what remains of it to the end
+    // joint: past the fan a plane turns by twist * (share - share_from) * share_rate.
+    float share_from, share_rate;
     float bend, twist;
     glm::vec3 joint[2], dir[2];
     glm::vec3 upper_x, upper_y, hinge;
@@ -60,7 +62,8 @@ struct LaneTurning {
 // PlaneBasis in every lane.
 template <class W>
 struct SectionBasis {
-    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate, ramp_rate;
+    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate, share_from,
+        share_rate;
     Lane<W> bend, twist;
     Vec3<W> joint[2], dir[2];
     Vec3<W> upper_x, upper_y, hinge;
@@ -74,7 +77,8 @@ struct SectionBasis {
           fan_start(W::set1(b.fan_start)),
           fan_end(W::set1(b.fan_end)),
           fan_rate(W::set1(b.fan_rate)),
-          ramp_rate(W::set1(b.ramp_rate)),
+          share_from(W::set1(b.share_from)),
+          share_rate(W::set1(b.share_rate)),
           bend(W::set1(b.bend)),
           twist(W::set1(b.twist)),
           joint{splat<W>(b.joint[0]), splat<W>(b.joint[1])},
@@ -151,12 +155,13 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
     *cos_x = W::select(W::less(W::mul(centered, centered), W::set1(1.0f)), W::sub(W::zero(), c), c);
 }
 
-// The planes at rest arc lengths s, one per lane. Up to the fan the upper bone's; in the fan
-// turned about the hinge line in proportion to the arc length; past it the lower bone's,
-// twisted about it by the twist times a smooth ramp that reaches all of it at the end joint.
-// A part no lane can be in is skipped (the table's lanes are consecutive planes).
+// The planes at rest arc lengths s, one per lane, `share` their twist_share (limb.h). Up to the
+// fan the upper bone's; in the fan turned about the hinge line in proportion to the arc length;
+// past it the lower bone's, twisted about it by the share of the twist that is past the fan,
+// rescaled to reach all of it at the end joint. A part no lane can be in is skipped (the table's
+// lanes are consecutive planes).
 template <class W>
-Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s) {
+Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
     const auto on_lower = W::greater(s, b.rest_upper);
     const Lane<W> bone_along = W::select(on_lower, b.lower_along, b.upper_along);
     const Lane<W> posed = W::select(
@@ -177,11 +182,10 @@ Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s) {
     if (!W::any(past_upper)) return f;
 
     const Lane<W> fan = W::mul(W::sub(posed, b.fan_start), b.fan_rate);
-    const Lane<W> ramp =
-        W::min(W::set1(1.0f), W::max(W::zero(), W::mul(W::sub(posed, b.fan_end), b.ramp_rate)));
-    const Lane<W> smooth = W::mul(W::mul(ramp, ramp), W::sub(W::set1(3.0f), W::add(ramp, ramp)));
+    const Lane<W> twisted =
+        W::min(W::set1(1.0f), W::max(W::zero(), W::mul(W::sub(share, b.share_from), b.share_rate)));
     Lane<W> c, sn;
-    sin_cos<W>(pick(W::zero(), W::mul(fan, b.bend), W::mul(smooth, b.twist)), &sn, &c);
+    sin_cos<W>(pick(W::zero(), W::mul(fan, b.bend), W::mul(twisted, b.twist)), &sn, &c);
     Vec3<W> lower_origin = f.origin, lower_x = f.x, lower_y = f.y;
     if (!W::all(before_lower)) {
         lower_origin = madd3<W>(W::sub(posed, b.middle), b.dir[1], b.joint[1]);

@@ -24,6 +24,7 @@ struct TableLimb {
     float contact[4] = {0, 0, 0, 0};   // SectionTransform::contact
     float to_unit = 0.0f;              // 1 / the fan's distance from the hinge line to the skeleton
     float arc[kSectionsPerLimb] = {};  // each entry's rest arc length
+    const float* share = nullptr;      // kSectionsPerLimb: SweepRig::twist_shares
 };
 
 // The whole table of one limb: `rest` and `out` hold kSectionsPerLimb entries. Eight lanes where
@@ -99,8 +100,10 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const V bend_lift = W::set1(bend_edge * bend_edge * (3.0f - 2.0f * bend_edge));
     for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
         V s;
+        V share;
         std::memcpy(&s, &t.arc[k], sizeof(s));
-        const Frames<W> f = section_frames<W>(basis, s);
+        std::memcpy(&share, &t.share[k], sizeof(share));
+        const Frames<W> f = section_frames<W>(basis, s, share);
         const V bone =
             W::select(W::greater(s, basis.rest_upper), W::set1(t.scale[1]), W::set1(t.scale[0]));
         const Vec x = scaled<W>(f.x, bone), y = scaled<W>(f.y, bone);

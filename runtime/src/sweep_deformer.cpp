@@ -129,8 +129,10 @@ std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
 }
 
 // What one limb's table under `pose` is made from (section_table.h), without volume bulge.
-detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbControls& controls) {
+detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
+                             const float* twist_shares) {
     detail::TableLimb t{detail::plane_basis(limb, pose), controls};
+    t.share = twist_shares;
     t.scale[0] = pose.scale[0], t.scale[1] = pose.scale[1];
     std::memcpy(t.axis, &pose.bend_axis.x, sizeof(t.axis));
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
@@ -156,8 +158,9 @@ detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbC
 // ellipse's center) folded in, and the stretch across the planes as a linear function of the
 // plane coordinates.
 void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
-                   const SweepRig::RestSection* rest, SectionTransform* out) {
-    detail::fill_table(table_limb(limb, pose, controls), rest, out);
+                   const SweepRig& rig, size_t l, SectionTransform* out) {
+    detail::fill_table(table_limb(limb, pose, controls, &rig.twist_shares[l * kSectionsPerLimb]),
+                       &rig.sections[l * kSectionsPerLimb], out);
 }
 
 // The table entry at or below rest arc length s, and the weight of the next one.
@@ -200,8 +203,8 @@ void place_normal(const SectionTransform* rest, const glm::vec3& n, SweepRig::Bo
 std::vector<SectionTransform> rest_table(const SweepAsset& asset, const SweepRig& rig) {
     std::vector<SectionTransform> table(asset.limbs.size() * kSectionsPerLimb);
     for (size_t l = 0; l < asset.limbs.size(); ++l)
-        fill_sections(asset.limbs[l], rig.rest_limbs[l], LimbControls(),
-                      &rig.sections[l * kSectionsPerLimb], &table[l * kSectionsPerLimb]);
+        fill_sections(asset.limbs[l], rig.rest_limbs[l], LimbControls(), rig, l,
+                      &table[l * kSectionsPerLimb]);
     return table;
 }
 
@@ -324,6 +327,8 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         }
         const std::vector<SweepRig::RestSection> sections = rest_sections(limb, points);
         rig.sections.insert(rig.sections.end(), sections.begin(), sections.end());
+        for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
+            rig.twist_shares.push_back(twist_share(limb, section_s(limb, k)));
     }
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
 
@@ -624,7 +629,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         const SweepRig::RestSection* rest = &rig.sections[l * kSectionsPerLimb];
         SectionTransform* table = &state.sections[l * kSectionsPerLimb];
         // The gain-1 table below differs from this one only in its bulge.
-        detail::TableLimb inputs = table_limb(limb, lp, controls);
+        detail::TableLimb inputs =
+            table_limb(limb, lp, controls, &rig.twist_shares[l * kSectionsPerLimb]);
         detail::fill_table(inputs, rest, table);
         state.bulge[l] = 0.0f;
         const SweepRig::LimbSurface& surface = rig.surfaces[l];
@@ -633,7 +639,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             continue;
         if (!same(controls, state.target_controls[l])) {  // the bind pose with these controls
             SectionTransform at_bind[kSectionsPerLimb];
-            fill_sections(limb, rig.rest_limbs[l], controls, rest, at_bind);
+            fill_sections(limb, rig.rest_limbs[l], controls, rig, l, at_bind);
             surface_points(surface, at_bind, nullptr, rig.bind_skin_matrices.data(),
                            pose.skin_offsets, state.volume_positions.data(), nullptr);
             state.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,

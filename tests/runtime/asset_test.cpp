@@ -37,6 +37,7 @@ SweepAsset make_asset() {
     const CubicSpline one = make_natural_spline({0, 2}, {0.1f, 0.1f});
     l.profile = {one, one, one, one};
     l.keys = {{0.5f, 0, 0, 0.1f, 0.1f, 0.2f}};
+    l.twist_profile = {0, 0.6f, 1};
     DisplacementLayer layer;
     layer.s_begin = 0, layer.s_end = 2;
     layer.v_table = {0, 0.7f, 1};
@@ -61,6 +62,7 @@ TEST(Asset, RoundTripsAndIsDeterministic) {
     ASSERT_TRUE(deserialize_asset(bytes, "x.sweep", &b, &error)) << error;
     EXPECT_EQ(serialize_asset(b), bytes);
     EXPECT_EQ(b.limbs[0].layers[0].v_table, a.limbs[0].layers[0].v_table);
+    EXPECT_EQ(b.limbs[0].twist_profile, a.limbs[0].twist_profile);
     EXPECT_EQ(b.scene.clips[0].channels[0].values, a.scene.clips[0].channels[0].values);
     EXPECT_EQ(b.metadata, a.metadata);
     for (const auto& [tag, size] : asset_section_sizes(bytes)) EXPECT_EQ(tag.size(), 4u);
@@ -107,6 +109,9 @@ TEST(Asset, RejectsInconsistentContent) {
     a = make_asset();
     a.scene.meshes[0].primitives[0].indices[1] = 7;
     EXPECT_NE(load_error(serialize_asset(a)).find("index"), std::string::npos);
+    a = make_asset();
+    a.limbs[0].twist_profile = {0, 0.7f, 0.5f, 1};
+    EXPECT_NE(load_error(serialize_asset(a)).find("twist profile"), std::string::npos);
 }
 
 }  // namespace

@@ -101,11 +101,35 @@ TEST(Limb, WristTwistSpreadsAlongTheLowerBone) {
     const Chain c = bend(0, 180.0f - 1e-3f);
     const LimbPose pose = pose_limb(limb, c.models, c.bind);
     EXPECT_NEAR(std::abs(pose.twist), kPi, 1e-3f);
-    // No twist at the elbow, half way along the lower bone a quarter turn, all of it at the end.
-    EXPECT_NEAR(glm::distance(section_at(limb, pose, 1.01f).x, glm::vec3(0, 0, 1)), 0, 1e-3f);
+    // Without a profile in proportion to the arc length: none at the elbow, a quarter of the
+    // lower bone along an eighth turn, half way a quarter, all of it at the end.
+    EXPECT_NEAR(glm::distance(section_at(limb, pose, 1.0f).x, glm::vec3(0, 0, 1)), 0, 1e-6f);
+    EXPECT_NEAR(glm::dot(section_at(limb, pose, 1.25f).x, glm::vec3(0, 0, 1)),
+                std::cos(0.25f * kPi), 1e-3f);
     EXPECT_NEAR(std::abs(glm::dot(section_at(limb, pose, 1.5f).x, glm::vec3(0, 0, 1))), 0.0f,
                 1e-3f);
     EXPECT_NEAR(glm::distance(section_at(limb, pose, 2.0f).x, glm::vec3(0, 0, -1)), 0, 1e-3f);
+}
+
+// A baked profile (the baker's twist_profile.cpp) moves the twist along the lower bone: each
+// plane turns by the share the profile gives its arc length, linearly between the knots.
+TEST(Limb, WristTwistFollowsTheTwistProfile) {
+    Limb limb = make_limb();
+    EXPECT_FLOAT_EQ(twist_share(limb, 0.5f), 0.0f);  // no profile: the arc length's share
+    EXPECT_FLOAT_EQ(twist_share(limb, 1.25f), 0.25f);
+    EXPECT_FLOAT_EQ(twist_share(limb, 2.5f), 1.0f);
+    limb.twist_profile = {0.0f, 0.5f, 0.75f, 1.0f};
+    EXPECT_FLOAT_EQ(twist_share(limb, 1.0f + 1.0f / 6.0f), 0.25f);
+    EXPECT_FLOAT_EQ(twist_share(limb, 1.5f), 0.625f);
+    const Chain c = bend(0, 180.0f - 1e-3f);
+    const LimbPose pose = pose_limb(limb, c.models, c.bind);
+    // A third of the way along the lower bone half the twist: a quarter turn (x along y).
+    EXPECT_NEAR(
+        std::abs(glm::dot(section_at(limb, pose, 1.0f + 1.0f / 3.0f).x, glm::vec3(0, 1, 0))), 1.0f,
+        1e-3f);
+    // Two thirds: three quarters of it, 135 degrees from +z.
+    EXPECT_NEAR(glm::dot(section_at(limb, pose, 1.0f + 2.0f / 3.0f).x, glm::vec3(0, 0, 1)),
+                std::cos(0.75f * kPi), 1e-3f);
 }
 
 TEST(Limb, SineAndCosineAreWithin1e7) {
@@ -123,7 +147,8 @@ TEST(Limb, SineAndCosineAreWithin1e7) {
 // The table's four lanes give each plane the bits section_at gives it (the same arithmetic per
 // lane), across the fan's ends and the joint, bent acutely and twisted.
 TEST(Limb, FourLanesGiveSectionAtsBits) {
-    const Limb limb = make_limb();
+    Limb limb = make_limb();
+    limb.twist_profile = {0.0f, 0.1f, 0.7f, 1.0f};
     const Chain c = bend(150.0f, 170.0f);
     const LimbPose pose = pose_limb(limb, c.models, c.bind);
     const detail::SectionBasis<detail::Sse> basis(detail::plane_basis(limb, pose));
@@ -133,8 +158,10 @@ TEST(Limb, FourLanesGiveSectionAtsBits) {
     while (arcs.size() % 4) arcs.push_back(1.5f);
     const auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
     for (size_t i = 0; i < arcs.size(); i += 4) {
-        const detail::Frames<detail::Sse> f =
-            detail::section_frames<detail::Sse>(basis, _mm_loadu_ps(&arcs[i]));
+        float shares[4];
+        for (int k = 0; k < 4; ++k) shares[k] = twist_share(limb, arcs[i + k]);
+        const detail::Frames<detail::Sse> f = detail::section_frames<detail::Sse>(
+            basis, _mm_loadu_ps(&arcs[i]), _mm_loadu_ps(shares));
         const auto lanes = [](__m128 v) {
             std::array<float, 4> a;
             _mm_storeu_ps(a.data(), v);

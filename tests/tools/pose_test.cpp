@@ -181,6 +181,19 @@ TEST_F(Pose, QualityOfAnAcuteElbow) {
               modes["lbs"]["normal_jump_seam_deg"].get<double>() + 0.5);
 }
 
+// Twisted 180 degrees at the wrist, quaternius' sleeve turns across its five spans of faces
+// between the elbow and the cuff as evenly as the baked twist profile can spread it (a fifth of
+// the twist each, cos^2 of 18 degrees, about 0.905, half way): 0.70 with the twist in proportion
+// to the arc length after a smoothstep, 0.77 without one.
+TEST_F(Pose, QualityOfATwistedForearm) {
+    const nlohmann::json limb = left_arm_quality("--twist arm_left=180");
+    ASSERT_FALSE(limb.is_null());
+    const nlohmann::json& sweep = limb["modes"]["sweep"];
+    EXPECT_GT(sweep["min_section_ratio"].get<double>(), 0.885);
+    EXPECT_GT(sweep["volume_ratio"].get<double>(), 0.95);
+    EXPECT_EQ(sweep["self_intersections"].get<int>(), 0);
+}
+
 // --flex bends until the bones are that far apart, whatever the bind pose's bend (quaternius'
 // elbow rests at 8 degrees), and prints the angle it reached.
 TEST_F(Pose, FlexBendsToTheAngleBetweenTheBones) {

@@ -80,6 +80,9 @@ struct Limb {
     std::vector<KeyEllipsoid> keys;
     std::vector<DisplacementLayer> layers;
     std::vector<LimbVertex> vertices;
+    // The twist's share at evenly spaced rest arc lengths along the lower bone, from 0 at the
+    // middle joint to 1 at the end joint, increasing (empty: in proportion to the arc length).
+    std::vector<float> twist_profile;
 };
 
 // A posed cross-section plane: origin on the skeleton, frame (x, y) in the plane, normal n.
@@ -117,6 +120,9 @@ struct LimbPose {
 
 // `models` are the joints' current model matrices; `bind_models` their bind model matrices.
 LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 bind_models[3]);
+
+// How much of the lower bone's twist the plane at rest arc length s turns by, with no bend.
+float twist_share(const Limb& limb, float s);
 
 // The cross-section plane of rest arc length s under `pose`.
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s);

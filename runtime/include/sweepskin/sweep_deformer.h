@@ -133,6 +133,8 @@ struct SweepRig {
         float centroid_x;
     };
     std::vector<RestSection> sections;
+    // Per limb, kSectionsPerLimb: twist_share (limb.h) at each entry's rest arc length.
+    std::vector<float> twist_shares;
     // Per limb, its surface as the volume option measures it: the triangles whose vertices are
     // all on the limb, welded and closed (closed_surface.h), each welded vertex bound to this limb,
     // and the volume it encloses at the bind pose.

@@ -1,0 +1,96 @@
+// The runtime turns the plane at rest arc length s by twist * twist_share(s) (limb.h), the share
+// growing from 0 at the middle joint to 1 at the end joint. An edge from s_a to s_b turns its
+// ends against each other by twist * (share(s_b) - share(s_a)), and the faces between two rings
+// turned by theta cut inside the limb: a section half way keeps about cos^2(theta / 2) of its
+// area. A share in proportion to the arc length (or a smoothstep of it) is right only for evenly
+// spaced rings; where a low-poly sleeve spans a long stretch with one row of faces, that row
+// takes most of the twist and collapses (quaternius' forearm: 0.70 of its area at 180 degrees
+// with a smoothstep, 0.77 evenly). So the share is fitted to minimize the largest turn of any
+// edge: on kIntervals even intervals of the lower bone, each interval's increment is reweighted
+// by how far the worst edge across it turns short of the worst edge of all, until every interval
+// is held by an edge as bad as the worst (the share the mesh can take) or by kMaxRate.
+#include "twist_profile.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sweepskin::baker {
+namespace {
+
+constexpr int kIntervals = 64;
+// At most this many times the even share per unit length: the runtime's section table has a
+// plane every 1/64 of the limb and lerps between them, which shortens the axes by
+// cos(turn between planes / 2).
+constexpr double kMaxRate = 3.0;
+constexpr int kIterations = 200;
+
+struct Edge {
+    double lo, hi;  // in intervals
+};
+
+// Share of the twist across edge e under increments d.
+double turn(const std::vector<double>& d, const Edge& e) {
+    double sum = 0.0;
+    for (int i = int(e.lo); i < kIntervals && i < e.hi; ++i)
+        sum += d[i] * (std::min(e.hi, i + 1.0) - std::max(e.lo, double(i)));
+    return sum;
+}
+
+// Scales d to sum to 1 with no increment above kMaxRate / kIntervals: those at the cap stay
+// there and the rest share what remains, until none is over.
+void cap_and_normalize(std::vector<double>& d) {
+    const double cap = kMaxRate / kIntervals;
+    std::vector<bool> capped(d.size(), false);
+    for (bool changed = true; changed;) {
+        double free_sum = 0.0, left = 1.0;
+        for (size_t i = 0; i < d.size(); ++i) capped[i] ? left -= cap : free_sum += d[i];
+        changed = false;
+        for (size_t i = 0; i < d.size(); ++i) {
+            if (capped[i]) continue;
+            d[i] *= left / free_sum;
+            if (d[i] > cap) d[i] = cap, capped[i] = true, changed = true;
+        }
+    }
+}
+
+}  // namespace
+
+std::vector<float> fit_twist_profile(const Limb& limb, const BindMesh& mesh) {
+    // Each limb vertex's position along the lower bone, in intervals (clamped to the bone).
+    std::vector<double> at(mesh.positions.size(), -1.0);
+    for (const LimbVertex& v : limb.vertices)
+        at[v.vertex] =
+            kIntervals *
+            std::clamp((double(v.s) - limb.rest_length[0]) / limb.rest_length[1], 0.0, 1.0);
+    std::vector<Edge> edges;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const double a = at[t[k]], b = at[t[(k + 1) % 3]];
+            if (a >= 0.0 && b >= 0.0 && a != b) edges.push_back({std::min(a, b), std::max(a, b)});
+        }
+    if (edges.empty()) return {};
+
+    std::vector<double> d(kIntervals, 1.0 / kIntervals);
+    for (int iteration = 0; iteration < kIterations; ++iteration) {
+        std::vector<double> worst(kIntervals, 0.0);
+        double worst_of_all = 0.0;
+        for (const Edge& e : edges) {
+            const double share = turn(d, e);
+            worst_of_all = std::max(worst_of_all, share);
+            for (int i = int(e.lo); i < kIntervals && i < e.hi; ++i)
+                worst[i] = std::max(worst[i], share);
+        }
+        // Intervals whose edges all turn less than the worst take more; the square root and the
+        // floor keep each step small.
+        for (int i = 0; i < kIntervals; ++i)
+            d[i] *= std::sqrt(worst_of_all / std::max(worst[i], worst_of_all / 8.0));
+        cap_and_normalize(d);
+    }
+    std::vector<float> profile(kIntervals + 1, 0.0f);
+    double sum = 0.0;
+    for (int i = 0; i < kIntervals; ++i) sum += d[i], profile[i + 1] = float(sum);
+    profile.back() = 1.0f;
+    return profile;
+}
+
+}  // namespace sweepskin::baker

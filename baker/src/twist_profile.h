@@ -1,0 +1,17 @@
+// How a limb's twist spreads along its lower bone (Limb::twist_profile; paper §4.6 distributes it
+// "smoothly along the segment", DESIGN §5). A mesh turns only at its vertices, so the profile is
+// fitted to the mesh: the edges across the most twist get as little of it as they can.
+#pragma once
+
+#include <vector>
+
+#include "bind_mesh.h"
+#include "sweepskin/limb.h"
+
+namespace sweepskin::baker {
+
+// Limb::twist_profile of `limb` (its rest lengths and vertices set) over the edges of `mesh`'s
+// triangles between its vertices; empty where no edge crosses the lower bone (a point cloud).
+std::vector<float> fit_twist_profile(const Limb& limb, const BindMesh& mesh);
+
+}  // namespace sweepskin::baker

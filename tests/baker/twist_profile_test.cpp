@@ -1,0 +1,82 @@
+// The twist profile on hand-built tubes: rings spaced unevenly along the lower bone share the
+// twist so that the longest span turns no more than the short ones.
+#include "twist_profile.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sweepskin::baker {
+namespace {
+
+constexpr uint32_t kAround = 8;
+
+// A tube over a limb whose bones are 1 long, with rings of kAround vertices at `rings` (positions
+// along the lower bone, 0 at the middle joint, 1 at the end joint), quads split in two.
+struct Tube {
+    Limb limb;
+    BindMesh mesh;
+};
+
+Tube make_tube(const std::vector<float>& rings) {
+    Tube t;
+    t.limb.rest_length[0] = t.limb.rest_length[1] = 1.0f;
+    for (size_t r = 0; r < rings.size(); ++r)
+        for (uint32_t k = 0; k < kAround; ++k) {
+            const float phi = 6.2831853f * float(k) / float(kAround);
+            const uint32_t v = uint32_t(t.mesh.positions.size());
+            t.mesh.positions.push_back(
+                {1.0f + rings[r], 0.1f * std::cos(phi), 0.1f * std::sin(phi)});
+            t.limb.vertices.push_back({v, 0, 1.0f + rings[r], 0, 0, 0});
+        }
+    for (uint32_t r = 0; r + 1 < rings.size(); ++r)
+        for (uint32_t k = 0; k < kAround; ++k) {
+            const uint32_t a = r * kAround + k, b = r * kAround + (k + 1) % kAround;
+            t.mesh.triangles.push_back({a, b, b + kAround});
+            t.mesh.triangles.push_back({a, b + kAround, a + kAround});
+        }
+    return t;
+}
+
+float share_at(const std::vector<float>& profile, float x) {
+    const float k = x * float(profile.size() - 1);
+    const size_t i = std::min(size_t(k), profile.size() - 2);
+    return profile[i] + (k - float(i)) * (profile[i + 1] - profile[i]);
+}
+
+TEST(TwistProfile, EveryRingSpanTurnsAlike) {
+    // Five spans, 0.1 to 0.4 long: in proportion to the length the last would take 0.4 of the
+    // twist; fitted, each takes a fifth.
+    const std::vector<float> rings = {0.0f, 0.1f, 0.2f, 0.3f, 0.6f, 1.0f};
+    const Tube t = make_tube(rings);
+    const std::vector<float> profile = fit_twist_profile(t.limb, t.mesh);
+    ASSERT_EQ(profile.size(), 65u);
+    EXPECT_EQ(profile.front(), 0.0f);
+    EXPECT_EQ(profile.back(), 1.0f);
+    EXPECT_TRUE(std::is_sorted(profile.begin(), profile.end()));
+    for (size_t r = 0; r + 1 < rings.size(); ++r)
+        EXPECT_NEAR(share_at(profile, rings[r + 1]) - share_at(profile, rings[r]), 0.2f, 0.01f)
+            << "span " << r;
+}
+
+TEST(TwistProfile, ShortSpansTakeAtMostThreeTimesTheEvenRate) {
+    // Four spans of 0.05 and one of 0.8: the short ones stop at three times the even rate (0.15
+    // each, less the interval that the long one shares at 0.2), which leaves the long one about
+    // 0.43 of the twist instead of 0.8.
+    const std::vector<float> rings = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f, 1.0f};
+    const Tube t = make_tube(rings);
+    const std::vector<float> profile = fit_twist_profile(t.limb, t.mesh);
+    for (size_t r = 0; r + 2 < rings.size(); ++r)
+        EXPECT_LE(share_at(profile, rings[r + 1]) - share_at(profile, rings[r]), 0.15f + 1e-5f);
+    EXPECT_LT(share_at(profile, 1.0f) - share_at(profile, 0.2f), 0.45f);
+}
+
+TEST(TwistProfile, NoEdgesGiveNoProfile) {
+    Tube t = make_tube({0.0f, 0.5f, 1.0f});
+    t.mesh.triangles.clear();  // a point cloud
+    EXPECT_TRUE(fit_twist_profile(t.limb, t.mesh).empty());
+}
+
+}  // namespace
+}  // namespace sweepskin::baker
