@@ -167,7 +167,9 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
     report->lattice_only = error_stats(lattice_err);
     report->with_residuals = error_stats(exact_err);
     clock.lap("mba");
-    rest.limb.twist_profile = fit_twist_profile(rest.limb, mesh);
+    TwistProfile twist = fit_twist_profile(rest.limb, mesh);
+    rest.limb.twist_profile = std::move(twist.shares);
+    report->largest_edge_twist = twist.largest_edge_share;
     clock.lap("twist_profile");
     *limb = std::move(rest.limb);
     return {};
@@ -191,6 +193,7 @@ nlohmann::ordered_json limb_json(const LimbReport& l) {
     j["hinge_offset"] = l.hinge_offset;
     j["cross_sections"] = l.cross_sections;
     j["key_ellipsoids"] = l.keys;
+    j["largest_edge_twist"] = l.largest_edge_twist;
     nlohmann::ordered_json layers = nlohmann::ordered_json::array();
     for (const LayerReport& layer : l.layers) {
         nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -315,9 +318,9 @@ std::string report_json(const BakeReport& report) {
 std::string report_table(const BakeReport& report) {
     std::string out;
     char line[256];
-    std::snprintf(line, sizeof line, "%-10s %-36s %7s %4s %-18s %22s %22s\n", "limb", "joints",
+    std::snprintf(line, sizeof line, "%-10s %-36s %7s %4s %-18s %22s %22s %11s\n", "limb", "joints",
                   "verts", "keys", "lattice (finest)", "lattice-only rms/max %",
-                  "with residuals max");
+                  "with residuals max", "edge twist");
     out += line;
     for (const LimbReport& l : report.limbs) {
         std::string joints;
@@ -334,10 +337,11 @@ std::string report_table(const BakeReport& report) {
         for (const LayerReport& layer : l.layers)
             controls += size_t(layer.levels.back().first) * (layer.levels.back().second + 3);
         std::snprintf(lattice, sizeof lattice, "%zu layers, %zu ctl", l.layers.size(), controls);
-        std::snprintf(line, sizeof line, "%-10s %-36s %7zu %4zu %-18s %10.3f / %9.3f %22.2e\n",
-                      l.name.c_str(), joints.c_str(), l.vertices, l.keys, lattice,
+        std::snprintf(line, sizeof line,
+                      "%-10s %-36s %7zu %4zu %-18s %10.3f / %9.3f %22.2e %11.2f\n", l.name.c_str(),
+                      joints.c_str(), l.vertices, l.keys, lattice,
                       100.0 * l.lattice_only.rms / l.length, 100.0 * l.lattice_only.max / l.length,
-                      l.with_residuals.max);
+                      l.with_residuals.max, l.largest_edge_twist);
         out += line;
     }
     return out;

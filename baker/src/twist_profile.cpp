@@ -55,7 +55,7 @@ void cap_and_normalize(std::vector<double>& d) {
 
 }  // namespace
 
-std::vector<float> fit_twist_profile(const Limb& limb, const BindMesh& mesh) {
+TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh) {
     // Each limb vertex's position along the lower bone, in intervals (clamped to the bone).
     std::vector<double> at(mesh.positions.size(), -1.0);
     for (const LimbVertex& v : limb.vertices)
@@ -86,10 +86,13 @@ std::vector<float> fit_twist_profile(const Limb& limb, const BindMesh& mesh) {
             d[i] *= std::sqrt(worst_of_all / std::max(worst[i], worst_of_all / 8.0));
         cap_and_normalize(d);
     }
-    std::vector<float> profile(kIntervals + 1, 0.0f);
+    TwistProfile profile;
+    profile.shares.assign(kIntervals + 1, 0.0f);
     double sum = 0.0;
-    for (int i = 0; i < kIntervals; ++i) sum += d[i], profile[i + 1] = float(sum);
-    profile.back() = 1.0f;
+    for (int i = 0; i < kIntervals; ++i) sum += d[i], profile.shares[i + 1] = float(sum);
+    profile.shares.back() = 1.0f;
+    for (const Edge& e : edges)
+        profile.largest_edge_share = std::max(profile.largest_edge_share, turn(d, e));
     return profile;
 }
 

@@ -10,8 +10,13 @@
 
 namespace sweepskin::baker {
 
-// Limb::twist_profile of `limb` (its rest lengths and vertices set) over the edges of `mesh`'s
-// triangles between its vertices; empty where no edge crosses the lower bone (a point cloud).
-std::vector<float> fit_twist_profile(const Limb& limb, const BindMesh& mesh);
+struct TwistProfile {
+    std::vector<float> shares;      // Limb::twist_profile
+    double largest_edge_share = 0;  // of the twist, across any one edge under `shares`
+};
+
+// The twist profile of `limb` (its rest lengths and vertices set) over the edges of `mesh`'s
+// triangles between its vertices; no shares where no edge crosses the lower bone (a point cloud).
+TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh);
 
 }  // namespace sweepskin::baker

@@ -37,8 +37,12 @@ TEST(Bake, SyntheticCharacterReconstructsItsLimbs) {
         EXPECT_LT(l.lattice_only.rms / l.length, 0.002) << l.name;
         EXPECT_LT(l.lattice_only.max / l.length, 0.01) << l.name;
         EXPECT_LT(l.with_residuals.max, 1e-5 * report.height) << l.name;
+        // Evenly spaced rings along the lower bone: the twist spreads over many of them.
+        EXPECT_GT(l.largest_edge_twist, 0.0) << l.name;
+        EXPECT_LT(l.largest_edge_twist, 0.1) << l.name;
     }
     EXPECT_EQ(asset.limbs.size(), 4u);
+    for (const Limb& limb : asset.limbs) EXPECT_EQ(limb.twist_profile.size(), 65u);
 }
 
 TEST(Bake, SameInputGivesTheSameBytes) {

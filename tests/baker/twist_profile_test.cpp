@@ -50,7 +50,8 @@ TEST(TwistProfile, EveryRingSpanTurnsAlike) {
     // twist; fitted, each takes a fifth.
     const std::vector<float> rings = {0.0f, 0.1f, 0.2f, 0.3f, 0.6f, 1.0f};
     const Tube t = make_tube(rings);
-    const std::vector<float> profile = fit_twist_profile(t.limb, t.mesh);
+    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh);
+    const std::vector<float>& profile = fitted.shares;
     ASSERT_EQ(profile.size(), 65u);
     EXPECT_EQ(profile.front(), 0.0f);
     EXPECT_EQ(profile.back(), 1.0f);
@@ -58,6 +59,7 @@ TEST(TwistProfile, EveryRingSpanTurnsAlike) {
     for (size_t r = 0; r + 1 < rings.size(); ++r)
         EXPECT_NEAR(share_at(profile, rings[r + 1]) - share_at(profile, rings[r]), 0.2f, 0.01f)
             << "span " << r;
+    EXPECT_NEAR(fitted.largest_edge_share, 0.2, 0.01);
 }
 
 TEST(TwistProfile, ShortSpansTakeAtMostThreeTimesTheEvenRate) {
@@ -66,7 +68,8 @@ TEST(TwistProfile, ShortSpansTakeAtMostThreeTimesTheEvenRate) {
     // 0.43 of the twist instead of 0.8.
     const std::vector<float> rings = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f, 1.0f};
     const Tube t = make_tube(rings);
-    const std::vector<float> profile = fit_twist_profile(t.limb, t.mesh);
+    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh);
+    const std::vector<float>& profile = fitted.shares;
     for (size_t r = 0; r + 2 < rings.size(); ++r)
         EXPECT_LE(share_at(profile, rings[r + 1]) - share_at(profile, rings[r]), 0.15f + 1e-5f);
     EXPECT_LT(share_at(profile, 1.0f) - share_at(profile, 0.2f), 0.45f);
@@ -75,7 +78,7 @@ TEST(TwistProfile, ShortSpansTakeAtMostThreeTimesTheEvenRate) {
 TEST(TwistProfile, NoEdgesGiveNoProfile) {
     Tube t = make_tube({0.0f, 0.5f, 1.0f});
     t.mesh.triangles.clear();  // a point cloud
-    EXPECT_TRUE(fit_twist_profile(t.limb, t.mesh).empty());
+    EXPECT_TRUE(fit_twist_profile(t.limb, t.mesh).shares.empty());
 }
 
 }  // namespace

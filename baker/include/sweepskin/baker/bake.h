@@ -48,6 +48,9 @@ struct LimbReport {
     float length = 0, s_begin = 0, s_end = 0, hinge_offset = 0;
     size_t cross_sections = 0;  // distinct planes holding the limb's vertices
     size_t keys = 0;
+    // The largest share of the lower bone's twist that one mesh edge turns across under the
+    // fitted twist profile: a twist of T cuts the faces there to about cos^2(share T / 2).
+    double largest_edge_twist = 0;
     std::vector<LayerReport> layers;  // one displacement lattice per source surface
     ErrorStats lattice_only, with_residuals;
     bool modelled = false;  // false: the limb falls back to linear blend skinning
