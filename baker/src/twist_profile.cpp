@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace sweepskin::baker {
 namespace {
@@ -43,7 +44,12 @@ void cap_and_normalize(std::vector<double>& d) {
     std::vector<bool> capped(d.size(), false);
     for (bool changed = true; changed;) {
         double free_sum = 0.0, left = 1.0;
-        for (size_t i = 0; i < d.size(); ++i) capped[i] ? left -= cap : free_sum += d[i];
+        for (size_t i = 0; i < d.size(); ++i) {
+            if (capped[i])
+                left -= cap;
+            else
+                free_sum += d[i];
+        }
         changed = false;
         for (size_t i = 0; i < d.size(); ++i) {
             if (capped[i]) continue;
@@ -69,6 +75,13 @@ TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh) {
             if (a >= 0.0 && b >= 0.0 && a != b) edges.push_back({std::min(a, b), std::max(a, b)});
         }
     if (edges.empty()) return {};
+    // Each edge inside the surface borders two triangles.
+    const auto key = [](const Edge& e) { return std::make_pair(e.lo, e.hi); };
+    std::sort(edges.begin(), edges.end(),
+              [&](const Edge& a, const Edge& b) { return key(a) < key(b); });
+    edges.erase(std::unique(edges.begin(), edges.end(),
+                            [&](const Edge& a, const Edge& b) { return key(a) == key(b); }),
+                edges.end());
 
     std::vector<double> d(kIntervals, 1.0 / kIntervals);
     for (int iteration = 0; iteration < kIterations; ++iteration) {

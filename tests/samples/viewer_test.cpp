@@ -39,21 +39,25 @@ class Viewer : public sweepskin::testing::TempDirTest {
     }
 
     // Runs the viewer on `input` for a few frames; returns the screenshot. In the sanitizer build
-    // its leaks are checked, less what X11, GLX and Mesa keep (x11_leaks.supp), unless
-    // `check_leaks` is false: switching backends makes llvmpipe compile compute kernels, and
-    // Mesa unloads the LLVM that holds those allocations before the leak check runs, so they
-    // can be neither attributed nor suppressed.
-    Picture screenshot(const std::string& input, const std::string& args, bool check_leaks = true) {
+    // its leaks are checked, less what X11, GLX and Mesa keep (x11_leaks.supp). Mesa's driver is
+    // preloaded so that it stays loaded until the leak check: GLX unloads it when the window
+    // closes, and what it (and the LLVM it compiles shaders with) keeps could then be neither
+    // attributed nor suppressed. ASan wants to come first among preloads; here it need not.
+    Picture screenshot(const std::string& input, const std::string& args) {
         const fs::path png = dir_ / "shot.png";
         fs::remove(png);
         std::string log;
-        const int code =
-            run(std::string(check_leaks ? "" : "ASAN_OPTIONS=detect_leaks=0 ") +
-                    "LSAN_OPTIONS=suppressions=" + shell_word(kLeakSuppressions) +
-                    " xvfb-run -a -s '-screen 0 640x480x24' " + shell_word(SWEEPSKIN_VIEWER) + " " +
-                    shell_word(input) + " --size 320x240 --frames 4 --screenshot " +
-                    shell_word(png.string()) + " " + args,
-                &log);
+        const std::string driver = SWEEPSKIN_MESA_DRIVER;
+        const std::string keep_driver =
+            driver.empty() ? ""
+                           : "LD_PRELOAD=" + shell_word(driver) +
+                                 " ASAN_OPTIONS=\"$ASAN_OPTIONS:verify_asan_link_order=0\" ";
+        const int code = run("xvfb-run -a -s '-screen 0 640x480x24' env " + keep_driver +
+                                 "LSAN_OPTIONS=suppressions=" + shell_word(kLeakSuppressions) +
+                                 " " + shell_word(SWEEPSKIN_VIEWER) + " " + shell_word(input) +
+                                 " --size 320x240 --frames 4 --screenshot " +
+                                 shell_word(png.string()) + " " + args,
+                             &log);
         if (code != 0 && log.find("OpenGL 4.3") != std::string::npos) {
             skipped_ = log;
             return {};
@@ -77,10 +81,10 @@ TEST_F(Viewer, PlaysABakedCharacterAndSavesAScreenshot) {
 TEST_F(Viewer, ScriptedKeysSwitchDeformersBackendsOverlaysAndControls) {
     // GPU, LBS, DQS, CPU, DQS, back to the GPU with DQS, sweep, every overlay, the next limb
     // fatter, muscular and twisted, the next clip.
-    const Picture keyed = screenshot(asset_, "--keys G23G3G1KEBH+FUWWC", false);
+    const Picture keyed = screenshot(asset_, "--keys G23G3G1KEBH+FUWWC");
     if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
     EXPECT_GT(keyed.rgb.size(), size_t(0));
-    const Picture gltf = screenshot(SWEEPSKIN_TEST_DATA "/CesiumMan.glb", "--keys K", false);
+    const Picture gltf = screenshot(SWEEPSKIN_TEST_DATA "/CesiumMan.glb", "--keys K");
     EXPECT_GT(character_pixels(gltf), size_t(0));
 }
 
