@@ -48,14 +48,20 @@ float rest_length(const Limb& limb, const LimbPose& pose, float sp) {
                : limb.rest_length[0] + (sp - pose.length[0]) * limb.rest_length[1] / pose.length[1];
 }
 
+// The piecewise linear function through `table` at evenly spaced x in [0, 1] (x itself where the
+// table is empty), at x clamped to [0, 1].
+float evenly_spaced(const std::vector<float>& table, float x) {
+    x = std::clamp(x, 0.0f, 1.0f);
+    if (table.size() < 2) return x;
+    const float at = x * float(table.size() - 1);
+    const size_t i = std::min(size_t(at), table.size() - 2);
+    return table[i] + (at - float(i)) * (table[i + 1] - table[i]);
+}
+
 }  // namespace
 
 float DisplacementLayer::v_of(float s) const {
-    const float x = std::clamp((s - s_begin) / (s_end - s_begin), 0.0f, 1.0f);
-    if (v_table.size() < 2) return x;
-    const float at = x * float(v_table.size() - 1);
-    const size_t i = std::min(size_t(at), v_table.size() - 2);
-    return v_table[i] + (at - float(i)) * (v_table[i + 1] - v_table[i]);
+    return evenly_spaced(v_table, (s - s_begin) / (s_end - s_begin));
 }
 
 float DisplacementLayer::s_of(float v) const {
@@ -169,12 +175,7 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
 }  // namespace detail
 
 float twist_share(const Limb& limb, float s) {
-    const float x = std::clamp((s - limb.rest_length[0]) / limb.rest_length[1], 0.0f, 1.0f);
-    const std::vector<float>& p = limb.twist_profile;
-    if (p.size() < 2) return x;
-    const float k = x * float(p.size() - 1);
-    const size_t i = std::min(size_t(k), p.size() - 2);
-    return p[i] + (k - float(i)) * (p[i + 1] - p[i]);
+    return evenly_spaced(limb.twist_profile, (s - limb.rest_length[0]) / limb.rest_length[1]);
 }
 
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {

@@ -65,8 +65,8 @@ struct Io<Avx> {
     // transposed_rows for eight lanes at once: lane i and lane i + 4 share a register (a row of
     // each in one half, loaded in place), so the blend and the in-half transpose take one
     // instruction per two lanes and the halves need no joining. Two SSE transposes and their
-    // join were half the shuffles of a step, in a kernel bound by them (mannequiny's swept
-    // vertices 4.4 -> 3.7 ns each). The same arithmetic per lane as SSE's.
+    // join were half the shuffles of a step, in a kernel bound by them (the kernel's share of
+    // mannequiny's frame against skinning's 17.3 -> 14.6 %). The same arithmetic per lane as SSE's.
     static void rows(const SectionTransform* table, const uint32_t* section, __m256 weight,
                      __m256 rows[4][4]) {
         const float* a[8];

@@ -39,10 +39,12 @@ Tube make_tube(const std::vector<float>& rings) {
     return t;
 }
 
+// The share the runtime gives position x along the lower bone under `profile`.
 float share_at(const std::vector<float>& profile, float x) {
-    const float k = x * float(profile.size() - 1);
-    const size_t i = std::min(size_t(k), profile.size() - 2);
-    return profile[i] + (k - float(i)) * (profile[i + 1] - profile[i]);
+    Limb limb;
+    limb.rest_length[0] = limb.rest_length[1] = 1.0f;
+    limb.twist_profile = profile;
+    return twist_share(limb, 1.0f + x);
 }
 
 TEST(TwistProfile, EveryRingSpanTurnsAlike) {
