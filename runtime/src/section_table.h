@@ -25,6 +25,7 @@ struct TableLimb {
     float to_unit = 0.0f;              // 1 / the fan's distance from the hinge line to the skeleton
     float arc[kSectionsPerLimb] = {};  // each entry's rest arc length
     const float* share = nullptr;      // kSectionsPerLimb: SweepRig::twist_shares
+    const float* twist_span = nullptr;  // kSectionsPerLimb: SweepRig::twist_spans
 };
 
 // The whole table of one limb: `rest` and `out` hold kSectionsPerLimb entries. Eight lanes where
@@ -98,6 +99,18 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const float bend_edge =
         std::clamp((t.basis.bend - kLiftBends[0]) / (kLiftBends[1] - kLiftBends[0]), 0.0f, 1.0f);
     const V bend_lift = W::set1(bend_edge * bend_edge * (3.0f - 2.0f * bend_edge));
+    // The twist widening (SweepRig::twist_spans): between two rings of edges that turn by phi, the
+    // section a fraction f along them has 1 - 2 f (1 - f) (1 - cos phi) of the rings' area,
+    // (1 + cos phi) / 2 half way and (2 + cos phi) / 3 on average, which widening both rings by
+    // sqrt(3 / (2 + cos phi)) gives back. Past a quarter turn no widening can hold a span (half a
+    // turn pinches it to a line), so it stops growing there.
+    const float edge_turn = std::abs(t.basis.twist) * t.basis.share_rate;
+    const auto twist_widening = [&](uint32_t k) {
+        V span, sine, cosine;
+        std::memcpy(&span, &t.twist_span[k], sizeof(span));
+        sin_cos<W>(W::min(W::mul(span, W::set1(edge_turn)), W::set1(0.5f * kPi)), &sine, &cosine);
+        return W::sqrt(W::div(W::set1(3.0f), W::add(W::set1(2.0f), cosine)));
+    };
     for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
         V s;
         V share;
@@ -109,8 +122,8 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         const Vec x = scaled<W>(f.x, bone), y = scaled<W>(f.y, bone);
         V r[4];  // center_x, center_y, muscle, centroid_x
         Records<W>::load(&rest[k].center_x, r);
-        const V scale =
-            madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
+        V scale = madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
+        if (edge_turn > 0.0f) scale = W::mul(scale, twist_widening(k));
         const V kx = W::mul(scale, W::set1(controls.scale_x)),
                 ky = W::mul(scale, W::set1(controls.scale_y));
         // x' = c + kx (x - c), y' = c + ky (y - c) about the ellipse's center c.

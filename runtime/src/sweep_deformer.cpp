@@ -130,9 +130,10 @@ std::vector<SweepRig::RestSection> rest_sections(const Limb& limb,
 
 // What one limb's table under `pose` is made from (section_table.h), without volume bulge.
 detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
-                             const float* twist_shares) {
+                             const SweepRig& rig, size_t l) {
     detail::TableLimb t{detail::plane_basis(limb, pose), controls};
-    t.share = twist_shares;
+    t.share = &rig.twist_shares[l * kSectionsPerLimb];
+    t.twist_span = &rig.twist_spans[l * kSectionsPerLimb];
     t.scale[0] = pose.scale[0], t.scale[1] = pose.scale[1];
     std::memcpy(t.axis, &pose.bend_axis.x, sizeof(t.axis));
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
@@ -159,7 +160,7 @@ detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbC
 // plane coordinates.
 void fill_sections(const Limb& limb, const LimbPose& pose, const LimbControls& controls,
                    const SweepRig& rig, size_t l, SectionTransform* out) {
-    detail::fill_table(table_limb(limb, pose, controls, &rig.twist_shares[l * kSectionsPerLimb]),
+    detail::fill_table(table_limb(limb, pose, controls, rig, l),
                        &rig.sections[l * kSectionsPerLimb], out);
 }
 
@@ -197,6 +198,37 @@ void place_normal(const SectionTransform* rest, const glm::vec3& n, SweepRig::Bo
     const glm::vec3 framed(glm::dot(t.x, n), glm::dot(t.y, n), stretch * glm::dot(t.normal, n));
     const glm::vec3 rest_normal = detail::unlifted_normal(t, glm::vec2(v.q[0], v.q[1]), framed);
     v.normal[0] = rest_normal.x, v.normal[1] = rest_normal.y, v.normal[2] = rest_normal.z;
+}
+
+// Per table entry of `limb`, the share of the twist that its sections' chords span there
+// (SweepRig::twist_spans): the largest turned across the entry's rest plane by one mesh edge
+// between two of the limb's vertices, and by the blend of the entry with a neighbour, combined
+// as their squares add (the area either chord loses grows as the square of its turn).
+// `triangles` index the asset's vertex order, `vertex_count` long; `shares` are the entries'.
+std::vector<float> twist_spans(const Limb& limb, const std::vector<Triangle>& triangles,
+                               size_t vertex_count, const float* shares) {
+    std::vector<float> s(vertex_count, std::nanf(""));
+    for (const LimbVertex& v : limb.vertices) s[v.vertex] = v.s;
+    std::vector<float> edges(kSectionsPerLimb, 0.0f);
+    for (const Triangle& t : triangles)
+        for (int e = 0; e < 3; ++e) {
+            const float a = std::min(s[t[e]], s[t[(e + 1) % 3]]),
+                        b = std::max(s[t[e]], s[t[(e + 1) % 3]]);
+            if (!(a < b)) continue;  // off the limb (NaN) or along a plane
+            const float turn = twist_share(limb, b) - twist_share(limb, a);
+            for (uint32_t k = table_position(limb, a).first; k < kSectionsPerLimb; ++k) {
+                const float at = section_s(limb, k);
+                if (at > b) break;
+                if (at >= a) edges[k] = std::max(edges[k], turn);
+            }
+        }
+    std::vector<float> spans(kSectionsPerLimb);
+    for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
+        const float blend = std::max(k > 0 ? shares[k] - shares[k - 1] : 0.0f,
+                                     k + 1 < kSectionsPerLimb ? shares[k + 1] - shares[k] : 0.0f);
+        spans[k] = std::sqrt(edges[k] * edges[k] + blend * blend);
+    }
+    return spans;
 }
 
 // The rest table of every limb, without controls.
@@ -311,6 +343,18 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             primitive_source.push_back({uint32_t(i), uint32_t(p)});
         }
     }
+    // The mesh's triangles over all primitives.
+    std::vector<Triangle> triangles;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const uint32_t first = primitive_first[rig.first_primitive[i] + p];
+            const std::vector<uint32_t>& indices = mesh.primitives[p].indices;
+            for (size_t k = 0; k + 2 < indices.size(); k += 3)
+                triangles.push_back(
+                    {first + indices[k], first + indices[k + 1], first + indices[k + 2]});
+        }
+    }
     // The rest sections, from the vertices in their exact rest planes (the baker's binding).
     for (const Limb& limb : asset.limbs) {
         glm::mat4 bind[3];
@@ -329,21 +373,13 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         rig.sections.insert(rig.sections.end(), sections.begin(), sections.end());
         for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
             rig.twist_shares.push_back(twist_share(limb, section_s(limb, k)));
+        const std::vector<float> spans =
+            twist_spans(limb, triangles, rest_positions.size(),
+                        &rig.twist_shares[rig.twist_shares.size() - kSectionsPerLimb]);
+        rig.twist_spans.insert(rig.twist_spans.end(), spans.begin(), spans.end());
     }
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
-
-    // The mesh's triangles over all primitives, and its welded vertices.
-    std::vector<Triangle> triangles;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const uint32_t first = primitive_first[rig.first_primitive[i] + p];
-            const std::vector<uint32_t>& indices = mesh.primitives[p].indices;
-            for (size_t k = 0; k + 2 < indices.size(); k += 3)
-                triangles.push_back(
-                    {first + indices[k], first + indices[k + 1], first + indices[k + 2]});
-        }
-    }
+    // The mesh's welded vertices.
     const std::vector<uint32_t> welded = weld_positions(rest_positions);
 
     // Every binding of every limb to the interpolated rest table; then each vertex keeps its
@@ -629,8 +665,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         const SweepRig::RestSection* rest = &rig.sections[l * kSectionsPerLimb];
         SectionTransform* table = &state.sections[l * kSectionsPerLimb];
         // The gain-1 table below differs from this one only in its bulge.
-        detail::TableLimb inputs =
-            table_limb(limb, lp, controls, &rig.twist_shares[l * kSectionsPerLimb]);
+        detail::TableLimb inputs = table_limb(limb, lp, controls, rig, l);
         detail::fill_table(inputs, rest, table);
         state.bulge[l] = 0.0f;
         const SweepRig::LimbSurface& surface = rig.surfaces[l];

@@ -212,6 +212,57 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
     }
 }
 
+// Between two rings of edges that a twist turns apart, the straight edges pass nearer the bone
+// than their ends; the table widens the rings so that the section between them keeps its area
+// on average (SweepRig::twist_spans). On the synthetic forearm (rings of 24 every 0.014) a
+// twist of 179 degrees turns each span by 9 degrees, which without the widening loses 0.6 % of
+// the mean area (with the table's own chords between entries).
+TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed p = bind_pose(asset, rig);
+    // The left arm's ring r, vertex k (synthetic_character.cpp: 64 torso vertices, then rings of
+    // 24 from the shoulder, 20 rings to a bone).
+    const auto ring_vertex = [](int r, int k) { return size_t(64 + r * 24 + k); };
+    // The area across `axis` of the section a fraction f from ring r to ring r + 1.
+    const auto area = [&](const Frame& f, const Forearm& arm, int r, float at) {
+        glm::vec3 sum(0.0f), first(0.0f), previous(0.0f);
+        for (int k = 0; k <= 24; ++k) {
+            const glm::vec3 q = glm::mix(f.positions[ring_vertex(r, k % 24)],
+                                         f.positions[ring_vertex(r + 1, k % 24)], at) -
+                                arm.elbow;
+            if (k > 0) sum += glm::cross(previous, q);
+            previous = q;
+        }
+        return 0.5f * std::abs(glm::dot(sum, arm.axis));
+    };
+    const auto mean_area = [&](const Frame& f, const Forearm& arm, int r) {
+        float sum = 0.0f;
+        for (int i = 0; i <= 8; ++i)
+            sum += (i == 0 || i == 8 ? 0.5f : 1.0f) * area(f, arm, r, float(i) / 8.0f);
+        return sum / 8.0f;
+    };
+    const Forearm rest_arm = forearm(scene, p.pose);
+    const Frame rest = deform(asset, rig, p.pose, &p.state);
+    rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), 179.0f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.state);
+    const Frame twisted = deform(asset, rig, p.pose, &p.state);
+    const Forearm arm = forearm(scene, p.pose);
+    float least_turn = 180.0f;
+    for (int r = 22; r < 38; ++r) {  // clear of the elbow's blend and of the hand
+        const glm::vec3 a = twisted.positions[ring_vertex(r, 0)] - arm.elbow,
+                        b = twisted.positions[ring_vertex(r + 1, 0)] - arm.elbow;
+        const float turn = glm::degrees(std::acos(glm::dot(
+            glm::normalize(glm::cross(arm.axis, a)), glm::normalize(glm::cross(arm.axis, b)))));
+        least_turn = std::min(least_turn, turn);
+        const float ratio = mean_area(twisted, arm, r) / mean_area(rest, rest_arm, r);
+        EXPECT_NEAR(ratio, 1.0f, 0.001f) << "span " << r << ", turned " << turn << " degrees";
+    }
+    EXPECT_GT(least_turn, 5.0f);  // the spans do turn: the widening is what keeps them
+}
+
 TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);

@@ -183,14 +183,15 @@ TEST_F(Pose, QualityOfAnAcuteElbow) {
 
 // Twisted 180 degrees at the wrist, quaternius' sleeve turns across its five spans of faces
 // between the elbow and the cuff as evenly as the baked twist profile can spread it (a fifth of
-// the twist each, cos^2 of 18 degrees, about 0.905, half way): 0.70 with the twist in proportion
-// to the arc length after a smoothstep, 0.77 without one.
+// the twist each: half way along a span cos^2 of 18 degrees, 0.905, of the rings' area), and the
+// twist widening keeps each span's mean area: 0.952, and the volume. Without the widening 0.895;
+// with the twist in proportion to the arc length after a smoothstep, 0.70.
 TEST_F(Pose, QualityOfATwistedForearm) {
     const nlohmann::json limb = left_arm_quality("--twist arm_left=180");
     ASSERT_FALSE(limb.is_null());
     const nlohmann::json& sweep = limb["modes"]["sweep"];
-    EXPECT_GT(sweep["min_section_ratio"].get<double>(), 0.885);
-    EXPECT_GT(sweep["volume_ratio"].get<double>(), 0.95);
+    EXPECT_GE(sweep["min_section_ratio"].get<double>(), 0.9);  // issue 4's bound (0.952)
+    EXPECT_NEAR(sweep["volume_ratio"].get<double>(), 1.0, 0.02);
     EXPECT_EQ(sweep["self_intersections"].get<int>(), 0);
 }
 

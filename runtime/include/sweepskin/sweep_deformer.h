@@ -133,8 +133,12 @@ struct SweepRig {
         float centroid_x;
     };
     std::vector<RestSection> sections;
-    // Per limb, kSectionsPerLimb: twist_share (limb.h) at each entry's rest arc length.
-    std::vector<float> twist_shares;
+    // Per limb, kSectionsPerLimb: twist_share (limb.h) at each entry's rest arc length, and the
+    // share of the twist that the chords through the entry span: the mesh's edges across its
+    // rest plane, and the blend with the next entry. A twisted chord passes nearer the bone than
+    // its ends, so a coarse mesh thins where its edges turn far; the table widens each entry by
+    // what keeps the mean area between chord ends turned that far (section_table.h).
+    std::vector<float> twist_shares, twist_spans;
     // Per limb, its surface as the volume option measures it: the triangles whose vertices are
     // all on the limb, welded and closed (closed_surface.h), each welded vertex bound to this limb,
     // and the volume it encloses at the bind pose.
