@@ -136,8 +136,8 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
     const glm::vec3 own_x = perpendicular_unit(lower * limb.frame_x[1], p.dir[1], p.frame_x[1]);
     const float elbow_twist = std::atan2(glm::dot(p.dir[1], glm::cross(p.frame_x[1], own_x)),
                                          glm::dot(p.frame_x[1], own_x));
-    const float wrist_twist = twist_about(end * glm::inverse(lower), p.dir[1]);
-    p.twist = elbow_twist + wrist_twist;
+    p.end_twist = twist_about(end * glm::inverse(lower), p.dir[1]);
+    p.twist = elbow_twist + p.end_twist;
     return p;
 }
 

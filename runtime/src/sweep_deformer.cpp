@@ -14,6 +14,8 @@
 #include <queue>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 namespace sweepskin {
 namespace {
@@ -311,6 +313,61 @@ void add_seam_point(const Scene& scene, std::pair<uint32_t, uint32_t> source, ui
     surface.seams.push_back(point);
 }
 
+// SweepRig::lower_joints: per skin, per limb, the index of the limb's middle joint among the
+// skin's joints, or -1.
+std::vector<int32_t> lower_joints(const SweepAsset& asset) {
+    std::vector<int32_t> out;
+    for (const Skin& skin : asset.scene.skins)
+        for (const Limb& limb : asset.limbs) {
+            const auto at = std::find(skin.joints.begin(), skin.joints.end(), limb.joints[1]);
+            out.push_back(at == skin.joints.end() ? -1 : int32_t(at - skin.joints.begin()));
+        }
+    return out;
+}
+
+// SweepRig::Binding::joints of (instance, primitive) `source`, whose vertices with `bound` set
+// are on the sweep alone: empty where no skinned vertex's influences remap.
+std::vector<uint16_t> wrist_joints(const SweepAsset& asset, const std::vector<int32_t>& lower,
+                                   std::pair<uint32_t, uint32_t> source,
+                                   const std::vector<bool>& bound) {
+    const Scene& scene = asset.scene;
+    const MeshInstance& inst = scene.instances[source.first];
+    const Primitive& prim = scene.meshes[inst.mesh].primitives[source.second];
+    const size_t limbs = asset.limbs.size();
+    if (inst.skin < 0 || prim.influences == 0 ||
+        scene.skins[inst.skin].joints.size() + limbs > 0x10000)
+        return {};
+    const Skin& skin = scene.skins[inst.skin];
+    const size_t count = skin.joints.size();
+    // past_end[l * skin joints + j]: skin joint j is limb l's end joint or below it.
+    std::vector<bool> past_end(limbs * count, false);
+    for (size_t l = 0; l < limbs; ++l)
+        for (size_t j = 0; j < count; ++j)
+            for (int32_t n = skin.joints[j]; n >= 0 && !past_end[l * count + j];
+                 n = scene.skeleton.parents[n])
+                past_end[l * count + j] = n == asset.limbs[l].joints[2];
+    std::vector<uint16_t> joints = prim.joints;
+    bool remapped = false;
+    for (size_t v = 0; v < bound.size(); ++v) {
+        if (bound[v]) continue;
+        uint16_t* own = &joints[v * prim.influences];
+        const float* weight = &prim.weights[v * prim.influences];
+        for (size_t l = 0; l < limbs; ++l) {
+            const int32_t middle = lower[size_t(inst.skin) * limbs + l];
+            bool hand = false;
+            for (uint32_t k = 0; k < prim.influences; ++k)
+                hand |= weight[k] > 0.0f && own[k] < count && past_end[l * count + own[k]];
+            if (middle < 0 || !hand) continue;
+            for (uint32_t k = 0; k < prim.influences; ++k)
+                if (weight[k] > 0.0f && own[k] == middle) {
+                    own[k] = uint16_t(count + l);
+                    remapped = true;
+                }
+        }
+    }
+    return remapped ? joints : std::vector<uint16_t>();
+}
+
 SweepRig make_sweep_rig(const SweepAsset& asset) {
     const Scene& scene = asset.scene;
     SweepRig rig;
@@ -493,6 +550,10 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
                 runs.push_back({v, v + 1});
         }
     }
+    rig.lower_joints = lower_joints(asset);
+    for (size_t p = 0; p < primitive_sizes.size(); ++p)
+        rig.primitives[p].joints =
+            wrist_joints(asset, rig.lower_joints, primitive_source[p], bound[p]);
     return rig;
 }
 
@@ -575,6 +636,11 @@ SweepState make_sweep_state(const SweepAsset& asset) {
     state.sections.resize(asset.limbs.size() * kSectionsPerLimb);
     state.controls.resize(asset.limbs.size());
     state.bulge.assign(asset.limbs.size(), 0.0f);
+    for (const Skin& skin : asset.scene.skins) {
+        state.skin_offsets.push_back(uint32_t(state.skin_matrices.size()));
+        state.skin_matrices.resize(state.skin_matrices.size() + skin.joints.size() +
+                                   asset.limbs.size());
+    }
     size_t largest = 0;
     for (const Limb& limb : asset.limbs) largest = std::max(largest, limb.vertices.size());
     state.volume_positions.resize(largest), state.volume_motions.resize(largest);
@@ -651,6 +717,30 @@ float solve_gain(const std::array<double, 4>& c, double target) {
     return float(g);
 }
 
+// SweepState::skin_matrices, after its limbs are posed.
+void update_skin_matrices(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
+                          SweepState& state) {
+    const size_t limbs = asset.limbs.size();
+    for (size_t s = 0; s < asset.scene.skins.size(); ++s) {
+        const size_t joints = asset.scene.skins[s].joints.size();
+        const glm::mat4* from = pose.skin_matrices.data() + pose.skin_offsets[s];
+        glm::mat4* to = state.skin_matrices.data() + state.skin_offsets[s];
+        std::copy(from, from + joints, to);
+        for (size_t l = 0; l < limbs; ++l) {
+            const int32_t lower = rig.lower_joints[s * limbs + l];
+            if (lower < 0) {
+                to[joints + l] = glm::mat4(1.0f);
+                continue;
+            }
+            const LimbPose& p = state.limbs[l];
+            const glm::mat4 about_bone = glm::translate(glm::mat4(1.0f), p.joint[1]) *
+                                         glm::mat4_cast(glm::angleAxis(p.end_twist, p.dir[1])) *
+                                         glm::translate(glm::mat4(1.0f), -p.joint[1]);
+            to[joints + l] = about_bone * from[lower];
+        }
+    }
+}
+
 }  // namespace
 
 void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
@@ -706,6 +796,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
                 t.stretch_y += g * (b.stretch_y - t.stretch_y);
             }
     }
+    update_skin_matrices(asset, rig, pose, state);
 }
 
 namespace {
@@ -751,6 +842,10 @@ bool SweepJob::validate() const {
     return first <= n && count <= n - first && state->limbs.size() == asset->limbs.size() &&
            state->sections.size() == asset->limbs.size() * kSectionsPerLimb &&
            pose->models.size() == scene.skeleton.size() &&
+           state->skin_offsets.size() == scene.skins.size() &&
+           (inst.skin < 0 || state->skin_offsets[inst.skin] + scene.skins[inst.skin].joints.size() +
+                                     asset->limbs.size() <=
+                                 state->skin_matrices.size()) &&
            size_t(inst.weights_offset) + inst.weights_count <= pose->weights.size();
 }
 
@@ -791,11 +886,12 @@ bool SweepJob::run() const {
     SkinningJob skin;
     if (inst.skin >= 0) {
         skin.joint_matrices =
-            Span<const glm::mat4>(pose->skin_matrices.data() + pose->skin_offsets[inst.skin],
-                                  scene.skins[inst.skin].joints.size());
+            Span<const glm::mat4>(state->skin_matrices.data() + state->skin_offsets[inst.skin],
+                                  scene.skins[inst.skin].joints.size() + asset->limbs.size());
         skin.influences = prim.influences;
-        skin.joint_indices = Span<const uint16_t>(prim.joints)
-                                 .subspan(first * prim.influences, count * prim.influences);
+        skin.joint_indices =
+            Span<const uint16_t>(binding.joints.empty() ? prim.joints : binding.joints)
+                .subspan(first * prim.influences, count * prim.influences);
         skin.joint_weights = Span<const float>(prim.weights)
                                  .subspan(first * prim.influences, count * prim.influences);
     } else {

@@ -263,6 +263,67 @@ TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
     EXPECT_GT(least_turn, 5.0f);  // the spans do turn: the widening is what keeps them
 }
 
+// Where quaternius' forearm hands over to the hand, its skinned vertices blend the two bones:
+// with the hand turned 180 degrees about the forearm, linear blend skinning collapses them onto
+// the bone. The sweep skins them with the forearm as its twisted end sees it (SweepRig::Binding::
+// joints), so they keep their distance from the bone as the hand's own vertices do.
+TEST(SweepDeformer, TwistedWristKeepsTheHandsBlendedRing) {
+    const Scene scene = load_fixture("quaternius_men_casual.glb");
+    ASSERT_FALSE(scene.meshes.empty());
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed p = bind_pose(asset, rig);
+    const int32_t lower = scene.skeleton.find("LowerArm.L"), hand = scene.skeleton.find("Hand.L");
+    ASSERT_GE(lower, 0);
+    ASSERT_GE(hand, 0);
+    const auto axis_at = [&](const ScenePose& pose) {
+        const glm::vec3 elbow(pose.models[lower][3]), wrist(pose.models[hand][3]);
+        return Forearm{elbow, glm::normalize(wrist - elbow)};
+    };
+    const Forearm rest_arm = axis_at(p.pose);
+    const Frame rest = deform(asset, rig, p.pose, &p.state);
+    // The hand turned about the forearm: the axis in the hand's own frame.
+    const glm::vec3 local_axis =
+        glm::normalize(glm::inverse(glm::mat3(p.pose.models[hand])) * rest_arm.axis);
+    rotate_joint(scene, p, "Hand.L", local_axis, 180.0f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.state);
+    EXPECT_NEAR(std::abs(p.state.limbs[0].end_twist), glm::radians(180.0f), 1e-3f);
+    const Frame swept = deform(asset, rig, p.pose, &p.state),
+                skinned = deform(asset, rig, p.pose, nullptr);
+    const Forearm arm = axis_at(p.pose);
+    const auto radius = [](const Frame& f, const Forearm& a, size_t v) {
+        const glm::vec3 q = f.positions[v] - a.elbow;
+        return glm::length(q - glm::dot(q, a.axis) * a.axis);
+    };
+    // The remapped vertices, in the asset's vertex order.
+    size_t first = 0, remapped = 0;
+    float least_sweep = 1e9f, least_lbs = 1e9f;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
+        for (size_t k = 0; k < mesh.primitives.size(); ++k) {
+            const Primitive& prim = mesh.primitives[k];
+            const SweepRig::Binding& b = rig.primitives[rig.first_primitive[i] + k];
+            for (size_t v = 0; v < prim.positions.size() && !b.joints.empty(); ++v) {
+                if (std::equal(b.joints.begin() + v * prim.influences,
+                               b.joints.begin() + (v + 1) * prim.influences,
+                               prim.joints.begin() + v * prim.influences))
+                    continue;
+                ++remapped;
+                const float r0 = radius(rest, rest_arm, first + v);
+                least_sweep = std::min(least_sweep, radius(swept, arm, first + v) / r0);
+                least_lbs = std::min(least_lbs, radius(skinned, arm, first + v) / r0);
+            }
+            first += prim.positions.size();
+        }
+    }
+    std::printf("%zu wrist vertices: least radius over rest sweep %.3f, lbs %.3f\n", remapped,
+                least_sweep, least_lbs);
+    EXPECT_GT(remapped, 10u);
+    EXPECT_LT(least_lbs, 0.5f);
+    EXPECT_GT(least_sweep, 0.95f);
+}
+
 TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);

@@ -192,6 +192,9 @@ TEST_F(Pose, QualityOfATwistedForearm) {
     const nlohmann::json& sweep = limb["modes"]["sweep"];
     EXPECT_GE(sweep["min_section_ratio"].get<double>(), 0.9);  // issue 4's bound (0.952)
     EXPECT_NEAR(sweep["volume_ratio"].get<double>(), 1.0, 0.02);
+    // The hand's vertices blended with the forearm turn with the sweep's end instead of
+    // collapsing as skinning's do (35.6 degrees across the seam against LBS's 173.6).
+    EXPECT_LT(sweep["normal_jump_seam_deg"].get<double>(), 45.0);
     EXPECT_EQ(sweep["self_intersections"].get<int>(), 0);
 }
 

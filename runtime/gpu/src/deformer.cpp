@@ -77,6 +77,7 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
         vertex_count_ = other.vertex_count_, sweep_vertex_count_ = other.sweep_vertex_count_;
         skin_matrix_count_ = other.skin_matrix_count_, model_count_ = other.model_count_;
         weight_count_ = other.weight_count_, limb_count_ = other.limb_count_;
+        twisted_bone_count_ = other.twisted_bone_count_;
         first_primitive_ = std::move(other.first_primitive_);
         primitive_first_ = std::move(other.primitive_first_);
     }
@@ -216,6 +217,37 @@ bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::s
     limb_count_ = asset.limbs.size();
     allocate(buffers_[kSections], limb_count_ * kSectionsPerLimb * sizeof(SectionTransform),
              GL_STREAM_DRAW);
+    if (rig.primitives.size() != primitive_first_.size())
+        return fail(error, "The sweep rig was not made for this asset (its sizes differ).");
+    // The influences in create_skinning's order, those SweepRig::Binding::joints remaps naming
+    // the twisted lower bones after the node matrices (relative to the skin's first matrix).
+    const Scene& scene = asset.scene;
+    const size_t twisted_first = skin_matrix_count_ + model_count_;
+    twisted_bone_count_ = scene.skins.size() * limb_count_;
+    std::vector<size_t> skin_first;
+    for (size_t s = 0, first = 0; s < scene.skins.size(); first += scene.skins[s++].joints.size())
+        skin_first.push_back(first);
+    std::vector<layout::Influence> influences;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const MeshInstance& inst = scene.instances[i];
+        if (inst.skin < 0) continue;
+        const size_t joints = scene.skins[inst.skin].joints.size();
+        for (size_t p = 0; p < scene.meshes[inst.mesh].primitives.size(); ++p) {
+            const Primitive& prim = scene.meshes[inst.mesh].primitives[p];
+            const std::vector<uint16_t>& remapped = rig.primitives[first_primitive_[i] + p].joints;
+            const std::vector<uint16_t>& own = remapped.empty() ? prim.joints : remapped;
+            for (size_t k = 0; k < prim.positions.size() * prim.influences; ++k) {
+                const size_t bone = own[k] < joints ? 0 : own[k] - joints;  // limb, if twisted
+                const size_t twisted = twisted_first + size_t(inst.skin) * limb_count_ + bone;
+                influences.push_back(
+                    {uint32_t(own[k] < joints ? own[k] : twisted - skin_first[inst.skin]),
+                     prim.weights[k]});
+            }
+        }
+    }
+    upload(buffers_[kSweepInfluences], influences, GL_STATIC_DRAW);
+    allocate(buffers_[kMatrices], (twisted_first + twisted_bone_count_) * sizeof(glm::mat4),
+             GL_STREAM_DRAW);
     return update_rig(rig, error);
 }
 
@@ -271,6 +303,10 @@ size_t Deformer::first_vertex(size_t instance, size_t primitive) const {
 }
 
 bool Deformer::update(const ScenePose& pose, Skinning skinning) {
+    return skin(pose, skinning, nullptr);
+}
+
+bool Deformer::skin(const ScenePose& pose, Skinning skinning, const SweepState* sweep) {
     const bool dual_quaternions = skinning == Skinning::dual_quaternion;
     if (!skin_program_ || pose.skin_matrices.size() != skin_matrix_count_ ||
         pose.models.size() != model_count_ || pose.weights.size() != weight_count_)
@@ -291,6 +327,16 @@ bool Deformer::update(const ScenePose& pose, Skinning skinning) {
         glBufferSubData(GL_COPY_WRITE_BUFFER, 0, skin_bytes, pose.skin_matrices.data());
     glBufferSubData(GL_COPY_WRITE_BUFFER, skin_bytes, GLsizeiptr(model_count_ * sizeof(glm::mat4)),
                     pose.models.data());
+    if (sweep)
+        for (size_t s = 0; s < sweep->skin_offsets.size(); ++s) {
+            const size_t end = s + 1 < sweep->skin_offsets.size() ? sweep->skin_offsets[s + 1]
+                                                                  : sweep->skin_matrices.size();
+            glBufferSubData(GL_COPY_WRITE_BUFFER,
+                            GLsizeiptr((skin_matrix_count_ + model_count_ + s * limb_count_) *
+                                       sizeof(glm::mat4)),
+                            GLsizeiptr(limb_count_ * sizeof(glm::mat4)),
+                            sweep->skin_matrices.data() + (end - limb_count_));
+        }
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kWeights]);
     glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(weight_count_ * sizeof(float)),
                     pose.weights.data());
@@ -299,6 +345,8 @@ bool Deformer::update(const ScenePose& pose, Skinning skinning) {
     glUseProgram(dual_quaternions ? dual_quaternion_program_ : skin_program_);
     for (GLuint b = kRest; b <= kDualQuaternions; ++b)
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b - kRest, buffers_[b]);
+    if (sweep)
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kInfluences - kRest, buffers_[kSweepInfluences]);
     glUniform1ui(0, GLuint(vertex_count_));
     if (dual_quaternions) glUniform1ui(1, GLuint(skin_matrix_count_));
     dispatch(vertex_count_);
@@ -310,10 +358,12 @@ bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode)
     if (mode != Mode::sweep)
         return update(pose, mode == Mode::dqs ? Skinning::dual_quaternion : Skinning::linear);
     if (!sweep_program_ || state.limbs.size() != limb_count_ ||
-        state.sections.size() != limb_count_ * kSectionsPerLimb)
+        state.sections.size() != limb_count_ * kSectionsPerLimb ||
+        state.skin_offsets.size() * limb_count_ != twisted_bone_count_ ||
+        (!state.skin_offsets.empty() && state.skin_matrices.size() < limb_count_))
         return false;
-    // The sweep reads the skinning at the seams: update()'s barrier orders the two kernels.
-    if (!update(pose)) return false;
+    // The sweep reads the skinning at the seams: skin()'s barrier orders the two kernels.
+    if (!skin(pose, Skinning::linear, &state)) return false;
     if (sweep_vertex_count_ == 0) return true;
 
     // Orphaned first, so that a frame still reading last frame's table never stalls this one.

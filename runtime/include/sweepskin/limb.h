@@ -116,6 +116,9 @@ struct LimbPose {
     // Twist of the lower bone and of the end joint about the lower bone, relative to the frame
     // carried across the bend; spread along the lower bone so its end turns by all of it.
     float twist;
+    // The end joint's part of it (relative to the lower bone), which the lower bone's own
+    // transform, and so linear blend skinning by it, does not have.
+    float end_twist;
 };
 
 // `models` are the joints' current model matrices; `bind_models` their bind model matrices.

@@ -121,8 +121,16 @@ struct SweepRig {
         uint32_t swept_count = 0, seam_count = 0;
         std::vector<VertexRange>
             skinned;  // runs of vertices that skinning moves: not bound, or seams
+        // The primitive's joint indices as the sweep skins them (empty: its own). A skinned
+        // vertex that a limb's lower bone shares with the end joint or a joint past it (the
+        // ring where the forearm's weights hand over to the hand's) has that influence on the
+        // lower bone as the sweep's end turns it, twisted with the end joint (skin joint
+        // count + limb, SweepState::skin_matrices): blending the untwisted bone with the hand
+        // collapses a twisted wrist there as linear blend skinning does.
+        std::vector<uint16_t> joints;
     };
-    std::vector<glm::mat4> bind_models;         // per skeleton node
+    std::vector<glm::mat4> bind_models;  // per skeleton node
+    std::vector<int32_t> lower_joints;   // per skin, per limb: its middle joint in the skin, or -1
     std::vector<glm::mat4> bind_skin_matrices;  // ScenePose::skin_matrices at the bind pose
     std::vector<LimbPose> rest_limbs;           // per limb, at the bind pose
     // Per limb, kSectionsPerLimb entries: what each frame's table needs of the rest sections: the
@@ -200,6 +208,11 @@ struct SweepState {
     // frame (one extra pass over the limb's vertices while a limb is bent).
     bool keep_volume = false;
     std::vector<float> bulge;  // per limb: this frame's gain g
+    // The joint matrices the sweep skins by (SweepRig::Binding::joints): per skin, from
+    // skin_offsets[skin], ScenePose's for its joints and then one per limb, its lower bone's
+    // turned about the bone by LimbPose::end_twist (the lower bone's own where the skin lacks it).
+    std::vector<glm::mat4> skin_matrices;
+    std::vector<uint32_t> skin_offsets;
     // Scratch for the volume option, and the bind-pose volume of each limb under the controls it
     // was last computed for.
     std::vector<glm::vec3> volume_positions, volume_motions;

@@ -101,10 +101,13 @@ class Deformer {
         kDualQuaternions,
         kSweepVertices,
         kSections,
+        kSweepInfluences,  // kInfluences as the sweep skins them (SweepRig::Binding::joints)
         kBufferCount
     };
     bool create_skinning(const Scene& scene, std::string* error);
     bool create_sweep(const SweepAsset& asset, const SweepRig& rig, std::string* error);
+    // update(pose, skinning), or with `sweep` the skinning that the sweep mode reads.
+    bool skin(const ScenePose& pose, Skinning skinning, const SweepState* sweep);
     void release();
 
     uint32_t buffers_[kBufferCount] = {};
@@ -112,6 +115,9 @@ class Deformer {
     size_t vertex_count_ = 0, sweep_vertex_count_ = 0;
     // What the poses given to update() must match.
     size_t skin_matrix_count_ = 0, model_count_ = 0, weight_count_ = 0, limb_count_ = 0;
+    // After the node matrices, per skin, per limb: its lower bone twisted with the end joint
+    // (SweepState::skin_matrices), which only kSweepInfluences name.
+    size_t twisted_bone_count_ = 0;
     std::vector<uint32_t> first_primitive_;  // per instance, its first entry in primitive_first_
     std::vector<uint32_t> primitive_first_;  // per (instance, primitive): its first vertex
 };
