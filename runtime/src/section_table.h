@@ -105,9 +105,10 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     // sqrt(3 / (2 + cos phi)) gives back. Past a quarter turn no widening can hold a span (half a
     // turn pinches it to a line), so it stops growing there.
     const float edge_turn = std::abs(t.basis.twist) * t.basis.share_rate;
-    const auto twist_widening = [&](uint32_t k) {
-        V span, sine, cosine;
-        std::memcpy(&span, &t.twist_span[k], sizeof(span));
+    // Exactly 1 where the span is 0 (the upper bone), so that lanes skipped there get the same
+    // bits.
+    const auto twist_widening = [&](V span) {
+        V sine, cosine;
         sin_cos<W>(W::min(W::mul(span, W::set1(edge_turn)), W::set1(0.5f * kPi)), &sine, &cosine);
         return W::sqrt(W::div(W::set1(3.0f), W::add(W::set1(2.0f), cosine)));
     };
@@ -123,7 +124,11 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         V r[4];  // center_x, center_y, muscle, centroid_x
         Records<W>::load(&rest[k].center_x, r);
         V scale = madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
-        if (edge_turn > 0.0f) scale = W::mul(scale, twist_widening(k));
+        if (edge_turn > 0.0f) {
+            V span;
+            std::memcpy(&span, &t.twist_span[k], sizeof(span));
+            if (W::any(W::greater(span, W::zero()))) scale = W::mul(scale, twist_widening(span));
+        }
         const V kx = W::mul(scale, W::set1(controls.scale_x)),
                 ky = W::mul(scale, W::set1(controls.scale_y));
         // x' = c + kx (x - c), y' = c + ky (y - c) about the ellipse's center c.

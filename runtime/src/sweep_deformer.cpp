@@ -14,7 +14,6 @@
 #include <queue>
 
 #include <glm/geometric.hpp>
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 namespace sweepskin {
@@ -732,11 +731,14 @@ void update_skin_matrices(const SweepAsset& asset, const SweepRig& rig, const Sc
                 to[joints + l] = glm::mat4(1.0f);
                 continue;
             }
+            // Turned about the bone's line, through its middle joint: an affine matrix's columns
+            // turn, its translation about the joint.
             const LimbPose& p = state.limbs[l];
-            const glm::mat4 about_bone = glm::translate(glm::mat4(1.0f), p.joint[1]) *
-                                         glm::mat4_cast(glm::angleAxis(p.end_twist, p.dir[1])) *
-                                         glm::translate(glm::mat4(1.0f), -p.joint[1]);
-            to[joints + l] = about_bone * from[lower];
+            const glm::mat3 turn = glm::mat3_cast(glm::angleAxis(p.end_twist, p.dir[1]));
+            const glm::mat4& m = from[lower];
+            glm::mat4& out = to[joints + l];
+            for (int c = 0; c < 3; ++c) out[c] = glm::vec4(turn * glm::vec3(m[c]), m[c].w);
+            out[3] = glm::vec4(turn * (glm::vec3(m[3]) - p.joint[1]) + p.joint[1], m[3].w);
         }
     }
 }
