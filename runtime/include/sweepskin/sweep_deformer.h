@@ -129,10 +129,10 @@ struct SweepRig {
         // collapses a twisted wrist there as linear blend skinning does.
         std::vector<uint16_t> joints;
     };
-    std::vector<glm::mat4> bind_models;  // per skeleton node
-    std::vector<int32_t> lower_joints;   // per skin, per limb: its middle joint in the skin, or -1
+    std::vector<glm::mat4> bind_models;         // per skeleton node
     std::vector<glm::mat4> bind_skin_matrices;  // ScenePose::skin_matrices at the bind pose
     std::vector<LimbPose> rest_limbs;           // per limb, at the bind pose
+    std::vector<int32_t> lower_joints;  // per skin, per limb: its middle joint in the skin, or -1
     // Per limb, kSectionsPerLimb entries: what each frame's table needs of the rest sections: the
     // ellipse's center, the muscle control's weight, and the centroid (in the plane frame) of
     // the cross-section the limb's vertices sample, about which the volume option stretches it.
