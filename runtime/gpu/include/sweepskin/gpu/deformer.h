@@ -7,7 +7,8 @@
 // uploaded once by create(); update() uploads only what the pose changes — the skin matrices (or,
 // for dual quaternion skinning, the skins' dual quaternions instead), node matrices and morph
 // weights of the ScenePose, and for the sweep the SweepState's section table (controls and volume
-// included) — then dispatches one kernel over all vertices (skinning) and, in sweep mode, one
+// included) and the lower bones twisted with the end joints (SweepState::skin_matrices) — then
+// dispatches one kernel over all vertices (skinning) and, in sweep mode, one
 // over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
