@@ -720,8 +720,16 @@ float solve_gain(const std::array<double, 4>& c, double target) {
 void update_skin_matrices(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                           SweepState& state) {
     const size_t limbs = asset.limbs.size();
-    for (size_t s = 0; s < asset.scene.skins.size(); ++s) {
+    // A pose or state made for another scene: nothing to read or write safely.
+    const size_t skins = asset.scene.skins.size();
+    if (pose.skin_offsets.size() != skins || state.skin_offsets.size() != skins ||
+        rig.lower_joints.size() != skins * limbs)
+        return;
+    for (size_t s = 0; s < skins; ++s) {
         const size_t joints = asset.scene.skins[s].joints.size();
+        if (pose.skin_offsets[s] + joints > pose.skin_matrices.size() ||
+            state.skin_offsets[s] + joints + limbs > state.skin_matrices.size())
+            return;
         const glm::mat4* from = pose.skin_matrices.data() + pose.skin_offsets[s];
         glm::mat4* to = state.skin_matrices.data() + state.skin_offsets[s];
         std::copy(from, from + joints, to);
