@@ -25,7 +25,7 @@ struct TableLimb {
     float to_unit = 0.0f;              // 1 / the fan's distance from the hinge line to the skeleton
     float arc[kSectionsPerLimb] = {};  // each entry's rest arc length
     const float* share = nullptr;      // kSectionsPerLimb: SweepRig::twist_shares
-    const float* twist_span = nullptr;  // kSectionsPerLimb: SweepRig::twist_spans
+    const SweepRig::TwistChords* twist_chords = nullptr;  // kSectionsPerLimb
 };
 
 // The whole table of one limb: `rest` and `out` hold kSectionsPerLimb entries. Eight lanes where
@@ -73,7 +73,8 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
                                         SectionTransform* out) {
     using V = typename W::V;
     using Vec = Vec3<W>;
-    static_assert(kSectionsPerLimb % W::kLanes == 0 && sizeof(SweepRig::RestSection) == 16);
+    static_assert(kSectionsPerLimb % W::kLanes == 0 && sizeof(SweepRig::RestSection) == 16 &&
+                  sizeof(SweepRig::TwistChords) == 16);
     constexpr float kPi = 3.14159265358979f;
     const LimbControls& controls = t.controls;
     const SectionBasis<W> basis(t.basis);
@@ -99,17 +100,26 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const float bend_edge =
         std::clamp((t.basis.bend - kLiftBends[0]) / (kLiftBends[1] - kLiftBends[0]), 0.0f, 1.0f);
     const V bend_lift = W::set1(bend_edge * bend_edge * (3.0f - 2.0f * bend_edge));
-    // The twist widening (SweepRig::twist_spans): between two rings of edges that turn by phi, the
-    // section a fraction f along them has 1 - 2 f (1 - f) (1 - cos phi) of the rings' area,
+    // The twist widening (SweepRig::twist_chords): between two rings of edges that turn by phi,
+    // the section a fraction f along them has 1 - 2 f (1 - f) (1 - cos phi) of the rings' area,
     // (1 + cos phi) / 2 half way and (2 + cos phi) / 3 on average, which widening both rings by
-    // sqrt(3 / (2 + cos phi)) gives back. Past a quarter turn no widening can hold a span (half a
-    // turn pinches it to a line), so it stops growing there.
-    const float edge_turn = std::abs(t.basis.twist) * t.basis.share_rate;
-    // Exactly 1 where the span is 0 (the upper bone), so that lanes skipped there get the same
-    // bits.
-    const auto twist_widening = [&](V span) {
+    // sqrt(3 / (2 + cos phi)) gives back. An entry's chords turn as the planes at their ends do
+    // (section_frames: none of it before the fan's end), the edge's and the blend's turns adding
+    // as squares (the area each loses grows as the square of its turn). Past a quarter turn no
+    // widening can hold a span (half a turn pinches it to a line), so it stops growing there.
+    // Exactly 1 where no chord turns, so that lanes skipped there get the same bits.
+    const bool twisted = t.basis.twist != 0.0f;
+    const auto twist_widening = [&](const V(&chord)[4]) {
+        const auto turned = [&](V share) {
+            return W::min(
+                one, W::max(W::zero(), W::mul(W::sub(share, basis.share_from), basis.share_rate)));
+        };
+        const V edge = W::sub(turned(chord[1]), turned(chord[0])),
+                blend = W::sub(turned(chord[3]), turned(chord[2]));
+        const V phi = W::mul(W::sqrt(madd<W>(edge, edge, W::mul(blend, blend))),
+                             W::set1(std::abs(t.basis.twist)));
         V sine, cosine;
-        sin_cos<W>(W::min(W::mul(span, W::set1(edge_turn)), W::set1(0.5f * kPi)), &sine, &cosine);
+        sin_cos<W>(W::min(phi, W::set1(0.5f * kPi)), &sine, &cosine);
         return W::sqrt(W::div(W::set1(3.0f), W::add(W::set1(2.0f), cosine)));
     };
     for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
@@ -124,10 +134,11 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         V r[4];  // center_x, center_y, muscle, centroid_x
         Records<W>::load(&rest[k].center_x, r);
         V scale = madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
-        if (edge_turn > 0.0f) {
-            V span;
-            std::memcpy(&span, &t.twist_span[k], sizeof(span));
-            if (W::any(W::greater(span, W::zero()))) scale = W::mul(scale, twist_widening(span));
+        if (twisted) {
+            V chord[4];  // edge_from, edge_to, blend_from, blend_to
+            Records<W>::load(&t.twist_chords[k].edge_from, chord);
+            if (W::any(W::greater(chord[1], chord[0])) || W::any(W::greater(chord[3], chord[2])))
+                scale = W::mul(scale, twist_widening(chord));
         }
         const V kx = W::mul(scale, W::set1(controls.scale_x)),
                 ky = W::mul(scale, W::set1(controls.scale_y));

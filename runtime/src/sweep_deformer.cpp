@@ -134,7 +134,7 @@ detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbC
                              const SweepRig& rig, size_t l) {
     detail::TableLimb t{detail::plane_basis(limb, pose), controls};
     t.share = &rig.twist_shares[l * kSectionsPerLimb];
-    t.twist_span = &rig.twist_spans[l * kSectionsPerLimb];
+    t.twist_chords = &rig.twist_chords[l * kSectionsPerLimb];
     t.scale[0] = pose.scale[0], t.scale[1] = pose.scale[1];
     std::memcpy(t.axis, &pose.bend_axis.x, sizeof(t.axis));
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
@@ -201,35 +201,37 @@ void place_normal(const SectionTransform* rest, const glm::vec3& n, SweepRig::Bo
     v.normal[0] = rest_normal.x, v.normal[1] = rest_normal.y, v.normal[2] = rest_normal.z;
 }
 
-// Per table entry of `limb`, the share of the twist that its sections' chords span there
-// (SweepRig::twist_spans): the largest turned across the entry's rest plane by one mesh edge
-// between two of the limb's vertices, and by the blend of the entry with a neighbour, combined
-// as their squares add (the area either chord loses grows as the square of its turn).
-// `triangles` index the asset's vertex order, `vertex_count` long; `shares` are the entries'.
-std::vector<float> twist_spans(const Limb& limb, const std::vector<Triangle>& triangles,
-                               size_t vertex_count, const float* shares) {
+// SweepRig::twist_chords of `limb`: per table entry, the twist shares at the ends of the mesh
+// edge between two of its vertices that turns the most across the entry's rest plane, and of the
+// entry and the neighbour it turns the most from. `triangles` index the asset's vertex order,
+// `vertex_count` long; `shares` are the entries' (SweepRig::twist_shares).
+std::vector<SweepRig::TwistChords> twist_chords(const Limb& limb,
+                                                const std::vector<Triangle>& triangles,
+                                                size_t vertex_count, const float* shares) {
     std::vector<float> s(vertex_count, std::nanf(""));
     for (const LimbVertex& v : limb.vertices) s[v.vertex] = v.s;
-    std::vector<float> edges(kSectionsPerLimb, 0.0f);
+    std::vector<SweepRig::TwistChords> out(kSectionsPerLimb, {0.0f, 0.0f, 0.0f, 0.0f});
     for (const Triangle& t : triangles)
         for (int e = 0; e < 3; ++e) {
             const float a = std::min(s[t[e]], s[t[(e + 1) % 3]]),
                         b = std::max(s[t[e]], s[t[(e + 1) % 3]]);
             if (!(a < b)) continue;  // off the limb (NaN) or along a plane
-            const float turn = twist_share(limb, b) - twist_share(limb, a);
+            const float from = twist_share(limb, a), to = twist_share(limb, b);
             for (uint32_t k = table_position(limb, a).first; k < kSectionsPerLimb; ++k) {
                 const float at = section_s(limb, k);
                 if (at > b) break;
-                if (at >= a) edges[k] = std::max(edges[k], turn);
+                SweepRig::TwistChords& c = out[k];
+                if (at >= a && to - from > c.edge_to - c.edge_from)
+                    c.edge_from = from, c.edge_to = to;
             }
         }
-    std::vector<float> spans(kSectionsPerLimb);
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
-        const float blend = std::max(k > 0 ? shares[k] - shares[k - 1] : 0.0f,
-                                     k + 1 < kSectionsPerLimb ? shares[k + 1] - shares[k] : 0.0f);
-        spans[k] = std::sqrt(edges[k] * edges[k] + blend * blend);
+        const uint32_t before = k > 0 ? k - 1 : k, after = k + 1 < kSectionsPerLimb ? k + 1 : k;
+        const bool ahead = shares[after] - shares[k] >= shares[k] - shares[before];
+        out[k].blend_from = ahead ? shares[k] : shares[before];
+        out[k].blend_to = ahead ? shares[after] : shares[k];
     }
-    return spans;
+    return out;
 }
 
 // The rest table of every limb, without controls.
@@ -429,10 +431,10 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         rig.sections.insert(rig.sections.end(), sections.begin(), sections.end());
         for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
             rig.twist_shares.push_back(twist_share(limb, section_s(limb, k)));
-        const std::vector<float> spans =
-            twist_spans(limb, triangles, rest_positions.size(),
-                        &rig.twist_shares[rig.twist_shares.size() - kSectionsPerLimb]);
-        rig.twist_spans.insert(rig.twist_spans.end(), spans.begin(), spans.end());
+        const std::vector<SweepRig::TwistChords> chords =
+            twist_chords(limb, triangles, rest_positions.size(),
+                         &rig.twist_shares[rig.twist_shares.size() - kSectionsPerLimb]);
+        rig.twist_chords.insert(rig.twist_chords.end(), chords.begin(), chords.end());
     }
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
     // The mesh's welded vertices.

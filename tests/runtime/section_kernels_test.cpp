@@ -1,6 +1,7 @@
 // The sweep's vertex kernels at their widths: eight lanes (AVX) and four (SSE2) give the same bits,
 // and the scalar formulas (the fallback without SSE2) agree with them, on a synthetic character
 // bent far enough that the contact plane presses its elbows, twisted, scaled and volume-keeping.
+#include "section_kernels.h"
 #include "section_blend.h"
 
 #include <gtest/gtest.h>
@@ -130,22 +131,40 @@ TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
     for (const MeshInstance& inst : p.asset.scene.instances)
         for (const Primitive& prim : p.asset.scene.meshes[inst.mesh].primitives)
             offsets.push_back(total), total += prim.positions.size();
-    size_t compared = 0;
+    // Where the contact plane presses flesh, what crossed it moves back a gap behind it (its unit:
+    // 1 / |contact|), so a vertex within rounding of the plane may be pressed by one and not by
+    // the other, and the two then differ by about the gap.
+    const auto on_contact_plane = [](const SectionTransform& t, const SweepRig::BoundVertex& v) {
+        const glm::vec3 q = detail::lifted(t, v).q;
+        const float stretch =
+            std::max(t.stretch0 + t.stretch_x * q.x + t.stretch_y * q.y, detail::kMinStretch);
+        const glm::vec3 at = t.origin + q.x * t.x + q.y * t.y + (q.z * stretch) * t.normal;
+        return glm::length(glm::vec3(t.contact)) > 0.0f &&
+               std::abs(glm::dot(glm::vec3(t.contact), at) + t.contact.w) < 1e-3f;
+    };
+    size_t compared = 0, flipped = 0;
     for (size_t b = 0; b < p.rig.primitives.size(); ++b) {
         const SweepRig::Binding& binding = p.rig.primitives[b];
         for (uint32_t i = 0; i < binding.swept_count; ++i) {
             uint32_t local;
             const SweepRig::BoundVertex v = swept_vertex(binding, i, &local);
             glm::vec3 position, normal;
-            detail::blend_section(detail::interpolate_section(p.state.sections.data(), v), v,
-                                  &position, &normal);
+            const SectionTransform t = detail::interpolate_section(p.state.sections.data(), v);
+            detail::blend_section(t, v, &position, &normal);
             const size_t out = offsets[b] + local;
-            ASSERT_LT(glm::distance(position, kernels.positions[out]), 1e-6f * p.asset.height) << i;
+            const float apart = glm::distance(position, kernels.positions[out]);
+            if (apart >= 1e-6f * p.asset.height && on_contact_plane(t, v)) {
+                EXPECT_LT(apart, 1.5f / glm::length(glm::vec3(t.contact))) << i;
+                ++flipped;
+                continue;
+            }
+            ASSERT_LT(apart, 1e-6f * p.asset.height) << i;
             ASSERT_LT(glm::distance(normal, kernels.normals[out]), 1e-5f) << i;
             ++compared;
         }
     }
     EXPECT_GT(compared, 1000u);
+    EXPECT_LE(flipped, 2u);
 }
 
 // Flesh pushed past the contact plane comes back behind it in the order it crossed: deeper is

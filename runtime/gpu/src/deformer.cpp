@@ -78,6 +78,7 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
         skin_matrix_count_ = other.skin_matrix_count_, model_count_ = other.model_count_;
         weight_count_ = other.weight_count_, limb_count_ = other.limb_count_;
         twisted_bone_count_ = other.twisted_bone_count_;
+        skin_joint_counts_ = std::move(other.skin_joint_counts_);
         first_primitive_ = std::move(other.first_primitive_);
         primitive_first_ = std::move(other.primitive_first_);
     }
@@ -126,6 +127,7 @@ bool Deformer::create_skinning(const Scene& scene, std::string* error) {
     std::vector<uint32_t> skin_offsets;
     for (const Skin& skin : scene.skins) {
         skin_offsets.push_back(uint32_t(skin_matrix_count_));
+        skin_joint_counts_.push_back(uint32_t(skin.joints.size()));
         skin_matrix_count_ += skin.joints.size();
     }
     model_count_ = scene.skeleton.size();
@@ -236,7 +238,13 @@ bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::s
             const Primitive& prim = scene.meshes[inst.mesh].primitives[p];
             const std::vector<uint16_t>& remapped = rig.primitives[first_primitive_[i] + p].joints;
             const std::vector<uint16_t>& own = remapped.empty() ? prim.joints : remapped;
-            for (size_t k = 0; k < prim.positions.size() * prim.influences; ++k) {
+            const size_t count = prim.positions.size() * prim.influences;
+            if (own.size() < count ||
+                std::any_of(own.begin(), own.begin() + count,
+                            [&](uint16_t j) { return j >= joints + limb_count_; }))
+                return fail(error, "The sweep rig was not made for this asset (a joint of " +
+                                       where(i, p) + " is out of range).");
+            for (size_t k = 0; k < count; ++k) {
                 const size_t bone = own[k] < joints ? 0 : own[k] - joints;  // limb, if twisted
                 const size_t twisted = twisted_first + size_t(inst.skin) * limb_count_ + bone;
                 influences.push_back(
@@ -328,15 +336,13 @@ bool Deformer::skin(const ScenePose& pose, Skinning skinning, const SweepState* 
     glBufferSubData(GL_COPY_WRITE_BUFFER, skin_bytes, GLsizeiptr(model_count_ * sizeof(glm::mat4)),
                     pose.models.data());
     if (sweep)
-        for (size_t s = 0; s < sweep->skin_offsets.size(); ++s) {
-            const size_t end = s + 1 < sweep->skin_offsets.size() ? sweep->skin_offsets[s + 1]
-                                                                  : sweep->skin_matrices.size();
-            glBufferSubData(GL_COPY_WRITE_BUFFER,
-                            GLsizeiptr((skin_matrix_count_ + model_count_ + s * limb_count_) *
-                                       sizeof(glm::mat4)),
-                            GLsizeiptr(limb_count_ * sizeof(glm::mat4)),
-                            sweep->skin_matrices.data() + (end - limb_count_));
-        }
+        for (size_t s = 0; s < sweep->skin_offsets.size(); ++s)
+            glBufferSubData(
+                GL_COPY_WRITE_BUFFER,
+                GLsizeiptr((skin_matrix_count_ + model_count_ + s * limb_count_) *
+                           sizeof(glm::mat4)),
+                GLsizeiptr(limb_count_ * sizeof(glm::mat4)),
+                sweep->skin_matrices.data() + sweep->skin_offsets[s] + skin_joint_counts_[s]);
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kWeights]);
     glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(weight_count_ * sizeof(float)),
                     pose.weights.data());
@@ -359,9 +365,12 @@ bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode)
         return update(pose, mode == Mode::dqs ? Skinning::dual_quaternion : Skinning::linear);
     if (!sweep_program_ || state.limbs.size() != limb_count_ ||
         state.sections.size() != limb_count_ * kSectionsPerLimb ||
-        state.skin_offsets.size() * limb_count_ != twisted_bone_count_ ||
-        (!state.skin_offsets.empty() && state.skin_matrices.size() < limb_count_))
+        state.skin_offsets.size() != skin_joint_counts_.size())
         return false;
+    for (size_t s = 0; s < skin_joint_counts_.size(); ++s)  // each skin's twisted bones
+        if (state.skin_offsets[s] + skin_joint_counts_[s] + limb_count_ >
+            state.skin_matrices.size())
+            return false;
     // The sweep reads the skinning at the seams: skin()'s barrier orders the two kernels.
     if (!skin(pose, Skinning::linear, &state)) return false;
     if (sweep_vertex_count_ == 0) return true;

@@ -141,12 +141,17 @@ struct SweepRig {
         float centroid_x;
     };
     std::vector<RestSection> sections;
-    // Per limb, kSectionsPerLimb: twist_share (limb.h) at each entry's rest arc length, and the
-    // share of the twist that the chords through the entry span: the mesh's edges across its
-    // rest plane, and the blend with the next entry. A twisted chord passes nearer the bone than
-    // its ends, so a coarse mesh thins where its edges turn far; the table widens each entry by
-    // what keeps the mean area between chord ends turned that far (section_table.h).
-    std::vector<float> twist_shares, twist_spans;
+    // Per limb, kSectionsPerLimb: twist_share (limb.h) at each entry's rest arc length.
+    std::vector<float> twist_shares;
+    // Per limb, kSectionsPerLimb: the twist shares at the ends of the chords through each entry
+    // that turn the most: the mesh edge across its rest plane, and its blend with a neighbouring
+    // entry. A twisted chord passes nearer the bone than its ends, so a coarse mesh thins where
+    // its edges turn far; the table widens each entry by what keeps the mean area between chord
+    // ends turned that far (section_table.h).
+    struct TwistChords {
+        float edge_from, edge_to, blend_from, blend_to;
+    };
+    std::vector<TwistChords> twist_chords;
     // Per limb, its surface as the volume option measures it: the triangles whose vertices are
     // all on the limb, welded and closed (closed_surface.h), each welded vertex bound to this limb,
     // and the volume it encloses at the bind pose.
@@ -210,7 +215,8 @@ struct SweepState {
     std::vector<float> bulge;  // per limb: this frame's gain g
     // The joint matrices the sweep skins by (SweepRig::Binding::joints): per skin, from
     // skin_offsets[skin], ScenePose's for its joints and then one per limb, its lower bone's
-    // turned about the bone by LimbPose::end_twist (the lower bone's own where the skin lacks it).
+    // turned about the bone by LimbPose::end_twist (identity, never named, where the skin lacks
+    // it).
     std::vector<glm::mat4> skin_matrices;
     std::vector<uint32_t> skin_offsets;
     // Scratch for the volume option, and the bind-pose volume of each limb under the controls it

@@ -119,8 +119,9 @@ class Deformer {
     // After the node matrices, per skin, per limb: its lower bone twisted with the end joint
     // (SweepState::skin_matrices), which only kSweepInfluences name.
     size_t twisted_bone_count_ = 0;
-    std::vector<uint32_t> first_primitive_;  // per instance, its first entry in primitive_first_
-    std::vector<uint32_t> primitive_first_;  // per (instance, primitive): its first vertex
+    std::vector<uint32_t> skin_joint_counts_;  // per skin
+    std::vector<uint32_t> first_primitive_;    // per instance, its first entry in primitive_first_
+    std::vector<uint32_t> primitive_first_;    // per (instance, primitive): its first vertex
 };
 
 }  // namespace sweepskin::gpu
