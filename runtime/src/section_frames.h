@@ -155,6 +155,14 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
     *cos_x = W::select(W::less(W::mul(centered, centered), W::set1(1.0f)), W::sub(W::zero(), c), c);
 }
 
+// How much of the twist a plane of twist_share `share` turns by: none of it up to the fan's end,
+// all of it at the end joint.
+template <class W>
+Lane<W> turned_share(const SectionBasis<W>& b, Lane<W> share) {
+    return W::min(W::set1(1.0f),
+                  W::max(W::zero(), W::mul(W::sub(share, b.share_from), b.share_rate)));
+}
+
 // The planes at rest arc lengths s, one per lane, `share` their twist_share (limb.h). Up to the
 // fan the upper bone's; in the fan turned about the hinge line in proportion to the arc length;
 // past it the lower bone's, twisted about it by the share of the twist that is past the fan,
@@ -182,8 +190,7 @@ Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
     if (!W::any(past_upper)) return f;
 
     const Lane<W> fan = W::mul(W::sub(posed, b.fan_start), b.fan_rate);
-    const Lane<W> twisted =
-        W::min(W::set1(1.0f), W::max(W::zero(), W::mul(W::sub(share, b.share_from), b.share_rate)));
+    const Lane<W> twisted = turned_share<W>(b, share);
     Lane<W> c, sn;
     sin_cos<W>(pick(W::zero(), W::mul(fan, b.bend), W::mul(twisted, b.twist)), &sn, &c);
     Vec3<W> lower_origin = f.origin, lower_x = f.x, lower_y = f.y;

@@ -110,12 +110,8 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     // Exactly 1 where no chord turns, so that lanes skipped there get the same bits.
     const bool twisted = t.basis.twist != 0.0f;
     const auto twist_widening = [&](const V(&chord)[4]) {
-        const auto turned = [&](V share) {
-            return W::min(
-                one, W::max(W::zero(), W::mul(W::sub(share, basis.share_from), basis.share_rate)));
-        };
-        const V edge = W::sub(turned(chord[1]), turned(chord[0])),
-                blend = W::sub(turned(chord[3]), turned(chord[2]));
+        const V edge = W::sub(turned_share<W>(basis, chord[1]), turned_share<W>(basis, chord[0])),
+                blend = W::sub(turned_share<W>(basis, chord[3]), turned_share<W>(basis, chord[2]));
         const V phi = W::mul(W::sqrt(madd<W>(edge, edge, W::mul(blend, blend))),
                              W::set1(std::abs(t.basis.twist)));
         V sine, cosine;
