@@ -67,10 +67,11 @@ struct Io<Avx> {
     // instruction per two lanes and the halves need no joining. Two SSE transposes and their
     // join were half the shuffles of a step, in a kernel bound by them (the kernel's share of
     // mannequiny's frame against skinning's 17.3 -> 14.6 %). The same arithmetic per lane as SSE's.
-    static void rows(const SectionTransform* table, const uint32_t* section, __m256 weight,
+    static void rows(const SectionTransform* table, const uint32_t* const section[2], __m256 weight,
                      __m256 rows[4][4]) {
         const float* a[8];
-        for (int i = 0; i < 8; ++i) a[i] = &table[section[i] & ~SweepRig::kLowerBone].x.x;
+        for (int i = 0; i < 8; ++i)
+            a[i] = &table[section[i / 4][i % 4] & ~SweepRig::kLowerBone].x.x;
         const __m256 w[4] = {_mm256_permute_ps(weight, 0x00), _mm256_permute_ps(weight, 0x55),
                              _mm256_permute_ps(weight, 0xAA), _mm256_permute_ps(weight, 0xFF)};
         for (int r = 0; r < 4; ++r) {
@@ -89,27 +90,28 @@ struct Io<Avx> {
             rows[r][3] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 2, 3, 2));
         }
     }
-    static bool contacts(const SectionTransform* table, const uint32_t* section, __m256 c[4]) {
+    static bool contacts(const SectionTransform* table, const uint32_t* const section[2],
+                         __m256 c[4]) {
         __m128 lo[4] = {}, hi[4] = {};
-        const bool any_low = transposed_contacts(table, section, lo);
-        const bool any_high = transposed_contacts(table, section + 4, hi);
+        const bool any_low = transposed_contacts(table, section[0], lo);
+        const bool any_high = transposed_contacts(table, section[1], hi);
         if (!any_low && !any_high) return false;
         for (int k = 0; k < 4; ++k) c[k] = join(lo[k], hi[k]);
         return true;
     }
-    static bool lifts(const SectionTransform* table, const uint32_t* section, __m256 weight,
-                      __m256 lift[4]) {
+    static bool lifts(const SectionTransform* table, const uint32_t* const section[2],
+                      __m256 weight, __m256 lift[4]) {
         __m128 lo[4] = {}, hi[4] = {};
-        const bool any_low = transposed_lifts(table, section, low(weight), lo);
-        const bool any_high = transposed_lifts(table, section + 4, high(weight), hi);
+        const bool any_low = transposed_lifts(table, section[0], low(weight), lo);
+        const bool any_high = transposed_lifts(table, section[1], high(weight), hi);
         if (!any_low && !any_high) return false;
         for (int k = 0; k < 4; ++k) lift[k] = join(lo[k], hi[k]);
         return true;
     }
-    static void scatter(const Vec3<Avx>& s, const uint32_t* const local[2], VertexOutput out,
-                        uint32_t first, uint32_t end) {
-        scatter4(half(s, 0), local[0], out, first, end);
-        scatter4(half(s, 1), local[1], out, first, end);
+    static void scatter(const Vec3<Avx>& s, const uint32_t* const local[2], const bool packed[2],
+                        VertexOutput out, uint32_t first, uint32_t end) {
+        scatter4(half(s, 0), local[0], packed[0], out, first, end);
+        scatter4(half(s, 1), local[1], packed[1], out, first, end);
     }
     static Vec3<Avx> gather(const uint32_t* const local[2], VertexOutput out) {
         const Soa3 a = gather4(local[0], out), b = gather4(local[1], out);

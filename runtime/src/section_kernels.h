@@ -120,12 +120,19 @@ inline bool transposed_lifts(const SectionTransform* table, const uint32_t secti
     return true;
 }
 
+// Whether a block's lanes are four consecutive elements, all in [first, end). Its locals
+// increase, and only a list's last block repeats one (in its spare lanes, the last), so a span
+// of three with the last two apart has neither a gap nor a repeat.
+inline bool packed_in(const uint32_t local[4], uint32_t first, uint32_t end) {
+    return local[3] - local[0] == 3 && local[2] != local[3] && local[0] >= first && local[3] < end;
+}
+
 // Lanes of `s` to elements local[0..3] of `out`, those in [first, end) only: four consecutive
-// elements as one block (the common case: limb vertices come in runs), others one by one.
-inline void scatter4(const Soa3& s, const uint32_t local[4], VertexOutput out, uint32_t first,
-                     uint32_t end) {
-    if (local[1] == local[0] + 1 && local[2] == local[0] + 2 && local[3] == local[0] + 3 &&
-        local[0] >= first && local[3] < end) {
+// elements as one block where `packed` (packed_in; the common case: limb vertices come in runs),
+// others one by one.
+inline void scatter4(const Soa3& s, const uint32_t local[4], bool packed, VertexOutput out,
+                     uint32_t first, uint32_t end) {
+    if (packed) {
         store4(at(out, local[0]), out.stride, s);
         return;
     }
@@ -151,20 +158,22 @@ struct Io<Sse> {
     static constexpr int kBlocks = 1;
     // A field of the first block; `stride` floats on to the next block's.
     static __m128 load(const float* p, size_t /*stride*/) { return _mm_load_ps(p); }
-    static void rows(const SectionTransform* table, const uint32_t* section, __m128 weight,
+    // The lanes' sections are the blocks' (BoundBlock::section), section[k] block k's four.
+    static void rows(const SectionTransform* table, const uint32_t* const section[1], __m128 weight,
                      __m128 rows[4][4]) {
-        transposed_rows(table, section, weight, rows);
+        transposed_rows(table, section[0], weight, rows);
     }
-    static bool contacts(const SectionTransform* table, const uint32_t* section, __m128 c[4]) {
-        return transposed_contacts(table, section, c);
+    static bool contacts(const SectionTransform* table, const uint32_t* const section[1],
+                         __m128 c[4]) {
+        return transposed_contacts(table, section[0], c);
     }
-    static bool lifts(const SectionTransform* table, const uint32_t* section, __m128 weight,
-                      __m128 lift[4]) {
-        return transposed_lifts(table, section, weight, lift);
+    static bool lifts(const SectionTransform* table, const uint32_t* const section[1],
+                      __m128 weight, __m128 lift[4]) {
+        return transposed_lifts(table, section[0], weight, lift);
     }
-    static void scatter(const Soa3& s, const uint32_t* const local[1], VertexOutput out,
-                        uint32_t first, uint32_t end) {
-        scatter4(s, local[0], out, first, end);
+    static void scatter(const Soa3& s, const uint32_t* const local[1], const bool packed[1],
+                        VertexOutput out, uint32_t first, uint32_t end) {
+        scatter4(s, local[0], packed[0], out, first, end);
     }
     static Soa3 gather(const uint32_t* const local[1], VertexOutput out) {
         return gather4(local[0], out);
@@ -177,8 +186,9 @@ struct Bound {
     Vec3<W> q;
     typename W::V weight;
     Vec3<W> normal;
-    typename W::V bits;  // the sections' bits (kLowerBone: the sign bit)
-    uint32_t section[W::kLanes];
+    typename W::V bits;                       // the sections' bits (kLowerBone: the sign bit)
+    const uint32_t* section[Io<W>::kBlocks];  // each block's BoundBlock::section
+    bool shared;  // every lane's section is one entry (the one pair of sections to blend)
 };
 
 // The vertices of Io<W>::kBlocks blocks, `stride` bytes apart.
@@ -191,11 +201,17 @@ Bound<W> load_bound(const SweepRig::BoundBlock& first, size_t stride) {
     v.weight = load(first.weight);
     v.normal = {load(first.normal[0]), load(first.normal[1]), load(first.normal[2])};
     v.bits = load(reinterpret_cast<const float*>(first.section));
+    // Shared where each block's entries, kLowerBone aside, equal the first lane's.
+    const __m128i entry = _mm_set1_epi32(int(~SweepRig::kLowerBone));
+    const __m128i entry0 = _mm_and_si128(_mm_set1_epi32(int(first.section[0])), entry);
     const char* block = reinterpret_cast<const char*>(&first);
-    for (int b = 0; b < Io<W>::kBlocks; ++b)
-        for (int i = 0; i < 4; ++i)
-            v.section[4 * b + i] =
-                reinterpret_cast<const SweepRig::BoundBlock*>(block + b * stride)->section[i];
+    v.shared = true;
+    for (int b = 0; b < Io<W>::kBlocks; ++b) {
+        v.section[b] = reinterpret_cast<const SweepRig::BoundBlock*>(block + b * stride)->section;
+        const __m128i entries =
+            _mm_and_si128(_mm_load_si128(reinterpret_cast<const __m128i*>(v.section[b])), entry);
+        v.shared &= _mm_movemask_epi8(_mm_cmpeq_epi32(entries, entry0)) == 0xFFFF;
+    }
     return v;
 }
 
@@ -236,13 +252,10 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     using V = typename W::V;
     // rows[r][c]: element c of row r of the lanes' sections (transposed_rows).
     V rows[4][4];
-    const uint32_t section = v.section[0] & ~SweepRig::kLowerBone;
-    uint32_t differ = 0;
-    for (int i = 1; i < W::kLanes; ++i) differ |= v.section[i] ^ section;
-    if (differ << 1 == 0) {
+    if (v.shared) {
         // One pair of sections for all lanes (the common case: a ring of vertices): each element
         // broadcast instead of the rows transposed, the same arithmetic per lane.
-        const float* a = &table[section].x.x;
+        const float* a = &table[v.section[0][0] & ~SweepRig::kLowerBone].x.x;
         for (int r = 0; r < 4; ++r)
             for (int c = 0; c < 4; ++c) {
                 const V ea = W::set1(a[4 * r + c]), eb = W::set1(a[4 * (kRows + r) + c]);
@@ -301,9 +314,11 @@ SWEEPSKIN_FLATTEN void blend_section_blocks(const SectionTransform* table,
     for (size_t b = 0; b + kBlocks <= count; b += kBlocks) {
         const Lanes<W> l = blend(table, load_bound<W>(blocks[b], sizeof(SweepRig::BoundBlock)));
         const uint32_t* local[kBlocks];
-        for (int k = 0; k < kBlocks; ++k) local[k] = blocks[b + k].local;
-        Io<W>::scatter(l.p, local, out_positions, first, end);
-        if (out_normals.data) Io<W>::scatter(l.n, local, out_normals, first, end);
+        bool packed[kBlocks];
+        for (int k = 0; k < kBlocks; ++k)
+            local[k] = blocks[b + k].local, packed[k] = packed_in(local[k], first, end);
+        Io<W>::scatter(l.p, local, packed, out_positions, first, end);
+        if (out_normals.data) Io<W>::scatter(l.n, local, packed, out_normals, first, end);
     }
 }
 
@@ -320,22 +335,30 @@ SWEEPSKIN_FLATTEN void blend_seam_blocks(const SectionTransform* table,
     const auto load = [](const float* p) { return Io<W>::load(p, kStride / sizeof(float)); };
     for (size_t b = 0; b + kBlocks <= count; b += kBlocks) {
         const SweepRig::SeamBlock& block = blocks[b];
-        // Lanes outside the range (blocks across a job's edge) read an element inside it: the
-        // element they name may be another job's to write. Blocks with no lane inside are left.
-        const auto in_range = [first, end](uint32_t i) { return i >= first && i < end; };
-        bool any = false;
-        uint32_t some = 0;
-        for (int k = 0; k < kBlocks; ++k)
-            for (uint32_t i : blocks[b + k].bound.local)
-                if (in_range(i)) any = true, some = i;
-        if (!any) continue;
-        uint32_t inside[kBlocks][4];
         const uint32_t* local[kBlocks];
         const uint32_t* inside_local[kBlocks];
+        bool packed[kBlocks];
         for (int k = 0; k < kBlocks; ++k) {
-            const uint32_t* l = blocks[b + k].bound.local;
-            for (int i = 0; i < 4; ++i) inside[k][i] = in_range(l[i]) ? l[i] : some;
-            local[k] = l, inside_local[k] = inside[k];
+            local[k] = inside_local[k] = blocks[b + k].bound.local;
+            packed[k] = packed_in(local[k], first, end);
+        }
+        // Lanes outside the range (blocks across a job's edge) read an element inside it: the
+        // element they name may be another job's to write. Blocks with no lane inside are left.
+        // Locals increase across a list's blocks, so its ends tell whether all are inside.
+        uint32_t inside[kBlocks][4];
+        if (local[0][0] < first || local[kBlocks - 1][3] >= end) {
+            const auto in_range = [first, end](uint32_t i) { return i >= first && i < end; };
+            bool any = false;
+            uint32_t some = 0;
+            for (int k = 0; k < kBlocks; ++k)
+                for (int i = 0; i < 4; ++i)
+                    if (in_range(local[k][i])) any = true, some = local[k][i];
+            if (!any) continue;
+            for (int k = 0; k < kBlocks; ++k) {
+                for (int i = 0; i < 4; ++i)
+                    inside[k][i] = in_range(local[k][i]) ? local[k][i] : some;
+                inside_local[k] = inside[k];
+            }
         }
         const Lanes<W> l = blend(table, load_bound<W>(block.bound, kStride));
         const V w = load(block.seam);
@@ -355,11 +378,11 @@ SWEEPSKIN_FLATTEN void blend_seam_blocks(const SectionTransform* table,
                                        1e-6f, zero);
         const Vec3<W> p = plus(
             center, plus(scaled(axis, lerp<W>(a0, a1, w)), scaled(around, lerp<W>(r0, r1, w))));
-        Io<W>::scatter(p, local, out_positions, first, end);
+        Io<W>::scatter(p, local, packed, out_positions, first, end);
         if (out_normals.data)
             Io<W>::scatter(
                 unit_or(lerp(Io<W>::gather(inside_local, out_normals), l.n, w), 1e-20f, l.n), local,
-                out_normals, first, end);
+                packed, out_normals, first, end);
     }
 }
 
