@@ -51,6 +51,15 @@ inline __m128 high(__m256 v) {
 inline Soa3 half(const Vec3<Avx>& v, int h) {
     return h == 0 ? Soa3{low(v.x), low(v.y), low(v.z)} : Soa3{high(v.x), high(v.y), high(v.z)};
 }
+// out[c] element i = in[i] element c, within each half.
+inline void transpose_halves(const __m256 (&in)[4], __m256 (&out)[4]) {
+    const __m256 t0 = _mm256_unpacklo_ps(in[0], in[1]), t1 = _mm256_unpacklo_ps(in[2], in[3]);
+    const __m256 t2 = _mm256_unpackhi_ps(in[0], in[1]), t3 = _mm256_unpackhi_ps(in[2], in[3]);
+    out[0] = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0));
+    out[1] = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2));
+    out[2] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0));
+    out[3] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 2, 3, 2));
+}
 
 }  // namespace
 
@@ -82,12 +91,7 @@ struct Io<Avx> {
                                        _mm_loadu_ps(a[i + 4] + 4 * (kRows + r)));
                 v[i] = madd<Avx>(w[i], _mm256_sub_ps(rb, ra), ra);
             }
-            const __m256 t0 = _mm256_unpacklo_ps(v[0], v[1]), t1 = _mm256_unpacklo_ps(v[2], v[3]);
-            const __m256 t2 = _mm256_unpackhi_ps(v[0], v[1]), t3 = _mm256_unpackhi_ps(v[2], v[3]);
-            rows[r][0] = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0));
-            rows[r][1] = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2));
-            rows[r][2] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0));
-            rows[r][3] = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 2, 3, 2));
+            transpose_halves(v, rows[r]);
         }
     }
     static bool contacts(const SectionTransform* table, const uint32_t* const section[2],
@@ -119,16 +123,25 @@ struct Io<Avx> {
     }
 };
 
+// Records i and i + 4 share a register (one per half), so that a 4 x 4 transpose within the halves
+// turns eight records into four registers of fields and back: one shuffle per two records where
+// SSE's transposes of each half and their joins took three.
 template <>
 struct Records<Avx> {
     static void load(const float* p, __m256 (&row)[4]) {
-        __m128 lo[4], hi[4];
-        Records<Sse>::load(p, lo), Records<Sse>::load(p + 16, hi);
-        for (int f = 0; f < 4; ++f) row[f] = join(lo[f], hi[f]);
+        __m256 r[4];
+        for (int i = 0; i < 4; ++i)
+            r[i] = join(_mm_loadu_ps(p + 4 * i), _mm_loadu_ps(p + 16 + 4 * i));
+        transpose_halves(r, row);
     }
     static void store(__m256 a, __m256 b, __m256 c, __m256 d, float* p, size_t stride) {
-        Records<Sse>::store(low(a), low(b), low(c), low(d), p, stride);
-        Records<Sse>::store(high(a), high(b), high(c), high(d), p + 4 * stride, stride);
+        const __m256 fields[4] = {a, b, c, d};
+        __m256 r[4];
+        transpose_halves(fields, r);
+        for (int i = 0; i < 4; ++i) {
+            _mm_storeu_ps(p + i * stride, low(r[i]));
+            _mm_storeu_ps(p + (4 + i) * stride, high(r[i]));
+        }
     }
 };
 
