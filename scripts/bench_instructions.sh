@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Per-frame instruction counts of one mannequiny frame under linear blend skinning and under the
+# Per-frame instruction counts of one character's frame under linear blend skinning and under the
 # sweep, by part, from Valgrind's callgrind: unlike times on a shared machine they do not move
 # from run to run, so they show what a change to the kernels costs or saves before a benchmark
 # can. Each mode runs its one-character benchmark with 1 and with 11 repetitions (one frame
@@ -7,12 +7,22 @@
 # are not time: the sweep's divides and square roots take longer per instruction than skinning's
 # multiply-adds, so scripts/bench_table.sh stays the measure of speed. Needs a build and
 # valgrind (apt-get install valgrind).
+# Usage: scripts/bench_instructions.sh [Mannequiny|Synthetic]  (default Mannequiny; Synthetic is
+# the benchmark's limb-only humanoid)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || {
   echo "bench_instructions.sh needs valgrind (apt-get install valgrind)." >&2
   exit 1
 }
+character=${1:-Mannequiny}
+case "$character" in
+  Mannequiny | Synthetic) ;;
+  *)
+    echo "bench_instructions.sh: unknown character '$character' (Mannequiny or Synthetic)." >&2
+    exit 1
+    ;;
+esac
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -26,7 +36,7 @@ parts=(
 )
 count() {  # mode repetitions -> "total part1 part2 ..." instructions
   valgrind --tool=callgrind --callgrind-out-file="$work/$1.$2" build/bench/sweepskin_bench \
-    --benchmark_filter="BM_MannequinyCrowd_$1/1\$" --benchmark_min_time=0.000001 \
+    --benchmark_filter="BM_${character}Crowd_$1/1\$" --benchmark_min_time=0.000001 \
     --benchmark_repetitions="$2" >/dev/null 2>&1
   # The frame: all that the crowd's per-frame task runs (inclusive), then each part's own.
   callgrind_annotate --inclusive=yes --threshold=100 "$work/$1.$2" |
@@ -41,7 +51,7 @@ count() {  # mode repetitions -> "total part1 part2 ..." instructions
     }
     END { for (i = 1; i <= n; i++) printf " %d", sum[i]; print "" }'
 }
-echo "| per mannequiny frame (10,366 vertices) | LBS | sweep (× LBS) |"
+echo "| per $character frame | LBS | sweep (× LBS) |"
 echo "|---|---|---|"
 read -r -a lbs_1 <<<"$(count LinearBlend 1)"
 read -r -a lbs_11 <<<"$(count LinearBlend 11)"
