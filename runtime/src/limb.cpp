@@ -103,14 +103,15 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
                            perpendicular_unit(glm::vec3(1, 0, 0), p.dir[0], glm::vec3(0, 0, 1)));
 
     const float c = std::clamp(glm::dot(p.dir[0], p.dir[1]), -1.0f, 1.0f);
-    p.bend_angle = std::min(std::acos(c), kMaxBend);
+    const float angle = std::acos(c);
+    p.bend_angle = std::min(angle, kMaxBend);
     const glm::vec3 axis = glm::cross(p.dir[0], p.dir[1]);
     const float axis_len = glm::length(axis);
     // Swing: the shortest rotation taking the upper bone's direction to the lower one's.
     glm::quat swing(1, 0, 0, 0);
     if (p.bend_angle > kStraight && axis_len > 1e-7f) {
         p.bend_axis = axis / axis_len;
-        swing = glm::angleAxis(std::acos(c), p.bend_axis);
+        swing = glm::angleAxis(angle, p.bend_axis);
         const float scale =
             0.5f * (p.length[0] / limb.rest_length[0] + p.length[1] / limb.rest_length[1]);
         // The fan must fit on the bones: at acute bends the hinge moves in toward the joint
