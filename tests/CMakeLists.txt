@@ -7,7 +7,7 @@ function(sweepskin_add_test name)
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE SWEEPSKIN_TEST_DATA="${SWEEPSKIN_TEST_DATA}")
   sweepskin_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 
 # Characters built in code, shared by the baker and runtime tests.
