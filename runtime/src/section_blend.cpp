@@ -154,16 +154,28 @@ template <class Block>
 using Kernel = void (*)(const SectionTransform*, const Block*, size_t, uint32_t, uint32_t,
                         VertexOutput, VertexOutput);
 
-// Pairs of blocks eight lanes wide where the CPU has AVX, the rest (or all) four lanes wide.
+inline const uint32_t* locals(const SweepRig::BoundBlock& b) {
+    return b.local;
+}
+inline const uint32_t* locals(const SweepRig::SeamBlock& b) {
+    return b.bound.local;
+}
+
+// Pairs of blocks eight lanes wide where the CPU has AVX, else four lanes wide. An odd last block
+// pairs with the one before it, all of whose lanes the range then leaves out (locals increase
+// along a list), so that a frame runs no four-lane kernel: another copy of the kernel's code in
+// the instruction cache, which the skinning and the two kernels of a primitive overflow.
 template <class Block>
 void run_blocks(Kernel<Block> pairs_avx, Kernel<Block> blocks_sse, const SectionTransform* table,
                 const Block* blocks, size_t count, uint32_t first, uint32_t end,
                 VertexOutput out_positions, VertexOutput out_normals) {
 #if defined(SWEEPSKIN_AVX_KERNELS)
-    if (wide) {
-        const size_t pairs = count / 2;
-        pairs_avx(table, blocks, pairs, first, end, out_positions, out_normals);
-        blocks += 2 * pairs, count -= 2 * pairs;
+    if (wide && count > 1) {
+        pairs_avx(table, blocks, count / 2, first, end, out_positions, out_normals);
+        if (count % 2 == 1)
+            pairs_avx(table, blocks + count - 2, 1, std::max(first, locals(blocks[count - 1])[0]),
+                      end, out_positions, out_normals);
+        return;
     }
 #else
     (void)pairs_avx;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -101,6 +102,56 @@ TEST(SectionKernels, EightAndFourLanesGiveTheSameBits) {
 }
 
 // The section table (section_table.h) too: its entries, controls and volume bulge included.
+// At eight lanes an odd number of blocks runs its last block paired with the one before it,
+// whose lanes the range then leaves out (section_blend.cpp): every element gets the bits four
+// lanes give it, those outside [first, end) untouched, for runs of 1, 3 and 5 blocks whose range
+// starts at the first vertex, inside the last block, or past the end of the run.
+TEST(SectionKernels, OddBlockCountsGiveTheSameBitsAtEightLanes) {
+    const Posed p = posed_character();
+    detail::set_kernel_lanes(8);
+    if (detail::kernel_lanes() != 8) GTEST_SKIP() << "this CPU has no AVX: only four lanes run";
+    const SectionTransform* table = p.state.sections.data();
+    size_t runs = 0;
+    for (const SweepRig::Binding& b : p.rig.primitives) {
+        if (b.swept.size() < 6 || b.seams.size() < 6) continue;
+        uint32_t n = 0;
+        for (const auto& block : b.swept) n = std::max(n, block.local[3] + 1);
+        for (const auto& block : b.seams) n = std::max(n, block.bound.local[3] + 1);
+        for (size_t count : {1, 3, 5}) {
+            const uint32_t last_swept = b.swept[count - 1].local[1],
+                           last_seam = b.seams[count - 1].bound.local[1];
+            for (uint32_t first : {0u, std::min(last_swept, last_seam), n}) {
+                // What the skinning left: distinct, the same for both widths.
+                const auto run = [&](int lanes) {
+                    Output o;
+                    o.positions.resize(n), o.normals.resize(n);
+                    for (uint32_t v = 0; v < n; ++v)
+                        o.positions[v] = glm::vec3(0.01f * float(v), 0.5f, -0.25f),
+                        o.normals[v] = glm::normalize(glm::vec3(1.0f, 0.001f * float(v), 0.0f));
+                    detail::set_kernel_lanes(lanes);
+                    detail::blend_sections(table, b.swept.data(), count, first, n,
+                                           {&o.positions[0].x}, {&o.normals[0].x});
+                    detail::blend_seams(table, b.seams.data(), count, first, n, {&o.positions[0].x},
+                                        {&o.normals[0].x});
+                    detail::set_kernel_lanes(8);
+                    return o;
+                };
+                const Output wide = run(8), narrow = run(4);
+                ASSERT_EQ(std::memcmp(wide.positions.data(), narrow.positions.data(),
+                                      n * sizeof(glm::vec3)),
+                          0)
+                    << count << " blocks from " << first;
+                ASSERT_EQ(
+                    std::memcmp(wide.normals.data(), narrow.normals.data(), n * sizeof(glm::vec3)),
+                    0)
+                    << count << " blocks from " << first;
+                ++runs;
+            }
+        }
+    }
+    EXPECT_GT(runs, 0u) << "no primitive has six swept and six seam blocks";
+}
+
 TEST(SectionKernels, TableGetsTheSameBitsAtEveryWidth) {
     Posed p = posed_character();
     // A fresh state per width, so that each computes its bind-pose volume target too.
