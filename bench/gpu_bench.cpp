@@ -65,8 +65,9 @@ std::vector<GpuCharacter>* crowd(const BakedCharacter& a, size_t count, std::str
         sweepskin::sample(*a.walk, a.walk->start + a.walk->duration * phase, c.pose.locals,
                           c.pose.weights);
         sweepskin::update_matrices(scene, c.pose);
+        sweepskin::SweepShape shape = sweepskin::make_sweep_shape(a.asset);
         c.state = sweepskin::make_sweep_state(a.asset);
-        sweepskin::update_sweep(a.asset, a.rig, c.pose, c.state);
+        sweepskin::update_sweep(a.asset, a.rig, c.pose, shape, c.state);
         characters.push_back(std::move(c));
     }
     return &characters;

@@ -43,10 +43,14 @@ const Asset* synthetic() {
 }
 #endif
 
-// One character's per-frame state and output buffers (all its primitives, one after another).
+// One character's pose, sweep shape and output buffers (all its primitives, one after another).
+// Its posed limbs last one frame, so the sweep deforms the crowd through one SweepState per
+// thread, as an engine would: each character's own table would go out to memory and back every
+// frame (25 KB against the outputs' 97 KB a synthetic character: its 250-character crowd's median
+// frame took 1.11 x LBS's with a state per character, 1.02 x with one per thread).
 struct Character {
     sweepskin::ScenePose pose;
-    sweepskin::SweepState state;
+    sweepskin::SweepShape shape;
     std::vector<glm::vec3> scratch_p, scratch_n, positions, normals;
     float time = 0.0f;
 };
@@ -62,7 +66,7 @@ std::vector<Character> make_crowd(const Asset& a, size_t count, Mode mode) {
         c.pose = sweepskin::make_pose(a.asset.scene);
         // Only dual quaternion skinning pays for converting the joints.
         c.pose.dual_quaternions = mode == Mode::dual_quaternion;
-        c.state = sweepskin::make_sweep_state(a.asset);
+        c.shape = sweepskin::make_sweep_shape(a.asset);
         c.scratch_p.resize(largest), c.scratch_n.resize(largest);
         c.positions.resize(a.vertices), c.normals.resize(a.vertices);
         c.time = a.walk ? a.walk->start + a.walk->duration * float(i) / float(count)  // out of step
@@ -71,7 +75,7 @@ std::vector<Character> make_crowd(const Asset& a, size_t count, Mode mode) {
     return crowd;
 }
 
-void frame(const Asset& a, Character& c, Mode mode) {
+void frame(const Asset& a, Character& c, Mode mode, sweepskin::SweepState& sweep) {
     const sweepskin::Scene& scene = a.asset.scene;
     if (a.walk) {
         sweepskin::sample(*a.walk, c.time, c.pose.locals, c.pose.weights);
@@ -83,14 +87,14 @@ void frame(const Asset& a, Character& c, Mode mode) {
                 glm::angleAxis(glm::radians(degrees), glm::vec3(0.0f, 0.0f, 1.0f));
     }
     sweepskin::update_matrices(scene, c.pose);
-    if (mode == Mode::sweep) sweepskin::update_sweep(a.asset, a.rig, c.pose, c.state);
+    if (mode == Mode::sweep) sweepskin::update_sweep(a.asset, a.rig, c.pose, c.shape, sweep);
     size_t first = 0;
     for (size_t i = 0; i < scene.instances.size(); ++i)
         for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
             const size_t n = scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
             const sweepskin::VertexOutput op{&c.positions[first].x}, on{&c.normals[first].x};
             if (mode == Mode::sweep)
-                sweepskin::deform_primitive_sweep(a.asset, a.rig, c.pose, c.state, i, p, op, on);
+                sweepskin::deform_primitive_sweep(a.asset, a.rig, c.pose, sweep, i, p, op, on);
             else
                 sweepskin::deform_primitive(
                     scene, c.pose, i, p, {c.scratch_p.data(), n}, {c.scratch_n.data(), n}, op, on,
@@ -113,8 +117,9 @@ void crowd_frames(benchmark::State& state, const Asset* a, Mode mode, bool all_t
             ? std::max(1u, std::min(std::thread::hardware_concurrency(), unsigned(crowd.size())))
             : 1u;
     FramePool pool(threads);
+    std::vector<sweepskin::SweepState> sweeps(threads, sweepskin::make_sweep_state(a->asset));
     const std::function<void(unsigned)> task = [&](unsigned t) {
-        for (size_t i = t; i < crowd.size(); i += threads) frame(*a, crowd[i], mode);
+        for (size_t i = t; i < crowd.size(); i += threads) frame(*a, crowd[i], mode, sweeps[t]);
     };
     for (auto _ : state) {
         pool.run(task);
@@ -135,13 +140,14 @@ void section_tables(benchmark::State& state, const Asset* a) {
         return;
     }
     Character c = make_crowd(*a, 1, Mode::sweep)[0];
-    frame(*a, c, Mode::sweep);
+    sweepskin::SweepState sweep = sweepskin::make_sweep_state(a->asset);
+    frame(*a, c, Mode::sweep, sweep);
     for (auto _ : state) {
-        sweepskin::update_sweep(a->asset, a->rig, c.pose, c.state);
-        benchmark::DoNotOptimize(c.state.sections.data());
+        sweepskin::update_sweep(a->asset, a->rig, c.pose, c.shape, sweep);
+        benchmark::DoNotOptimize(sweep.sections.data());
         benchmark::ClobberMemory();
     }
-    state.counters["sections"] = double(c.state.sections.size());
+    state.counters["sections"] = double(sweep.sections.size());
 }
 
 // BM_<character>Crowd[AllThreads]_<deformer>/<characters>, registered for every character,

@@ -631,11 +631,19 @@ void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const S
     }
 }
 
+SweepShape make_sweep_shape(const SweepAsset& asset) {
+    SweepShape shape;
+    shape.controls.resize(asset.limbs.size());
+    shape.target_volume.assign(asset.limbs.size(), 0.0);
+    // NaN scale: no target computed yet.
+    shape.target_controls.assign(asset.limbs.size(), {std::nanf(""), 1.0f, 1.0f, 0.0f});
+    return shape;
+}
+
 SweepState make_sweep_state(const SweepAsset& asset) {
     SweepState state;
     state.limbs.resize(asset.limbs.size());
     state.sections.resize(asset.limbs.size() * kSectionsPerLimb);
-    state.controls.resize(asset.limbs.size());
     state.bulge.assign(asset.limbs.size(), 0.0f);
     for (const Skin& skin : asset.scene.skins) {
         state.skin_offsets.push_back(uint32_t(state.skin_matrices.size()));
@@ -645,9 +653,6 @@ SweepState make_sweep_state(const SweepAsset& asset) {
     size_t largest = 0;
     for (const Limb& limb : asset.limbs) largest = std::max(largest, limb.vertices.size());
     state.volume_positions.resize(largest), state.volume_motions.resize(largest);
-    state.target_volume.assign(asset.limbs.size(), 0.0);
-    // NaN scale: no target computed yet.
-    state.target_controls.assign(asset.limbs.size(), {std::nanf(""), 1.0f, 1.0f, 0.0f});
     return state;
 }
 
@@ -756,14 +761,20 @@ void update_skin_matrices(const SweepAsset& asset, const SweepRig& rig, const Sc
 }  // namespace
 
 void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
-                  SweepState& state) {
-    for (size_t l = 0; l < asset.limbs.size(); ++l) {
+                  SweepShape& shape, SweepState& state) {
+    const size_t limbs = asset.limbs.size();
+    if (shape.controls.size() != limbs || shape.target_controls.size() != limbs ||
+        shape.target_volume.size() != limbs || state.limbs.size() != limbs ||
+        state.bulge.size() != limbs || state.sections.size() != limbs * kSectionsPerLimb ||
+        rig.sections.size() != limbs * kSectionsPerLimb)
+        return;  // made for another asset
+    for (size_t l = 0; l < limbs; ++l) {
         const Limb& limb = asset.limbs[l];
         glm::mat4 models[3], bind[3];
         for (int j = 0; j < 3; ++j)
             models[j] = pose.models[limb.joints[j]], bind[j] = rig.bind_models[limb.joints[j]];
         const LimbPose& lp = state.limbs[l] = pose_limb(limb, models, bind);
-        const LimbControls& controls = state.controls[l];
+        const LimbControls& controls = shape.controls[l];
         const SweepRig::RestSection* rest = &rig.sections[l * kSectionsPerLimb];
         SectionTransform* table = &state.sections[l * kSectionsPerLimb];
         // The gain-1 table below differs from this one only in its bulge.
@@ -771,17 +782,17 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         detail::fill_table(inputs, rest, table);
         state.bulge[l] = 0.0f;
         const SweepRig::LimbSurface& surface = rig.surfaces[l];
-        if (!state.keep_volume || lp.fan_half_length <= 0.0f || surface.vertices.empty() ||
+        if (!shape.keep_volume || lp.fan_half_length <= 0.0f || surface.vertices.empty() ||
             state.volume_positions.size() < surface.vertices.size())
             continue;
-        if (!same(controls, state.target_controls[l])) {  // the bind pose with these controls
+        if (!same(controls, shape.target_controls[l])) {  // the bind pose with these controls
             SectionTransform at_bind[kSectionsPerLimb];
             fill_sections(limb, rig.rest_limbs[l], controls, rig, l, at_bind);
             surface_points(surface, at_bind, nullptr, rig.bind_skin_matrices.data(),
                            pose.skin_offsets, state.volume_positions.data(), nullptr);
-            state.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
+            shape.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
                                                      rig.rest_limbs[l].joint[1])[0];
-            state.target_controls[l] = controls;
+            shape.target_controls[l] = controls;
         }
         SectionTransform bulged[kSectionsPerLimb];
         inputs.bulge = 1.0f;
@@ -793,7 +804,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             motions(state.volume_motions.data(), surface.vertices.size());
         state.bulge[l] =
             solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
-                       state.target_volume[l]);
+                       shape.target_volume[l]);
         // A section is linear in the gain (its axes, origin and stretch), so the gain-g table
         // lies on the line through the gain-0 and gain-1 tables: no third fill.
         const float g = state.bulge[l];

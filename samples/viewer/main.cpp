@@ -184,7 +184,7 @@ class Viewer {
                               playing_ ? "playing" : "paused", mode_name(posed_->mode()),
                               posed_->backend() == cli::Backend::gpu ? "GPU" : "CPU");
         if (!character_.asset.limbs.empty() && n > 0 && size_t(n) < sizeof status_) {
-            const LimbControls& c = posed_->state().controls[limb_];
+            const LimbControls& c = posed_->shape().controls[limb_];
             n += std::snprintf(status_ + n, sizeof status_ - size_t(n),
                                "   %s: scale %.1f muscle %.1f twist %.0f",
                                character_.asset.limbs[limb_].name.c_str(), double(c.scale),
@@ -201,11 +201,11 @@ class Viewer {
         options.backend = to_gpu ? "gpu" : "cpu";
         options.mode = mode_name(posed_->mode());
         options.clip.clear();
-        const std::vector<LimbControls> controls = posed_->state().controls;
+        const std::vector<LimbControls> controls = posed_->shape().controls;
         const int32_t clip = posed_->clip();
         const auto motions = posed_->extra_motions;
         make_posed(options);
-        posed_->state().controls = controls;
+        posed_->shape().controls = controls;
         posed_->set_clip(clip);
         posed_->extra_motions = motions;
     }
@@ -227,7 +227,7 @@ class Viewer {
     void handle_key(int key) {
         const Scene& scene = character_.asset.scene;
         LimbControls* controls =
-            character_.asset.limbs.empty() ? nullptr : &posed_->state().controls[limb_];
+            character_.asset.limbs.empty() ? nullptr : &posed_->shape().controls[limb_];
         const auto need_limbs = [&] {
             if (!controls || !character_.baked)
                 throw CommandError("shape controls act on sweep limbs: open a baked .sweep asset");

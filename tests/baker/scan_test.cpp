@@ -420,8 +420,9 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     ScenePose pose = make_pose(asset.scene);
     set_bind_pose(asset.scene, pose);
     update_matrices(asset.scene, pose);
+    SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
-    update_sweep(asset, rig, pose, state);
+    update_sweep(asset, rig, pose, shape, state);
     const size_t n = prims[1].positions.size();
     std::vector<glm::vec3> p(n), nn(n);
     ASSERT_TRUE(deform_primitive_sweep(asset, rig, pose, state, 0, 1, {&p[0].x}, {&nn[0].x}));

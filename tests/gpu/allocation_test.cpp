@@ -58,8 +58,9 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
     const SweepRig rig = make_sweep_rig(asset);
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
+    SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
-    state.keep_volume = true;
+    shape.keep_volume = true;
     ScenePose pose = make_pose(asset.scene);
     pose.dual_quaternions = true;
     set_bind_pose(asset.scene, pose);
@@ -79,7 +80,7 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
         pose.locals[elbow].rotation =
             glm::angleAxis(0.15f * float(frame), glm::vec3(0, 0, 1)) * pose.locals[elbow].rotation;
         update_matrices(asset.scene, pose);
-        update_sweep(asset, rig, pose, state);
+        update_sweep(asset, rig, pose, shape, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::lbs));
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));

@@ -199,12 +199,13 @@ TEST_P(GpuDeformer, MatchesTheCpuBackend) {
     const SweepRig rig = make_sweep_rig(asset);
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
+    SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
     Difference asset_lbs, asset_dqs, sweep, controlled;
     for (const ScenePose& pose : poses) {
-        state.keep_volume = false;
-        for (LimbControls& c : state.controls) c = LimbControls();
-        update_sweep(asset, rig, pose, state);
+        shape.keep_volume = false;
+        for (LimbControls& c : shape.controls) c = LimbControls();
+        update_sweep(asset, rig, pose, shape, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::lbs));
         asset_lbs.include(
             compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), deformer, height));
@@ -215,10 +216,10 @@ TEST_P(GpuDeformer, MatchesTheCpuBackend) {
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
         sweep.include(compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height));
 
-        state.keep_volume = true;
-        for (size_t l = 0; l < state.controls.size(); ++l)
-            state.controls[l] = {1.1f + 0.05f * float(l), 1.0f, 0.9f, 0.3f};
-        update_sweep(asset, rig, pose, state);
+        shape.keep_volume = true;
+        for (size_t l = 0; l < shape.controls.size(); ++l)
+            shape.controls[l] = {1.1f + 0.05f * float(l), 1.0f, 0.9f, 0.3f};
+        update_sweep(asset, rig, pose, shape, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
         controlled.include(compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height));
     }
@@ -258,8 +259,9 @@ TEST(GpuDeformerContract, RejectsPosesOfAnotherScene) {
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
     ScenePose pose = make_pose(scene);
     update_matrices(scene, pose);
+    SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
-    update_sweep(asset, rig, pose, state);
+    update_sweep(asset, rig, pose, shape, state);
     EXPECT_FALSE(skinning.update(pose, state, gpu::Mode::sweep));  // made without a rig
     EXPECT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
     state.limbs.pop_back();
@@ -319,9 +321,10 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
     const std::vector<float> weights = {1.0f, 0.5f, 0.0f};
     ASSERT_TRUE(set_detail(asset, rig, 0, weights, &error)) << error;
     ASSERT_TRUE(deformer.update_rig(rig, &error)) << error;
+    SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
     const ScenePose pose = test_poses(scene, &asset).back();
-    update_sweep(asset, rig, pose, state);
+    update_sweep(asset, rig, pose, shape, state);
     ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
     const Difference d =
         compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, asset.height);

@@ -28,13 +28,14 @@ struct Character {
     SweepAsset asset;
     SweepRig rig;
     ScenePose pose;
+    SweepShape shape;
     SweepState state;
 
     void pose_at(float time) {
         set_rest_pose(asset.scene, pose);
         sample(asset.scene.clips[0], time, pose.locals, pose.weights);
         update_matrices(asset.scene, pose);
-        update_sweep(asset, rig, pose, state);
+        update_sweep(asset, rig, pose, shape, state);
     }
     // Every vertex through the CPU backend, 6 floats each (the Deformer layout).
     std::vector<float> cpu_vertices() const {
@@ -64,6 +65,7 @@ const Character& mannequiny() {
         EXPECT_TRUE(baker::bake(scene, {}, &m.asset, &report, &error)) << error;
         m.rig = make_sweep_rig(m.asset);
         m.pose = make_pose(m.asset.scene);
+        m.shape = make_sweep_shape(m.asset);
         m.state = make_sweep_state(m.asset);
         return m;
     }();

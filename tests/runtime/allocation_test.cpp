@@ -103,8 +103,9 @@ TEST(Allocation, SweepFrameDoesNotAllocate) {
     std::string error;
     ASSERT_TRUE(baker::bake(testing::make_character(), {}, &asset, &report, &error)) << error;
     const SweepRig rig = make_sweep_rig(asset);
+    SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
-    state.keep_volume = true;
+    shape.keep_volume = true;
     ScenePose pose = make_pose(asset.scene);
     const size_t n = asset.scene.meshes[0].primitives[0].positions.size();
     std::vector<glm::vec3> out_p(n), out_n(n);
@@ -117,7 +118,7 @@ TEST(Allocation, SweepFrameDoesNotAllocate) {
         pose.locals[elbow].rotation =
             glm::angleAxis(0.15f * float(frame), glm::vec3(0, 0, 1)) * pose.locals[elbow].rotation;
         update_matrices(asset.scene, pose);
-        update_sweep(asset, rig, pose, state);
+        update_sweep(asset, rig, pose, shape, state);
         ASSERT_TRUE(
             deform_primitive_sweep(asset, rig, pose, state, 0, 0, {&out_p[0].x}, {&out_n[0].x}));
     }

@@ -24,6 +24,7 @@ struct Posed {
     SweepAsset asset;
     SweepRig rig;
     ScenePose pose;
+    SweepShape shape;
     SweepState state;
 };
 
@@ -46,10 +47,11 @@ Posed posed_character() {
     rotate("lowerarm.r", glm::vec3(0, 0, 1), -165.0f);
     rotate("hand.l", glm::vec3(1, 0, 0), 120.0f);
     update_matrices(scene, p.pose);
+    p.shape = make_sweep_shape(p.asset);
     p.state = make_sweep_state(p.asset);
-    p.state.keep_volume = true;
-    p.state.controls[1] = {1.2f, 1.0f, 0.9f, 0.3f};
-    update_sweep(p.asset, p.rig, p.pose, p.state);
+    p.shape.keep_volume = true;
+    p.shape.controls[1] = {1.2f, 1.0f, 0.9f, 0.3f};
+    update_sweep(p.asset, p.rig, p.pose, p.shape, p.state);
     return p;
 }
 
@@ -154,13 +156,14 @@ TEST(SectionKernels, OddBlockCountsGiveTheSameBitsAtEightLanes) {
 
 TEST(SectionKernels, TableGetsTheSameBitsAtEveryWidth) {
     Posed p = posed_character();
-    // A fresh state per width, so that each computes its bind-pose volume target too.
+    // A fresh shape per width, so that each computes its bind-pose volume target too.
     const auto table = [&](int lanes) {
         detail::set_kernel_lanes(lanes);
+        SweepShape shape = make_sweep_shape(p.asset);
         SweepState state = make_sweep_state(p.asset);
-        state.keep_volume = true;
-        state.controls = p.state.controls;
-        update_sweep(p.asset, p.rig, p.pose, state);
+        shape.keep_volume = true;
+        shape.controls = p.shape.controls;
+        update_sweep(p.asset, p.rig, p.pose, shape, state);
         bool bulged = false;
         for (float g : state.bulge) bulged |= g > 0.0f;
         EXPECT_TRUE(bulged);

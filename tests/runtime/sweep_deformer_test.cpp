@@ -61,13 +61,14 @@ Frame deform(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose
 
 struct Posed {
     ScenePose pose;
+    SweepShape shape;
     SweepState state;
 };
 
 Posed bind_pose(const SweepAsset& asset, const SweepRig& rig) {
-    Posed p{make_pose(asset.scene), make_sweep_state(asset)};
+    Posed p{make_pose(asset.scene), make_sweep_shape(asset), make_sweep_state(asset)};
     set_bind_pose(asset.scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     return p;
 }
 
@@ -151,7 +152,7 @@ TEST(SweepDeformer, TwistedForearmKeepsItsCrossSection) {
     const std::vector<float> rest = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), 179.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     EXPECT_NEAR(std::abs(p.state.limbs[0].twist), glm::radians(179.0f), 1e-3f);
     const std::vector<float> twisted =
         radii(deform(asset, rig, p.pose, &p.state), forearm(scene, p.pose), ids);
@@ -166,7 +167,7 @@ TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
         Posed p = bind_pose(asset, rig);
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
         update_matrices(scene, p.pose);
-        update_sweep(asset, rig, p.pose, p.state);
+        update_sweep(asset, rig, p.pose, p.shape, p.state);
         EXPECT_NEAR(p.state.limbs[0].bend_angle, glm::radians(degrees), 1e-3f);
         const Frame f = deform(asset, rig, p.pose, &p.state);
         for (const glm::vec3& v : f.positions) ASSERT_TRUE(std::isfinite(v.x + v.y + v.z));
@@ -196,7 +197,7 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
         rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), degrees);
         update_matrices(scene, p.pose);
-        update_sweep(asset, rig, p.pose, p.state);
+        update_sweep(asset, rig, p.pose, p.shape, p.state);
         TriangleMesh posed, sweep;
         tessellate_posed_base(asset, rig, p.state, 0, 48, 16, posed);
         tessellate_surface(asset.limbs[0], p.state.limbs[0], nullptr, 48, 16, sweep);
@@ -247,7 +248,7 @@ TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
     const Frame rest = deform(asset, rig, p.pose, &p.state);
     rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), 179.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     const Frame twisted = deform(asset, rig, p.pose, &p.state);
     const Forearm arm = forearm(scene, p.pose);
     float least_turn = 180.0f;
@@ -287,7 +288,7 @@ TEST(SweepDeformer, TwistedWristKeepsTheHandsBlendedRing) {
         glm::normalize(glm::inverse(glm::mat3(p.pose.models[hand])) * rest_arm.axis);
     rotate_joint(scene, p, "Hand.L", local_axis, 180.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     EXPECT_NEAR(std::abs(p.state.limbs[0].end_twist), glm::radians(180.0f), 1e-3f);
     const Frame swept = deform(asset, rig, p.pose, &p.state),
                 skinned = deform(asset, rig, p.pose, nullptr);
@@ -324,6 +325,40 @@ TEST(SweepDeformer, TwistedWristKeepsTheHandsBlendedRing) {
     EXPECT_GT(least_sweep, 0.95f);
 }
 
+// A SweepState lasts one frame: two characters, posed and shaped apart (one volume-keeping and
+// fatter, with a bent elbow; one bent at the knee), deformed in turn through one state get every
+// bit their own states give them, frame after frame.
+TEST(SweepDeformer, OneStateServesCharactersInTurn) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed a = bind_pose(asset, rig), b = bind_pose(asset, rig);
+    a.shape.keep_volume = true;
+    a.shape.controls[0] = {1.2f, 1.0f, 0.9f, 0.3f};
+    SweepState shared = make_sweep_state(asset);
+    for (int frame = 1; frame <= 3; ++frame) {
+        rotate_joint(scene, a, "lowerarm.l", glm::vec3(0, 0, 1), 30.0f);
+        rotate_joint(scene, b, "calf.l", glm::vec3(1, 0, 0), -25.0f);
+        for (Posed* p : {&a, &b}) update_matrices(scene, p->pose);
+        std::vector<Frame> in_turn;
+        for (Posed* p : {&a, &b}) {
+            update_sweep(asset, rig, p->pose, p->shape, shared);
+            in_turn.push_back(deform(asset, rig, p->pose, &shared));
+        }
+        for (Posed* p : {&a, &b}) update_sweep(asset, rig, p->pose, p->shape, p->state);
+        const Frame own[2] = {deform(asset, rig, a.pose, &a.state),
+                              deform(asset, rig, b.pose, &b.state)};
+        EXPECT_GT(a.state.bulge[0], 0.0f) << "the volume option should work on the bent elbow";
+        for (int c = 0; c < 2; ++c) {
+            EXPECT_EQ(in_turn[c].positions, own[c].positions)
+                << "character " << c << ", frame " << frame;
+            EXPECT_EQ(in_turn[c].normals, own[c].normals)
+                << "character " << c << ", frame " << frame;
+        }
+        EXPECT_NE(own[0].positions, own[1].positions);
+    }
+}
+
 TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
@@ -332,8 +367,8 @@ TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Forearm arm = forearm(scene, p.pose);
     const std::vector<size_t> ids = mid_forearm(deform(asset, rig, p.pose, &p.state), arm);
     const std::vector<float> r0 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
-    p.state.controls[0].scale = 1.2f;
-    update_sweep(asset, rig, p.pose, p.state);  // which reads the controls
+    p.shape.controls[0].scale = 1.2f;
+    update_sweep(asset, rig, p.pose, p.shape, p.state);  // which reads the controls
     const std::vector<float> r1 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     // Each section grows by 20 % about its ellipse's center, near the bone on this forearm.
     for (size_t i = 0; i < r0.size(); ++i) {
@@ -341,9 +376,9 @@ TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
         EXPECT_LT(r1[i], 1.25f * r0[i]);
     }
     // The other limbs are untouched.
-    p.state.controls[0].scale = 1.0f;
-    p.state.controls[1].scale = 0.8f;
-    update_sweep(asset, rig, p.pose, p.state);
+    p.shape.controls[0].scale = 1.0f;
+    p.shape.controls[1].scale = 0.8f;
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     const std::vector<float> r2 = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
     EXPECT_EQ(r2, r0);
 }
@@ -357,7 +392,7 @@ TEST(SweepDeformer, ScaledSkeletonScalesTheSections) {
     Posed p = bind_pose(asset, rig);
     p.pose.locals[scene.skeleton.find("pelvis")].scale = glm::vec3(3.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     const Frame swept = deform(asset, rig, p.pose, &p.state);
     const Frame skinned = deform(asset, rig, p.pose, nullptr);
     for (size_t v = 0; v < swept.positions.size(); ++v)
@@ -371,10 +406,10 @@ TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     Posed p = bind_pose(asset, rig);
     rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), 120.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     EXPECT_EQ(p.state.bulge[0], 0.0f);
-    p.state.keep_volume = true;
-    update_sweep(asset, rig, p.pose, p.state);
+    p.shape.keep_volume = true;
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     // Pappus: a fan of planes about a hinge at the limb's radius keeps theta / (2 tan(theta/2))
     // of its volume (0.60 at 120 degrees), so the bulge must add roughly the rest back (its
     // sections grow by 1 + g in two directions).
@@ -409,16 +444,16 @@ TEST(SweepDeformer, VolumeOptionKeepsTheLimbsVolume) {
     const SweepRig rig = make_sweep_rig(asset);
     // The target is the bind pose's volume with the same controls.
     Posed rest = bind_pose(asset, rig);
-    rest.state.controls[0].scale = 1.1f;
-    update_sweep(asset, rig, rest.pose, rest.state);
+    rest.shape.controls[0].scale = 1.1f;
+    update_sweep(asset, rig, rest.pose, rest.shape, rest.state);
     const double v0 = arm_volume(scene, asset, deform(asset, rig, rest.pose, &rest.state));
     for (float degrees : {30.0f, 60.0f, 90.0f, 120.0f, 150.0f}) {
         Posed p = bind_pose(asset, rig);
-        p.state.keep_volume = true;
-        p.state.controls[0].scale = 1.1f;
+        p.shape.keep_volume = true;
+        p.shape.controls[0].scale = 1.1f;
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
         update_matrices(scene, p.pose);
-        update_sweep(asset, rig, p.pose, p.state);
+        update_sweep(asset, rig, p.pose, p.shape, p.state);
         EXPECT_GT(p.state.bulge[0], 0.0f) << degrees;
         const double v = arm_volume(scene, asset, deform(asset, rig, p.pose, &p.state));
         // Exact up to 120 degrees; at 150 the flesh pressed onto the bisector plane moves
@@ -453,10 +488,10 @@ TEST(SweepDeformer, VolumeOptionKeepsAnAcuteElbowRound) {
     const Posed rest = bind_pose(asset, rig);
     const float at_rest = farthest(rest, deform(asset, rig, rest.pose, &rest.state));
     Posed p = bind_pose(asset, rig);
-    p.state.keep_volume = true;
+    p.shape.keep_volume = true;
     rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), 150.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     ASSERT_GT(p.state.bulge[0], 0.0f);
     const float bent = farthest(p, deform(asset, rig, p.pose, &p.state));
     // 1.58 (a bulky elbow); widening the sections alone needed a gain of 3.7 and reached 2.8.
@@ -475,7 +510,7 @@ TEST(SweepDeformer, AcuteBendKeepsTheBaseSurfaceOffTheHingeLine) {
     // The bind pose bends the elbow 8.4 degrees forward already.
     rotate_joint(scene, p, "LowerArm.L", glm::vec3(0, 0, 1), -141.6f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     const Limb& arm = asset.limbs[0];
     const LimbPose& pose = p.state.limbs[0];
     ASSERT_EQ(arm.name, "arm_left");
@@ -518,7 +553,7 @@ TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
     for (float& w : p.pose.weights) w = 0.7f;
     rotate_joint(asset.scene, p, "LowerArmL", glm::vec3(1, 0, 0), 80.0f);
     update_matrices(asset.scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     const Frame whole = deform(asset, rig, p.pose, &p.state);
     Frame split;
     split.positions.resize(whole.positions.size());
@@ -574,7 +609,7 @@ TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
     rotate_joint(scene, p, "LowerArm.L", glm::vec3(0, 0, 1), -140.0f);
     rotate_joint(scene, p, "LowerLeg.L", glm::vec3(1, 0, 0), 140.0f);
     update_matrices(scene, p.pose);
-    update_sweep(asset, rig, p.pose, p.state);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
     for (size_t l : {size_t(0), size_t(2)}) EXPECT_GT(p.state.limbs[l].bend_angle, 2.4f);
     const Frame sweep = deform(asset, rig, p.pose, &p.state);
     const Frame skinned = deform(asset, rig, p.pose, nullptr);
@@ -706,7 +741,7 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
         std::vector<uint32_t> limb_vertices;
         for (const Limb& limb : asset.limbs)
             for (const LimbVertex& v : limb.vertices) limb_vertices.push_back(v.vertex);
-        Posed p{make_pose(asset.scene), make_sweep_state(asset)};
+        Posed p{make_pose(asset.scene), make_sweep_shape(asset), make_sweep_state(asset)};
         std::vector<Frame> sweep, lbs;  // the last three frames
         Motion m;
         const int frames = int(clip.duration * fps) + 1;
@@ -714,7 +749,7 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
             set_rest_pose(asset.scene, p.pose);
             sample(clip, clip.start + float(i) / fps, p.pose.locals, p.pose.weights);
             update_matrices(asset.scene, p.pose);
-            update_sweep(asset, rig, p.pose, p.state);
+            update_sweep(asset, rig, p.pose, p.shape, p.state);
             sweep.push_back(deform(asset, rig, p.pose, &p.state));
             lbs.push_back(deform(asset, rig, p.pose, nullptr));
             if (sweep.size() > 3) sweep.erase(sweep.begin()), lbs.erase(lbs.begin());

@@ -63,7 +63,7 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
-void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state) {
+void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& shape) {
     const size_t eq = spec.find('=');
     float factor, muscle = 0.0f;
     char tail;
@@ -78,8 +78,8 @@ void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& s
     const std::string name = spec.substr(0, eq);
     for (size_t l = 0; l < asset.limbs.size(); ++l)
         if (asset.limbs[l].name == name) {
-            state.controls[l].scale = factor;
-            state.controls[l].muscle = muscle;
+            shape.controls[l].scale = factor;
+            shape.controls[l].muscle = muscle;
             return;
         }
     std::string names;
@@ -111,9 +111,10 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
     pose_ = make_pose(scene);
     if (character.baked) {
         rig_ = make_sweep_rig(asset);
+        shape_ = make_sweep_shape(asset);
         state_ = make_sweep_state(asset);
-        state_.keep_volume = options.keep_volume;
-        for (const std::string& spec : options.scales) apply_scale(asset, spec, state_);
+        shape_.keep_volume = options.keep_volume;
+        for (const std::string& spec : options.scales) apply_scale(asset, spec, shape_);
     }
     if (!options.pose_file.empty()) rotations_ = read_pose_file(scene, options.pose_file);
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
@@ -152,7 +153,7 @@ void PosedCharacter::pose_at(float time) {
     for (const LimbMotionSpec& m : motions_) apply_limb_motion(character_.asset, m, pose_);
     for (const LimbMotionSpec& m : extra_motions) apply_limb_motion(character_.asset, m, pose_);
     update_matrices(scene, pose_);
-    if (character_.baked) update_sweep(character_.asset, rig_, pose_, state_);
+    if (character_.baked) update_sweep(character_.asset, rig_, pose_, shape_, state_);
     deform();
 }
 

@@ -39,7 +39,7 @@ void add_pose_options(CLI::App* command, PoseOptions& options);
 
 // LIMB=F[,muscle=M]: the uniform scale and muscle controls of a sweep limb's moving ellipse. Throws
 // CommandError naming the problem for a malformed spec or an unknown limb.
-void apply_scale(const SweepAsset& asset, const std::string& spec, SweepState& state);
+void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& shape);
 
 class PosedCharacter {
   public:
@@ -75,7 +75,7 @@ class PosedCharacter {
     const SweepAsset& asset() const { return character_.asset; }
     bool baked() const { return character_.baked; }
     const ScenePose& pose() const { return pose_; }
-    SweepState& state() { return state_; }  // shape controls: edit, then pose_at
+    SweepShape& shape() { return shape_; }  // shape controls: edit, then pose_at
     const SweepState& state() const { return state_; }
     const SweepRig& rig() const { return rig_; }  // baked assets only
     int32_t clip() const { return clip_; }
@@ -97,6 +97,7 @@ class PosedCharacter {
     int32_t clip_ = -1;
     ScenePose pose_;
     SweepRig rig_;
+    SweepShape shape_;
     SweepState state_;
     gpu::Deformer deformer_;
     std::vector<float> cpu_vertices_;  // or the GPU output read back

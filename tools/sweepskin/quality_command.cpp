@@ -301,8 +301,9 @@ void run_quality(const QualityOptions& o) {
 
     ScenePose bind = make_pose(scene);
     set_bind_pose(scene, bind);
+    SweepShape shape = make_sweep_shape(asset);
     SweepState bind_state = make_sweep_state(asset);
-    update_sweep(asset, rig, bind, bind_state);
+    update_sweep(asset, rig, bind, shape, bind_state);
     // The rest shape is the source mesh, which skinning reproduces at the bind pose.
     const Mesh3 rest_mesh =
         deform_all({asset, rig, bind, bind_state}, kLinearBlend, layout.vertices);
@@ -317,8 +318,8 @@ void run_quality(const QualityOptions& o) {
     for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
     update_matrices(scene, pose);
     SweepState state = make_sweep_state(asset);
-    state.keep_volume = o.keep_volume;
-    update_sweep(asset, rig, pose, state);
+    shape.keep_volume = o.keep_volume;
+    update_sweep(asset, rig, pose, shape, state);
     std::vector<Mesh3> posed;
     for (const Deformer& d : kDeformers)
         posed.push_back(deform_all({asset, rig, pose, state}, d, layout.vertices));

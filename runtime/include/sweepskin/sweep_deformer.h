@@ -6,7 +6,8 @@
 // forearm's skinning there would undo the twist and pinch the limb.
 //
 // Data flow: make_sweep_rig once per asset (immutable, shared by every character using it),
-// make_sweep_state once per character, then per frame update_sweep after update_matrices and
+// make_sweep_shape once per character, make_sweep_state once per character or per thread (its
+// contents last one frame), then per frame update_sweep after update_matrices and
 // deform_primitive_sweep per primitive. The per-frame calls never allocate or throw.
 #pragma once
 
@@ -201,10 +202,11 @@ SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
 bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
                 Span<const float> level_weights, std::string* error);
 
-struct SweepState {
-    std::vector<LimbPose> limbs;
-    std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
-    std::vector<LimbControls> controls;      // one per limb, read by update_sweep
+// A character's shape: its limbs' controls and the volume option, which update_sweep reads, and
+// the bind-pose volume of each limb under the controls it was last computed for, which
+// update_sweep keeps. One per character.
+struct SweepShape {
+    std::vector<LimbControls> controls;  // one per limb
     // Bulge the bend region (stretch its sections by 1 + g times a bump over the fan, along x
     // about their centroid and away from the hinge line, so that the flesh widens and its path
     // around the joint lengthens: a fan of planes about an inner hinge line shortens it) with
@@ -212,25 +214,36 @@ struct SweepState {
     // at the bind pose with the same controls: the surface's volume is a cubic in g, solved per
     // frame (one extra pass over the limb's vertices while a limb is bent).
     bool keep_volume = false;
-    std::vector<float> bulge;  // per limb: this frame's gain g
+    std::vector<double> target_volume;
+    std::vector<LimbControls> target_controls;
+};
+
+SweepShape make_sweep_shape(const SweepAsset& asset);
+
+// One frame of posed limbs: update_sweep writes all of it, and the sweep's jobs read it. Nothing
+// in it outlives the frame, so a crowd can pose and deform its characters one after another
+// through one SweepState per thread (mannequiny's: 29 KB), which then stays in cache instead of
+// each character's table going out to memory and back every frame.
+struct SweepState {
+    std::vector<LimbPose> limbs;
+    std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
+    std::vector<float> bulge;                // per limb: this frame's gain g (SweepShape)
     // The joint matrices the sweep skins by (SweepRig::Binding::joints): per skin, from
     // skin_offsets[skin], ScenePose's for its joints and then one per limb, its lower bone's
     // turned about the bone by LimbPose::end_twist (identity, never named, where the skin lacks
     // it).
     std::vector<glm::mat4> skin_matrices;
     std::vector<uint32_t> skin_offsets;
-    // Scratch for the volume option, and the bind-pose volume of each limb under the controls it
-    // was last computed for.
+    // Scratch for the volume option.
     std::vector<glm::vec3> volume_positions, volume_motions;
-    std::vector<double> target_volume;
-    std::vector<LimbControls> target_controls;
 };
 
 SweepState make_sweep_state(const SweepAsset& asset);
 
-// Poses every limb from the joints' model matrices in `pose` (after update_matrices).
+// Poses every limb from the joints' model matrices in `pose` (after update_matrices), shaped by
+// `shape`, into `state`; nothing where either was made for another asset. No allocation.
 void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
-                  SweepState& state);
+                  SweepShape& shape, SweepState& state);
 
 // Limb `limb`'s base surface (the ellipse sweep without its displacements) as the current
 // table `state` poses it: tessellate_surface's rows x columns grid at the bind pose, each point
