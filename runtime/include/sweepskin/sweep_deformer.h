@@ -222,8 +222,9 @@ SweepShape make_sweep_shape(const SweepAsset& asset);
 
 // One frame of posed limbs: update_sweep writes all of it, and the sweep's jobs read it. Nothing
 // in it outlives the frame, so a crowd can pose and deform its characters one after another
-// through one SweepState per thread (mannequiny's: 29 KB), which then stays in cache instead of
-// each character's table going out to memory and back every frame.
+// through one SweepState per thread (mannequiny's: 28 KB, 44 KB with the volume option's
+// scratch), which then stays in cache instead of each character's table going out to memory and
+// back every frame.
 struct SweepState {
     std::vector<LimbPose> limbs;
     std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
