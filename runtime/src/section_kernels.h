@@ -253,8 +253,9 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     // rows[r][c]: element c of row r of the lanes' sections (transposed_rows).
     V rows[4][4];
     if (v.shared) {
-        // One pair of sections for all lanes (the common case: a ring of vertices): each element
-        // broadcast instead of the rows transposed, the same arithmetic per lane.
+        // One pair of sections for all lanes (a ring of vertices: every block of the synthetic
+        // limbs, 5 % of mannequiny's eight-lane steps in mesh order): each element broadcast
+        // instead of the rows transposed, the same arithmetic per lane.
         const float* a = &table[v.section[0][0] & ~SweepRig::kLowerBone].x.x;
         for (int r = 0; r < 4; ++r)
             for (int c = 0; c < 4; ++c) {
