@@ -14,12 +14,13 @@ struct SweepVertex {
     uint index;  // its vertex in out_vertices
     float seam;  // 1: the sweep alone; below 1: blended into the skinning about the center
     float center_x, center_y;
+    float detail_x, detail_y;  // the part of q.xy its displacement makes
 };
 
 // SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: extras),
-// contact (in units of the gap), lift.
+// contact (in units of the gap), lift, detail (xy: what keeps the detail's size under the controls).
 struct Section {
-    vec4 x, y, normal, origin, contact, lift;
+    vec4 x, y, normal, origin, contact, lift, detail;
 };
 
 struct OutVertex {
@@ -55,7 +56,8 @@ void main() {
     // of runtime/src/section_kernels.h): rho below it becomes kLiftStart^2 / (2 kLiftStart - rho).
     const float kLiftStart = 1.0;
     const vec4 lift = a.lift + w * (b.lift - a.lift);
-    vec2 q = vec2(v.qx, v.qy);
+    const vec4 detail = a.detail + w * (b.detail - a.detail);
+    vec2 q = vec2(v.qx, v.qy) + detail.xy * vec2(v.detail_x, v.detail_y);
     vec3 nl = vec3(v.nx, v.ny, v.nz);
     const float rho = lift.x + lift.y * q.x + lift.z * q.y;
     if (lift.w > 0.0 && rho < kLiftStart) {

@@ -71,7 +71,9 @@ glm::vec3 place(const SectionTransform& t, const glm::vec3& q, bool lower, bool*
 }  // namespace
 
 Lifted lifted(const SectionTransform& t, const SweepRig::BoundVertex& v) {
-    Lifted out{{v.q[0], v.q[1], v.q[2]}, {v.normal[0], v.normal[1], v.normal[2]}};
+    // The detail kept at its size under the controls first (SectionTransform::detail).
+    Lifted out{{v.q[0] + t.detail.x * v.detail[0], v.q[1] + t.detail.y * v.detail[1], v.q[2]},
+               {v.normal[0], v.normal[1], v.normal[2]}};
     const Lift l = lift_at(t, out.q);
     if (!l.active) return out;
     const glm::vec2 move = ((l.lifted - l.rho) / l.g2) * l.gradient;

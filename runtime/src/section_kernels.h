@@ -17,7 +17,7 @@
 namespace sweepskin::detail {
 
 constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
-constexpr int kRows = 6;              // of four floats in a SectionTransform
+constexpr int kRows = 7;              // of four floats in a SectionTransform
 // Flesh pressed a depth d past the contact plane ends up the gap + kSquash d behind it: what
 // crossed the plane is mirrored back and squashed, so its layers keep their order (moved onto
 // the plane itself they would overlap). shaders/sweep.comp has the same constant.
@@ -99,26 +99,28 @@ inline bool transposed_contacts(const SectionTransform* table, const uint32_t se
     return true;
 }
 
-// The lift rows of four lanes' sections, each its table entry section[i] and the next blended by
-// weight, as lanes (rho0, rho_x, rho_y, weight); false, leaving lift alone, where none of the
-// entries lifts (outside every bend fan).
-inline bool transposed_lifts(const SectionTransform* table, const uint32_t section[4],
-                             __m128 weight, __m128 lift[4]) {
+// Row `row` of four lanes' sections, each its table entry section[i] and the next blended by
+// weight, as lanes (element k of the row in out[k]); false, leaving out alone, where the elements
+// in the movemask `elements` are zero in every entry read: the lift rows (rho0, rho_x, rho_y,
+// weight) outside every bend fan, the detail rows (SectionTransform::detail) without controls.
+inline bool transposed_row(const SectionTransform* table, const uint32_t section[4], __m128 weight,
+                           int row, int elements, __m128 out[4]) {
     __m128 a[4], b[4];
     for (size_t i = 0; i < 4; ++i) {
-        const float* row = &table[section[i] & ~SweepRig::kLowerBone].lift.x;
-        a[i] = _mm_loadu_ps(row), b[i] = _mm_loadu_ps(row + 4 * kRows);
+        const float* p = &table[section[i] & ~SweepRig::kLowerBone].x.x + 4 * row;
+        a[i] = _mm_loadu_ps(p), b[i] = _mm_loadu_ps(p + 4 * kRows);
     }
     const __m128 any = _mm_or_ps(_mm_or_ps(_mm_or_ps(a[0], a[1]), _mm_or_ps(a[2], a[3])),
                                  _mm_or_ps(_mm_or_ps(b[0], b[1]), _mm_or_ps(b[2], b[3])));
-    if ((_mm_movemask_ps(_mm_cmpneq_ps(any, _mm_setzero_ps())) & 8) == 0) return false;
+    if ((_mm_movemask_ps(_mm_cmpneq_ps(any, _mm_setzero_ps())) & elements) == 0) return false;
     alignas(16) float w[4];
     _mm_store_ps(w, weight);
     for (size_t i = 0; i < 4; ++i) a[i] = madd(_mm_set1_ps(w[i]), _mm_sub_ps(b[i], a[i]), a[i]);
     _MM_TRANSPOSE4_PS(a[0], a[1], a[2], a[3]);
-    for (int k = 0; k < 4; ++k) lift[k] = a[k];
+    for (int k = 0; k < 4; ++k) out[k] = a[k];
     return true;
 }
+constexpr int kLiftRow = 5, kDetailRow = 6;
 
 // Whether a block's lanes are four consecutive elements, all in [first, end). Its locals
 // increase, and only a list's last block repeats one (in its spare lanes, the last), so a span
@@ -167,9 +169,10 @@ struct Io<Sse> {
                          __m128 c[4]) {
         return transposed_contacts(table, section[0], c);
     }
-    static bool lifts(const SectionTransform* table, const uint32_t* const section[1],
-                      __m128 weight, __m128 lift[4]) {
-        return transposed_lifts(table, section[0], weight, lift);
+    // transposed_row's rows of the lanes' sections.
+    static bool row(const SectionTransform* table, const uint32_t* const section[1], __m128 weight,
+                    int row, int elements, __m128 out[4]) {
+        return transposed_row(table, section[0], weight, row, elements, out);
     }
     static void scatter(const Soa3& s, const uint32_t* const local[1], const bool packed[1],
                         VertexOutput out, uint32_t first, uint32_t end) {
@@ -186,6 +189,7 @@ struct Bound {
     Vec3<W> q;
     typename W::V weight;
     Vec3<W> normal;
+    typename W::V detail[2];                  // BoundVertex::detail
     typename W::V bits;                       // the sections' bits (kLowerBone: the sign bit)
     const uint32_t* section[Io<W>::kBlocks];  // each block's BoundBlock::section
     bool shared;  // every lane's section is one entry (the one pair of sections to blend)
@@ -200,6 +204,7 @@ Bound<W> load_bound(const SweepRig::BoundBlock& first, size_t stride) {
     v.q = {load(first.q[0]), load(first.q[1]), load(first.q[2])};
     v.weight = load(first.weight);
     v.normal = {load(first.normal[0]), load(first.normal[1]), load(first.normal[2])};
+    v.detail[0] = load(first.detail[0]), v.detail[1] = load(first.detail[1]);
     v.bits = load(reinterpret_cast<const float*>(first.section));
     // Shared where each block's entries, kLowerBone aside, equal the first lane's.
     const __m128i entry = _mm_set1_epi32(int(~SweepRig::kLowerBone));
@@ -269,12 +274,17 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     l.x = {rows[0][0], rows[0][1], rows[0][2]}, l.y = {rows[1][0], rows[1][1], rows[1][2]};
     l.normal = {rows[2][0], rows[2][1], rows[2][2]};
     l.origin = {rows[3][0], rows[3][1], rows[3][2]};
-    // Contact planes and lifts only where some lane's blend of `extras` (rows[3][3]) says so.
+    // Contact planes, lifts and detail kept from the controls only where some lane's blend of
+    // `extras` (rows[3][3]) says so.
     const bool extras = W::any(W::greater(rows[3][3], W::zero()));
     Vec3<W> q = v.q, rest_normal = v.normal;
-    V lift_row[4];
-    if (extras && Io<W>::lifts(table, v.section, v.weight, lift_row))
-        lift<W>(lift_row, &q, &rest_normal);
+    V extra_row[4];
+    if (extras && Io<W>::row(table, v.section, v.weight, kDetailRow, 3, extra_row)) {
+        q.x = madd<W>(extra_row[0], v.detail[0], q.x);
+        q.y = madd<W>(extra_row[1], v.detail[1], q.y);
+    }
+    if (extras && Io<W>::row(table, v.section, v.weight, kLiftRow, 8, extra_row))
+        lift<W>(extra_row, &q, &rest_normal);
     const V stretch = W::max(madd<W>(rows[2][3], q.y, madd<W>(rows[1][3], q.x, rows[0][3])),
                              W::set1(kMinStretch));
     const Vec3<W> across = scaled(l.normal, stretch);

@@ -82,6 +82,10 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const Vec hinge = basis.hinge;
     const V one = W::set1(1.0f);
     const bool contact = t.contact[0] != 0.0f || t.contact[1] != 0.0f || t.contact[2] != 0.0f;
+    // The controls scale the ellipse, not the detail (SectionTransform::detail).
+    const bool shaped = controls.scale != 1.0f || controls.scale_x != 1.0f ||
+                        controls.scale_y != 1.0f || controls.muscle != 0.0f;
+    V detail[2] = {W::zero(), W::zero()};
     const auto store = [&](uint32_t k, const Vec& tx, const Vec& ty, const Vec& normal,
                            const Vec& origin, V stretch0, V stretch_x, V stretch_y,
                            const V(&lift)[4]) {
@@ -89,9 +93,12 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
         Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
         Records<W>::store(normal.x, normal.y, normal.z, stretch_y, &out[k].normal.x, kStride);
-        const V extras = contact ? one : W::select(W::greater(lift[3], W::zero()), one, W::zero());
+        const V extras = contact || shaped
+                             ? one
+                             : W::select(W::greater(lift[3], W::zero()), one, W::zero());
         Records<W>::store(origin.x, origin.y, origin.z, extras, &out[k].origin.x, kStride);
         Records<W>::store(lift[0], lift[1], lift[2], lift[3], &out[k].lift.x, kStride);
+        Records<W>::store(detail[0], detail[1], W::zero(), W::zero(), &out[k].detail.x, kStride);
         for (int i = 0; i < W::kLanes; ++i)
             std::memcpy(&out[k + uint32_t(i)].contact, t.contact, sizeof(t.contact));
     };
@@ -130,6 +137,13 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         V r[4];  // center_x, center_y, muscle, centroid_x
         Records<W>::load(&rest[k].center_x, r);
         V scale = madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
+        if (shaped) {
+            const auto kept = [&](float axis_scale) {
+                return W::sub(W::div(one, W::max(W::mul(scale, W::set1(axis_scale)), W::set1(1e-6f))),
+                              one);
+            };
+            detail[0] = kept(controls.scale_x), detail[1] = kept(controls.scale_y);
+        }
         if (twisted) {
             V chord[4];  // edge_from, edge_to, blend_from, blend_to
             Records<W>::load(&t.twist_chords[k].edge_from, chord);

@@ -243,13 +243,63 @@ std::vector<SectionTransform> rest_table(const SweepAsset& asset, const SweepRig
     return table;
 }
 
-// A bound vertex's displaced rest point in its exact rest plane (the baker's binding).
-glm::vec2 plane_point(const Limb& limb, const LimbVertex& lv, float displacement) {
-    const float phi = kTwoPi * lv.u;
+// The representation of limb vertex `lv` bound as `v` (its section and weight set) in the rest
+// table `rest`, its lattice's value there `lattice`: where the interpolated rest frame takes its
+// point on the sweep as its displacement d (lattice plus residual) varies. The frame is affine in the plane, so q is linear in d (but for
+// a bind pose bent enough to lift or stretch it, where this is the tangent at d).
+SweepRig::DetailPoint detail_point(const Limb& limb, const LimbPose& rest_limb,
+                                   const SectionTransform* rest, const LimbVertex& lv,
+                                   float lattice, SweepRig::BoundVertex v) {
+    const float d = lattice + lv.residual;
+    const SectionFrame f = section_at(limb, rest_limb, lv.s);
     const float radius =
-        ellipse_radius(limb.profile.semi_x(lv.s), limb.profile.semi_y(lv.s), phi) + displacement;
-    return glm::vec2(limb.profile.center_x(lv.s) + radius * std::cos(phi),
-                     limb.profile.center_y(lv.s) + radius * std::sin(phi));
+        ellipse_radius(limb.profile.semi_x(lv.s), limb.profile.semi_y(lv.s), kTwoPi * lv.u);
+    const float h = std::max(0.1f * radius, 1e-6f * (limb.rest_length[0] + limb.rest_length[1]));
+    const auto at = [&](float displacement) {
+        place(rest, sweep_point(limb, f, lv.s, lv.u, displacement), v);
+        return glm::vec3(v.q[0], v.q[1], v.q[2]);
+    };
+    const glm::vec3 q = at(d), ray = (at(d + h) - at(d - h)) / (2.0f * h), base = q - d * ray;
+    SweepRig::DetailPoint out;
+    for (int c = 0; c < 3; ++c) out.base[c] = base[c], out.ray[c] = ray[c];
+    out.lattice = lattice, out.residual = lv.residual;
+    return out;
+}
+
+// v's coordinates drawn from its representation.
+void bind_detail(const SweepRig::DetailPoint& p, SweepRig::BoundVertex& v) {
+    const float d = p.lattice + p.residual;
+    for (int c = 0; c < 3; ++c) v.q[c] = p.base[c] + d * p.ray[c];
+    v.detail[0] = d * p.ray[0], v.detail[1] = d * p.ray[1];
+}
+
+// Each layer's lattice of `limb` located at its vertices by OpenSubdiv, and their values
+// (`values`, per LimbVertex) under the collapsed lattices.
+bool detail_layers(const Limb& limb, std::vector<SweepRig::DetailLayer>* out,
+                   std::vector<float>* values, std::string* error) {
+    values->assign(limb.vertices.size(), 0.0f);
+    for (uint32_t layer_index = 0; layer_index < limb.layers.size(); ++layer_index) {
+        const DisplacementLayer& layer = limb.layers[layer_index];
+        SweepRig::DetailLayer d;
+        LatticePoints points;
+        for (uint32_t i = 0; i < limb.vertices.size(); ++i)
+            if (limb.vertices[i].layer == layer_index) {
+                d.members.push_back(i);
+                points.u.push_back(limb.vertices[i].u), points.v.push_back(limb.vertices[i].v);
+            }
+        std::vector<float> at(d.members.size());
+        if (!d.members.empty()) {
+            d.evaluator =
+                LatticeEvaluator::create(layer.lattice.columns, layer.lattice.cells, points, error);
+            if (!d.evaluator || !d.evaluator->evaluate(layer.lattice, at)) {
+                if (error->empty()) *error = limb.name + ": cannot evaluate a displacement layer";
+                return false;
+            }
+        }
+        for (size_t k = 0; k < d.members.size(); ++k) (*values)[d.members[k]] = at[k];
+        out->push_back(std::move(d));
+    }
+    return true;
 }
 
 // Lanes `lane` .. `last` of a block hold v: a list's last vertex fills its block's spare lanes.
@@ -370,6 +420,13 @@ std::vector<uint16_t> wrist_joints(const SweepAsset& asset, const std::vector<in
 }
 
 SweepRig make_sweep_rig(const SweepAsset& asset) {
+    SweepRig rig;
+    std::string error;
+    if (!make_sweep_rig(asset, &rig, &error)) return SweepRig();
+    return rig;
+}
+
+bool make_sweep_rig(const SweepAsset& asset, SweepRig* out, std::string* error) {
     const Scene& scene = asset.scene;
     SweepRig rig;
     ScenePose pose = make_pose(scene);
@@ -437,6 +494,14 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         rig.twist_chords.insert(rig.twist_chords.end(), chords.begin(), chords.end());
     }
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
+    // Each limb's lattices located at its vertices, and their values there.
+    std::vector<std::vector<float>> lattice_values(asset.limbs.size());
+    rig.detail_layers.resize(asset.limbs.size());
+    for (size_t l = 0; l < asset.limbs.size(); ++l)
+        if (!detail_layers(asset.limbs[l], &rig.detail_layers[l], &lattice_values[l], error))
+            return false;
+    rig.detail.resize(asset.limbs.size());
+    rig.detail_edits.assign(asset.limbs.size(), 0);
     // The mesh's welded vertices.
     const std::vector<uint32_t> welded = weld_positions(rest_positions);
 
@@ -461,7 +526,9 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
             SweepRig::BoundVertex& v = c.vertex.bound;
             v.section = l * kSectionsPerLimb + entry, v.weight = weight;
             if (lv.s > limb.rest_length[0]) v.section |= SweepRig::kLowerBone;
-            place(rest.data(), rest_positions[lv.vertex], v);
+            rig.detail[l].push_back(
+                detail_point(limb, rig.rest_limbs[l], rest.data(), lv, lattice_values[l][i], v));
+            bind_detail(rig.detail[l].back(), v);
             place_normal(rest.data(), rest_normals[lv.vertex], v);
             const SectionFrame f = section_at(limb, rig.rest_limbs[l], lv.s);
             const glm::vec3 center = frame_coordinates(
@@ -486,7 +553,6 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
         const std::vector<uint32_t> weld = weld_positions(positions);
         SweepRig::LimbSurface surface;
         std::vector<uint32_t> compact(limb.vertices.size());  // welded LimbVertex -> surface index
-        std::vector<glm::vec3> surface_rest;
         for (uint32_t i = 0; i < limb.vertices.size(); ++i)
             if (weld[i] == i) {
                 compact[i] = uint32_t(surface.vertices.size());
@@ -496,7 +562,7 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
                                    primitive_source[where[limb.vertices[i].vertex].primitive],
                                    where[limb.vertices[i].vertex].local, v, compact[i], surface);
                 surface.vertices.push_back(v.bound);
-                surface_rest.push_back(positions[i]);
+                surface.limb_vertices.push_back(i);
             }
         std::vector<int64_t> on_limb(rest_positions.size(), -1);
         for (uint32_t i = 0; i < limb.vertices.size(); ++i)
@@ -507,8 +573,6 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
                 own.push_back(
                     {uint32_t(on_limb[t[0]]), uint32_t(on_limb[t[1]]), uint32_t(on_limb[t[2]])});
         surface.surface = close_surface(std::move(own));
-        surface.rest_volume =
-            enclosed_volume(surface_rest, {}, surface.surface, rig.rest_limbs[l].joint[1])[0];
         rig.surfaces.push_back(std::move(surface));
     }
 
@@ -555,57 +619,58 @@ SweepRig make_sweep_rig(const SweepAsset& asset) {
     for (size_t p = 0; p < primitive_sizes.size(); ++p)
         rig.primitives[p].joints =
             wrist_joints(asset, rig.lower_joints, primitive_source[p], bound[p]);
-    return rig;
+    *out = std::move(rig);
+    return true;
 }
 
 bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
-                Span<const float> level_weights, std::string* error) {
-    if (limb_index >= asset.limbs.size() || limb_index >= rig.slots.size()) {
+                Span<const float> level_weights, float residual_weight, std::string* error) {
+    if (limb_index >= asset.limbs.size() || limb_index >= rig.detail_layers.size() ||
+        rig.detail_layers[limb_index].size() != asset.limbs[limb_index].layers.size()) {
         *error = "no limb " + std::to_string(limb_index);
         return false;
     }
+    const auto finite = [](float w) { return std::isfinite(w); };
+    if (!std::all_of(level_weights.begin(), level_weights.end(), finite) ||
+        !finite(residual_weight)) {
+        *error = asset.limbs[limb_index].name + ": a detail weight is not a finite number";
+        return false;
+    }
     const Limb& limb = asset.limbs[limb_index];
-    const LimbPose& rest_limb = rig.rest_limbs[limb_index];
-    const std::vector<SectionTransform> rest = rest_table(asset, rig);
-    for (uint32_t layer_index = 0; layer_index < limb.layers.size(); ++layer_index) {
-        const DisplacementLayer& layer = limb.layers[layer_index];
-        std::vector<size_t> members;
-        LatticePoints points;
-        for (size_t i = 0; i < limb.vertices.size(); ++i)
-            if (limb.vertices[i].layer == layer_index &&
-                rig.slots[limb_index][i].primitive != SweepRig::kUnboundSlot) {
-                members.push_back(i);
-                points.u.push_back(limb.vertices[i].u), points.v.push_back(limb.vertices[i].v);
-            }
-        if (members.empty()) continue;
-        const Lattice scaled = scale_detail(layer.levels, level_weights);
-        const auto evaluator =
-            LatticeEvaluator::create(scaled.columns, scaled.cells, points, error);
-        std::vector<float> values(members.size());
-        if (!evaluator || !evaluator->evaluate(scaled, values)) {
-            if (error->empty()) *error = limb.name + ": cannot evaluate a displacement layer";
+    std::vector<SweepRig::DetailPoint>& detail = rig.detail[limb_index];
+    for (size_t layer_index = 0; layer_index < limb.layers.size(); ++layer_index) {
+        const SweepRig::DetailLayer& layer = rig.detail_layers[limb_index][layer_index];
+        if (layer.members.empty()) continue;
+        const Lattice scaled = scale_detail(limb.layers[layer_index].levels, level_weights);
+        std::vector<float> values(layer.members.size());
+        if (!layer.evaluator->evaluate(scaled, values)) {
+            *error = limb.name + ": its detail levels do not add up to its lattice's size";
             return false;
         }
-        for (size_t k = 0; k < members.size(); ++k) {
-            const LimbVertex& lv = limb.vertices[members[k]];
-            const SweepRig::Slot slot = rig.slots[limb_index][members[k]];
-            SweepRig::Binding& b = rig.primitives[slot.primitive];
-            const SectionFrame f = section_at(limb, rest_limb, lv.s);
-            const glm::vec2 at = plane_point(limb, lv, values[k] + lv.residual);
-            const glm::vec3 p = f.origin + at.x * f.x + at.y * f.y;
-            if (slot.index & SweepRig::kSeamSlot) {
-                const uint32_t i = slot.index & ~SweepRig::kSeamSlot;
-                SweepRig::SeamVertex v = seam_vertex(b, i);
-                place(rest.data(), p, v.bound);
-                set_seam_vertex(b, i, v);
-            } else {
-                uint32_t local;
-                SweepRig::BoundVertex v = swept_vertex(b, slot.index, &local);
-                place(rest.data(), p, v);
-                set_swept_vertex(b, slot.index, v, local);
-            }
+        for (size_t k = 0; k < layer.members.size(); ++k) detail[layer.members[k]].lattice = values[k];
+    }
+    for (size_t i = 0; i < limb.vertices.size(); ++i)
+        detail[i].residual = residual_weight * limb.vertices[i].residual;
+    for (size_t i = 0; i < limb.vertices.size(); ++i) {
+        const SweepRig::Slot slot = rig.slots[limb_index][i];
+        if (slot.primitive == SweepRig::kUnboundSlot) continue;
+        SweepRig::Binding& b = rig.primitives[slot.primitive];
+        if (slot.index & SweepRig::kSeamSlot) {
+            const uint32_t k = slot.index & ~SweepRig::kSeamSlot;
+            SweepRig::SeamVertex v = seam_vertex(b, k);
+            bind_detail(detail[i], v.bound);
+            set_seam_vertex(b, k, v);
+        } else {
+            uint32_t local;
+            SweepRig::BoundVertex v = swept_vertex(b, slot.index, &local);
+            bind_detail(detail[i], v);
+            set_swept_vertex(b, slot.index, v, local);
         }
     }
+    SweepRig::LimbSurface& surface = rig.surfaces[limb_index];
+    for (size_t k = 0; k < surface.vertices.size(); ++k)
+        bind_detail(detail[surface.limb_vertices[k]], surface.vertices[k]);
+    ++rig.detail_edits[limb_index];
     return true;
 }
 
@@ -621,7 +686,7 @@ void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const S
     for (size_t i = first; i < out.positions.size(); ++i) {
         const float s = limb.s_begin + out.uvs[i].y * (limb.s_end - limb.s_begin);
         const auto [entry, weight] = table_position(limb, s);
-        SweepRig::BoundVertex v;
+        SweepRig::BoundVertex v{};
         v.section = uint32_t(limb_index) * kSectionsPerLimb + entry, v.weight = weight;
         if (s > limb.rest_length[0]) v.section |= SweepRig::kLowerBone;
         place(rest.data(), out.positions[i], v);
@@ -637,6 +702,7 @@ SweepShape make_sweep_shape(const SweepAsset& asset) {
     shape.target_volume.assign(asset.limbs.size(), 0.0);
     // NaN scale: no target computed yet.
     shape.target_controls.assign(asset.limbs.size(), {std::nanf(""), 1.0f, 1.0f, 0.0f});
+    shape.target_edits.assign(asset.limbs.size(), 0);
     return shape;
 }
 
@@ -658,7 +724,7 @@ SweepState make_sweep_state(const SweepAsset& asset) {
 
 namespace {
 
-bool same(const LimbControls& a, const LimbControls& b) {
+bool same_controls(const LimbControls& a, const LimbControls& b) {
     return a.scale == b.scale && a.scale_x == b.scale_x && a.scale_y == b.scale_y &&
            a.muscle == b.muscle;
 }
@@ -764,7 +830,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
                   SweepShape& shape, SweepState& state) {
     const size_t limbs = asset.limbs.size();
     if (shape.controls.size() != limbs || shape.target_controls.size() != limbs ||
-        shape.target_volume.size() != limbs || state.limbs.size() != limbs ||
+        shape.target_volume.size() != limbs || shape.target_edits.size() != limbs ||
+        rig.detail_edits.size() != limbs || state.limbs.size() != limbs ||
         state.bulge.size() != limbs || state.sections.size() != limbs * kSectionsPerLimb ||
         rig.sections.size() != limbs * kSectionsPerLimb)
         return;  // made for another asset
@@ -785,7 +852,9 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         if (!shape.keep_volume || lp.fan_half_length <= 0.0f || surface.vertices.empty() ||
             state.volume_positions.size() < surface.vertices.size())
             continue;
-        if (!same(controls, shape.target_controls[l])) {  // the bind pose with these controls
+        // The bind pose with these controls and this detail.
+        if (!same_controls(controls, shape.target_controls[l]) ||
+            shape.target_edits[l] != rig.detail_edits[l]) {
             SectionTransform at_bind[kSectionsPerLimb];
             fill_sections(limb, rig.rest_limbs[l], controls, rig, l, at_bind);
             surface_points(surface, at_bind, nullptr, rig.bind_skin_matrices.data(),
@@ -793,6 +862,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             shape.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
                                                      rig.rest_limbs[l].joint[1])[0];
             shape.target_controls[l] = controls;
+            shape.target_edits[l] = rig.detail_edits[l];
         }
         SectionTransform bulged[kSectionsPerLimb];
         inputs.bulge = 1.0f;

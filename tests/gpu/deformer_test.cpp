@@ -319,7 +319,7 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
     const std::vector<float> weights = {1.0f, 0.5f, 0.0f};
-    ASSERT_TRUE(set_detail(asset, rig, 0, weights, &error)) << error;
+    ASSERT_TRUE(set_detail(asset, rig, 0, weights, 1.0f, &error)) << error;
     ASSERT_TRUE(deformer.update_rig(rig, &error)) << error;
     SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);

@@ -235,7 +235,7 @@ TEST(SectionKernels, PressedFleshKeepsItsLayersApart) {
     }
     float last = 0.5f;
     for (float z : {0.4f, 0.55f, 0.7f, 0.9f}) {
-        SweepRig::BoundVertex v{{0.1f, 0.2f, z}, 0.0f, {0, 0, 1}, 0};
+        SweepRig::BoundVertex v{{0.1f, 0.2f, z}, 0.0f, {0, 0, 1}, 0, {0, 0}};
         bool pressed;
         const glm::vec3 p = detail::point_on(t[0], v, &pressed);
         EXPECT_EQ(pressed, z > 0.5f);
@@ -275,7 +275,7 @@ TEST(SectionKernels, LiftKeepsTheFleshOffTheHingeLineInOrder) {
         const glm::vec3 rest_normal = glm::normalize(glm::vec3(0.6f, 0.3f, 0.2f));
         float last = -1.0f;
         for (float x : {3.0f, 2.5f, 1.9f, 1.0f, 0.0f, -1.0f}) {
-            SweepRig::BoundVertex v{{x, 0.3f, 0.1f}, 0.0f, {0, 0, 1}, 0};
+            SweepRig::BoundVertex v{{x, 0.3f, 0.1f}, 0.0f, {0, 0, 1}, 0, {0, 0}};
             const detail::Lifted l = detail::lifted(t, v);
             const float rho = 1.0f - 0.5f * l.q.x;
             if (weight == 1.0f) {

@@ -701,14 +701,14 @@ TEST(SweepDeformer, DetailScalingPerLevel) {
     const Frame baked = deform(asset, rig, p.pose, &p.state);
     std::string error;
     const std::vector<float> ones(10, 1.0f);
-    ASSERT_TRUE(set_detail(asset, rig, 0, ones, &error)) << error;
+    ASSERT_TRUE(set_detail(asset, rig, 0, ones, 1.0f, &error)) << error;
     const Frame same = deform(asset, rig, p.pose, &p.state);
     for (size_t v = 0; v < baked.positions.size(); ++v)
         ASSERT_NEAR(glm::distance(same.positions[v], baked.positions[v]), 0.0f,
                     1e-5f * asset.height);
     std::vector<float> no_finest(asset.limbs[0].layers[0].levels.size(), 1.0f);
     no_finest.back() = 0.0f;
-    ASSERT_TRUE(set_detail(asset, rig, 0, no_finest, &error)) << error;
+    ASSERT_TRUE(set_detail(asset, rig, 0, no_finest, 1.0f, &error)) << error;
     const Frame coarser = deform(asset, rig, p.pose, &p.state);
     double moved = 0;
     for (size_t v = 0; v < baked.positions.size(); ++v)

@@ -280,6 +280,7 @@ bool Deformer::update_rig(const SweepRig& rig, std::string* error) {
             std::copy(v.normal, v.normal + 3, g.normal), g.section = v.section;
             g.index = primitive_first_[k] + local;
             g.seam = seam, g.center_x = center_x, g.center_y = center_y;
+            g.detail[0] = v.detail[0], g.detail[1] = v.detail[1];
             vertices.push_back(g);
         };
         const SweepRig::Binding& b = rig.primitives[k];

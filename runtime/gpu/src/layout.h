@@ -47,12 +47,13 @@ struct OutVertex {
 
 // sweep.comp, binding 0: SweepRig::BoundVertex with its vertex's index in the output and, for a
 // SeamVertex, its seam weight and ellipse center (seam 1 for the others). Binding 1 holds the
-// frame's SectionTransform table as it is on the CPU (96 bytes an entry, std430 vec4 rows).
+// frame's SectionTransform table as it is on the CPU (112 bytes an entry, std430 vec4 rows).
 struct SweepVertex {
     float q[3], weight;
     float normal[3];
     uint32_t section, index;
     float seam, center_x, center_y;
+    float detail[2];
 };
 
 // skin.comp with DUAL_QUATERNIONS, binding 7: ScenePose::skin_dual_quaternions uploaded as they
@@ -66,6 +67,6 @@ static_assert(sizeof(DualQuaternion) == 17 * sizeof(float) &&
 #endif
 
 static_assert(sizeof(RestVertex) == 32 && sizeof(PrimitiveInfo) == 32 && sizeof(Influence) == 8 &&
-              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 48);
+              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 56);
 
 }  // namespace sweepskin::gpu::layout

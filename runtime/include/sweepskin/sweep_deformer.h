@@ -12,20 +12,23 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "sweepskin/asset.h"
 #include "sweepskin/closed_surface.h"
+#include "sweepskin/lattice_evaluator.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
 #include "sweepskin/tessellate.h"
 
 namespace sweepskin {
 
-// Shape controls of one limb's moving ellipse (the paper's Figure 7). They scale each
-// cross-section about its ellipse's center, surface detail with it.
+// Shape controls of one limb's moving ellipse (the paper's Figure 7): they scale the ellipse
+// about its center and keep the surface detail, so a vertex at polar angle phi with displacement
+// D lands at C + (scale r(phi) + D) along its ray (per axis: each axis of the ray scaled apart).
 struct LimbControls {
     float scale = 1.0f;                    // uniform: 1.2 is 20 % fatter, 0.8 thinner
     float scale_x = 1.0f, scale_y = 1.0f;  // per axis of the plane frame
@@ -56,8 +59,12 @@ constexpr uint32_t kSectionsPerLimb = 64;
 // the line before all this, so that the planes meeting on it never cross the surface there: with
 // rho = lift.x + lift.y q.x + lift.z q.y its distance from the line (1 at the skeleton), q moves
 // along rho's gradient until rho is rho + lift.w (1 / (2 - rho) - rho); lift is zero outside fans.
-// `extras` is 1 where the limb has a contact plane or the entry lifts, else 0: where its blend
-// is 0 for all of a batch of vertices the kernels read neither.
+// The shape controls scale x and y about the ellipse's center, which would scale the detail too:
+// `detail` (1 / kx - 1, 1 / ky - 1, 0, 0) with kx, ky the controls' scales along x and y, and a
+// vertex's displacement offset d (BoundVertex::detail) moving q by detail.xy * d first, keeps the
+// detail at its baked size (zero without controls).
+// `extras` is 1 where the limb has a contact plane, the entry lifts or it scales the detail, else
+// 0: where its blend is 0 for all of a batch of vertices the kernels read none of them.
 struct SectionTransform {
     glm::vec3 x;
     float stretch0;
@@ -69,13 +76,16 @@ struct SectionTransform {
     float extras;
     glm::vec4 contact;
     glm::vec4 lift;
+    glm::vec4 detail;
 };
 
 // What the runtime precomputes from an asset (the lattices evaluated once: the cached fast path).
 struct SweepRig {
     // A limb vertex: its coordinates in the plane interpolated between table entries `section`
-    // and section + 1 at the bind pose (weight of the second: `weight`), so that the bind pose
-    // gives back the source mesh, and its rest normal in that frame. 32 bytes, as kernels load it.
+    // and section + 1 at the bind pose (weight of the second: `weight`), those of its point on
+    // the sweep (the ellipse plus its displacement, DetailPoint), and its rest normal in that
+    // frame; `detail` is the part of q.xy that its displacement makes (what the shape controls
+    // keep unscaled).
     struct BoundVertex {
         float q[3];
         float weight;
@@ -83,6 +93,7 @@ struct SweepRig {
         // limb * kSectionsPerLimb + entry, with kLowerBone set for a vertex past the middle
         // joint (which side of the contact plane it keeps to).
         uint32_t section;
+        float detail[2];
     };
     static constexpr uint32_t kLowerBone = 0x80000000u;
     // A limb vertex in the seam band at the torso cut, blended into the skinning about the
@@ -102,11 +113,13 @@ struct SweepRig {
         float normal[3][4];
         uint32_t section[4];
         uint32_t local[4];
+        float detail[2][4];
 
         BoundVertex vertex(uint32_t lane) const {
             BoundVertex v;
             for (int c = 0; c < 3; ++c) v.q[c] = q[c][lane], v.normal[c] = normal[c][lane];
             v.weight = weight[lane], v.section = section[lane];
+            v.detail[0] = detail[0][lane], v.detail[1] = detail[1][lane];
             return v;
         }
     };
@@ -158,6 +171,7 @@ struct SweepRig {
     // and the volume it encloses at the bind pose.
     struct LimbSurface {
         std::vector<BoundVertex> vertices;
+        std::vector<uint32_t> limb_vertices;  // per vertex: its index in Limb::vertices
         ClosedSurface surface;
         double rest_volume = 0;
         // Its vertices in the torso seam band, which the volume option blends into their
@@ -186,21 +200,45 @@ struct SweepRig {
     };
     static constexpr uint32_t kSeamSlot = 0x80000000u, kUnboundSlot = 0xFFFFFFFFu;
     std::vector<std::vector<Slot>> slots;
+    // The paper's representation of a limb vertex, from which its BoundVertex is made: its point
+    // on the sweep at the bind pose as a function of its displacement D along the ray at its
+    // polar angle, q = base + D ray in the coordinates of BoundVertex::q (exact: the rest frame
+    // is affine in the plane), and D's two parts: its layer's lattice under the current detail
+    // weights, evaluated through OpenSubdiv, and its residual (zero in lattice-only assets) times
+    // the residual's weight. Per limb, per LimbVertex.
+    struct DetailPoint {
+        float base[3], ray[3];
+        float lattice, residual;
+    };
+    std::vector<std::vector<DetailPoint>> detail;
+    // Per limb, per displacement layer: OpenSubdiv's patch table of its lattice with its bound
+    // vertices (`members`, indices in Limb::vertices) located on it, made once and shared.
+    struct DetailLayer {
+        std::shared_ptr<const LatticeEvaluator> evaluator;
+        std::vector<uint32_t> members;
+    };
+    std::vector<std::vector<DetailLayer>> detail_layers;
+    std::vector<uint32_t> detail_edits;  // per limb: how many times set_detail redrew it
 };
 
-SweepRig make_sweep_rig(const SweepAsset& asset);
+// Binds every limb vertex to its sweep from the asset's representation (ellipse, displacement
+// lattices through OpenSubdiv, residuals), every detail weight 1. False with one sentence in
+// `error` where OpenSubdiv cannot evaluate a lattice; the asset is then not drawable.
+bool make_sweep_rig(const SweepAsset& asset, SweepRig* rig, std::string* error);
+SweepRig make_sweep_rig(const SweepAsset& asset);  // the same, empty on failure
 
 // Vertex i < b.swept_count of a binding's swept list, and its index in the primitive; vertex
 // i < b.seam_count of its seam list.
 SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local);
 SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
 
-// Multi-resolution editing: re-evaluates one limb's cached displacements with each lattice
-// level's detail scaled by level_weights[l] (missing weights are 1), through OpenSubdiv
-// (lattice_evaluator.h). An edit, not a per-frame call: it allocates, and no frame may be
-// deformed with `rig` while it runs. Residuals stay as baked. False with `error` on failure.
+// Multi-resolution editing (the paper's §4.5 hierarchy): redraws one limb with each lattice
+// level's detail scaled by level_weights[l] (missing weights are 1) and its residuals by
+// residual_weight, re-evaluating only that limb's lattices through OpenSubdiv (the patch tables
+// stay); all weights 0 draw the base sweep. An edit, not a per-frame call: it allocates, and no
+// frame may be deformed with `rig` while it runs. False with `error` on failure.
 bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
-                Span<const float> level_weights, std::string* error);
+                Span<const float> level_weights, float residual_weight, std::string* error);
 
 // A character's shape: its limbs' controls and the volume option, which update_sweep reads, and
 // the bind-pose volume of each limb under the controls it was last computed for, which
@@ -216,6 +254,7 @@ struct SweepShape {
     bool keep_volume = false;
     std::vector<double> target_volume;
     std::vector<LimbControls> target_controls;
+    std::vector<uint32_t> target_edits;  // SweepRig::detail_edits the targets were computed at
 };
 
 SweepShape make_sweep_shape(const SweepAsset& asset);
