@@ -17,6 +17,7 @@
 #include "reconstruction.h"
 #include "segment.h"
 #include "skeleton.h"
+#include "sweepskin/sweep_deformer.h"
 #include "twist_profile.h"
 
 namespace sweepskin::baker {
@@ -147,7 +148,8 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
             layer_report.levels.push_back({level.columns, level.cells});
         report->layers.push_back(std::move(layer_report));
 
-        // Bind, then measure the rest-pose reconstruction through the runtime's own evaluation.
+        // Bind, then measure the lattice's fit at the vertices in their rest planes (the
+        // errors as drawn are measured on the whole asset: measure_as_drawn).
         for (size_t k = 0; k < members.size(); ++k) {
             const size_t i = members[k];
             const float s = segment.s[i], u = disp.u[i], v = samples.v[k];
@@ -157,14 +159,12 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
             const SectionFrame f = section_at(rest.limb, rest.pose, s);
             const glm::vec3& p = mesh.positions[segment.vertices[i]];
             lattice_err.push_back(glm::distance(sweep_point(rest.limb, f, s, u, lattice_d), p));
-            exact_err.push_back(
-                glm::distance(sweep_point(rest.limb, f, s, u, lattice_d + residual), p));
         }
         rest.limb.layers.push_back(std::move(layer));
     }
     std::sort(rest.limb.vertices.begin(), rest.limb.vertices.end(),
               [](const LimbVertex& a, const LimbVertex& b) { return a.vertex < b.vertex; });
-    report->lattice_only = error_stats(lattice_err);
+    report->lattice_fit = error_stats(lattice_err);
     report->with_residuals = error_stats(exact_err);
     clock.lap("mba");
     TwistProfile twist = fit_twist_profile(rest.limb, mesh);
@@ -205,6 +205,7 @@ nlohmann::ordered_json limb_json(const LimbReport& l) {
                           {"levels", levels}});
     }
     j["layers"] = layers;
+    j["error_lattice_fit"] = stats_json(l.lattice_fit, l.length);
     j["error_lattice_only"] = stats_json(l.lattice_only, l.length);
     j["error_with_residuals"] = stats_json(l.with_residuals, l.length);
     return j;
@@ -223,6 +224,63 @@ std::string metadata_json(const BakeReport& report, const BakeOptions& options) 
     for (const LimbReport& l : report.limbs) limbs.push_back(limb_json(l));
     j["limbs"] = limbs;
     return j.dump();
+}
+
+// Every vertex of the asset at the bind pose, in its vertex order: the skinning, or with `rig`
+// the sweep.
+std::vector<glm::vec3> bind_pose_positions(const SweepAsset& asset, const SweepRig* rig) {
+    const Scene& scene = asset.scene;
+    ScenePose pose = make_pose(scene);
+    set_bind_pose(scene, pose);
+    SweepShape shape = make_sweep_shape(asset);
+    SweepState state = make_sweep_state(asset);
+    if (rig) update_sweep(asset, *rig, pose, shape, state);
+    std::vector<glm::vec3> out(vertex_count(scene)), normals(out.size());
+    size_t first = 0;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const size_t n = mesh.primitives[p].positions.size();
+            const VertexOutput positions{&out[first].x}, out_normals{&normals[first].x};
+            if (rig) {
+                deform_primitive_sweep(asset, *rig, pose, state, i, p, positions, out_normals);
+            } else {
+                std::vector<glm::vec3> scratch_p(n), scratch_n(n);
+                deform_primitive(scene, pose, i, p, scratch_p, scratch_n, positions, out_normals);
+            }
+            first += n;
+        }
+    }
+    return out;
+}
+
+// Each modelled limb's rest-pose error as the runtime draws the asset at the bind pose (its
+// lattices through OpenSubdiv, the seam band at the torso cut blended into the skinning), with
+// the lattices alone and with the residuals, against the skinned source.
+bool measure_as_drawn(const SweepAsset& asset, BakeReport* report, std::string* error) {
+    SweepRig rig;
+    if (!make_sweep_rig(asset, &rig, error)) {
+        *error = asset.scene.source + ": " + *error;
+        return false;
+    }
+    const std::vector<glm::vec3> source = bind_pose_positions(asset, nullptr);
+    const auto errors = [&](const std::vector<glm::vec3>& drawn, const Limb& limb) {
+        std::vector<double> e;
+        for (const LimbVertex& v : limb.vertices)
+            e.push_back(glm::distance(drawn[v.vertex], source[v.vertex]));
+        return error_stats(e);
+    };
+    const std::vector<glm::vec3> exact = bind_pose_positions(asset, &rig);
+    for (size_t l = 0; l < asset.limbs.size(); ++l)
+        if (!set_detail(asset, rig, l, {}, 0.0f, error)) return false;
+    const std::vector<glm::vec3> lattice_only = bind_pose_positions(asset, &rig);
+    for (LimbReport& lr : report->limbs)
+        for (const Limb& limb : asset.limbs)
+            if (limb.name == lr.name) {
+                lr.lattice_only = errors(lattice_only, limb);
+                lr.with_residuals = errors(exact, limb);
+            }
+    return true;
 }
 
 }  // namespace
@@ -289,6 +347,8 @@ bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, Bak
     }
     add_reconstruction(out, options.surface_rows, options.surface_columns);
     clock.lap("reconstruction");
+    if (!measure_as_drawn(out, report, error)) return false;
+    clock.lap("as_drawn");
     out.metadata = metadata_json(*report, options);
     *asset = std::move(out);
     return true;

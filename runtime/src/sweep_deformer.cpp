@@ -23,6 +23,8 @@ constexpr float kTwoPi = 6.28318530717959f;
 constexpr float kPi = 3.14159265358979f;
 constexpr float kSeamBand = 0.08f;    // of the limb's length, at the torso cut
 constexpr float kContactGap = 0.01f;  // of the hinge offset, between pressed flesh and the plane
+// The volume option's largest gain, from this bend (radians) on (update_sweep).
+constexpr float kMaxBulge = 4.0f, kFullBulgeBend = 1.0471976f;
 
 float smoothstep01(float x) {
     x = std::clamp(x, 0.0f, 1.0f);
@@ -308,6 +310,7 @@ void set_lanes(SweepRig::BoundBlock& block, uint32_t lane, uint32_t last,
     for (; lane <= last; ++lane) {
         for (int c = 0; c < 3; ++c) block.q[c][lane] = v.q[c], block.normal[c][lane] = v.normal[c];
         block.weight[lane] = v.weight, block.section[lane] = v.section;
+        block.detail[0][lane] = v.detail[0], block.detail[1][lane] = v.detail[1];
         block.local[lane] = local;
     }
 }
@@ -872,9 +875,15 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         const Span<const glm::vec3> positions(state.volume_positions.data(),
                                               surface.vertices.size()),
             motions(state.volume_motions.data(), surface.vertices.size());
-        state.bulge[l] =
+        // A limb bent a little less than at its bind pose may need a huge gain over its short
+        // fan (CesiumMan's knee: 50 at 6 degrees, none a frame before), so the gain is capped by
+        // what eases in from none at a straight limb to kMaxBulge at kFullBulgeBend: smooth in
+        // the bend, as the fan appears, so that clips do not pop.
+        const float cap = kMaxBulge * smoothstep01(lp.bend_angle / kFullBulgeBend);
+        state.bulge[l] = std::min(
             solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
-                       shape.target_volume[l]);
+                       shape.target_volume[l]),
+            cap);
         // A section is linear in the gain (its axes, origin and stretch), so the gain-g table
         // lies on the line through the gain-0 and gain-1 tables: no third fill.
         const float g = state.bulge[l];

@@ -691,9 +691,80 @@ TEST(SweepRig, SkinnedRunsAreExactlyTheVerticesOffTheSweep) {
     }
 }
 
-// Multi-resolution editing: unit weights give back the baked surface (through OpenSubdiv), and
-// dropping the finest level's detail changes it, by no more than that level holds.
-TEST(SweepDeformer, DetailScalingPerLevel) {
+// The limb vertices that the sweep alone moves (outside the seam bands), per limb.
+std::vector<std::vector<bool>> swept_alone(const SweepAsset& asset, const SweepRig& rig) {
+    std::vector<std::vector<bool>> out;
+    for (size_t l = 0; l < asset.limbs.size(); ++l) {
+        out.emplace_back();
+        for (const SweepRig::Slot& slot : rig.slots[l])
+            out.back().push_back(slot.primitive != SweepRig::kUnboundSlot &&
+                                 !(slot.index & SweepRig::kSeamSlot));
+    }
+    return out;
+}
+
+// Multi-resolution editing draws the lattices: changing one control value of the finest level
+// moves exactly the vertices in its support, each by the value times the bicubic B-spline basis
+// there (sweepskin::evaluate of a lattice holding only that control, not OpenSubdiv), along
+// its ray; nothing else moves by a single bit.
+TEST(SweepDeformer, OneControlValueMovesItsSupportByItsBasis) {
+    const Scene scene = testing::make_character();
+    SweepAsset asset = bake(scene);
+    SweepRig rig = make_sweep_rig(asset);
+    std::string error;
+    // Both frames through set_detail's evaluation (the baked one is rounded otherwise).
+    ASSERT_TRUE(set_detail(asset, rig, 0, {}, 1.0f, &error)) << error;
+    Posed p = bind_pose(asset, rig);
+    const Frame before = deform(asset, rig, p.pose, &p.state);
+    const Limb& limb = asset.limbs[0];
+    ASSERT_FALSE(limb.layers.empty());
+    Lattice& finest = asset.limbs[0].layers[0].levels.back();
+    const size_t row = finest.rows() / 2, column = 1;
+    const float delta = 0.004f * asset.height;
+    Lattice unit{finest.columns, finest.cells, std::vector<float>(finest.control.size(), 0.0f)};
+    unit.at(row, column) = 1.0f;
+    finest.at(row, column) += delta;
+    ASSERT_TRUE(set_detail(asset, rig, 0, {}, 1.0f, &error)) << error;
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
+    const Frame after = deform(asset, rig, p.pose, &p.state);
+    const std::vector<bool> alone = swept_alone(asset, rig)[0];
+    std::vector<float> basis(before.positions.size(), 0.0f);
+    std::vector<bool> on_layer(before.positions.size(), false);
+    for (const LimbVertex& v : limb.vertices)
+        if (v.layer == 0) basis[v.vertex] = evaluate(unit, v.u, v.v), on_layer[v.vertex] = true;
+    size_t moved = 0;
+    double worst = 0;
+    for (size_t i = 0; i < limb.vertices.size(); ++i) {
+        const LimbVertex& v = limb.vertices[i];
+        const glm::vec3 d = after.positions[v.vertex] - before.positions[v.vertex];
+        const float expected = delta * basis[v.vertex];
+        if (!alone[i] || expected == 0.0f) continue;
+        worst = std::max(worst, std::abs(double(glm::length(d)) - double(expected)));
+        if (expected > 0.1f * delta) {
+            ++moved;
+            // Along the ray from the ellipse's center at the vertex's polar angle.
+            const SectionFrame f = section_at(limb, rig.rest_limbs[0], v.s);
+            const float phi = 6.2831853f * v.u;
+            const glm::vec3 ray = std::cos(phi) * f.x + std::sin(phi) * f.y;
+            EXPECT_GT(glm::dot(glm::normalize(d), ray), 0.9999f) << v.vertex;
+        }
+    }
+    EXPECT_GT(moved, 3u);
+    EXPECT_LT(worst, 1e-6 * asset.height);
+    for (size_t v = 0; v < before.positions.size(); ++v) {
+        if (basis[v] != 0.0f) {  // a seam vertex moves by at most its basis' share
+            EXPECT_LE(glm::distance(after.positions[v], before.positions[v]),
+                      delta * basis[v] + 1e-6f * asset.height);
+            continue;
+        }
+        ASSERT_EQ(after.positions[v], before.positions[v]) << v << (on_layer[v] ? " (layer)" : "");
+    }
+}
+
+// Unit weights give back the baked surface; all weights 0 draw the base sweep, each swept
+// vertex on its ellipse (the sweep point of displacement 0); dropping the finest level moves a
+// vertex by no more than that level's largest control value (the basis sums to 1).
+TEST(SweepDeformer, DetailWeightsScaleEachLevel) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
     SweepRig rig = make_sweep_rig(asset);
@@ -704,17 +775,84 @@ TEST(SweepDeformer, DetailScalingPerLevel) {
     ASSERT_TRUE(set_detail(asset, rig, 0, ones, 1.0f, &error)) << error;
     const Frame same = deform(asset, rig, p.pose, &p.state);
     for (size_t v = 0; v < baked.positions.size(); ++v)
-        ASSERT_NEAR(glm::distance(same.positions[v], baked.positions[v]), 0.0f,
-                    1e-5f * asset.height);
-    std::vector<float> no_finest(asset.limbs[0].layers[0].levels.size(), 1.0f);
+        ASSERT_LT(glm::distance(same.positions[v], baked.positions[v]), 1e-6f * asset.height);
+
+    const Limb& limb = asset.limbs[0];
+    std::vector<float> no_finest(limb.layers[0].levels.size(), 1.0f);
     no_finest.back() = 0.0f;
+    float largest = 0.0f;
+    for (const DisplacementLayer& layer : limb.layers)
+        for (float c : layer.levels.back().control) largest = std::max(largest, std::abs(c));
     ASSERT_TRUE(set_detail(asset, rig, 0, no_finest, 1.0f, &error)) << error;
     const Frame coarser = deform(asset, rig, p.pose, &p.state);
     double moved = 0;
     for (size_t v = 0; v < baked.positions.size(); ++v)
         moved = std::max(moved, double(glm::distance(coarser.positions[v], baked.positions[v])));
-    EXPECT_GT(moved, 1e-7);
-    EXPECT_LT(moved, 0.05 * asset.height);
+    EXPECT_GT(moved, 0.1 * largest);
+    EXPECT_LE(moved, largest + 1e-6 * asset.height);
+
+    const std::vector<float> zeros(10, 0.0f);
+    ASSERT_TRUE(set_detail(asset, rig, 0, zeros, 0.0f, &error)) << error;
+    const Frame base = deform(asset, rig, p.pose, &p.state);
+    const std::vector<bool> alone = swept_alone(asset, rig)[0];
+    double off_ellipse = 0, detail = 0;
+    for (size_t i = 0; i < limb.vertices.size(); ++i) {
+        if (!alone[i]) continue;
+        const LimbVertex& v = limb.vertices[i];
+        const SectionFrame f = section_at(limb, rig.rest_limbs[0], v.s);
+        off_ellipse = std::max(
+            off_ellipse,
+            double(glm::distance(base.positions[v.vertex], sweep_point(limb, f, v.s, v.u, 0.0f))));
+        detail = std::max(
+            detail, double(glm::distance(baked.positions[v.vertex], base.positions[v.vertex])));
+    }
+    EXPECT_LT(off_ellipse, 1e-6 * asset.height);
+    EXPECT_GT(detail, 1e-3 * asset.height);  // the character has detail to lose
+}
+
+// The paper's scaling (Fig. 7): scale 1.2 moves a vertex 0.2 r(phi) along its ray, the moving
+// ellipse grown and the displacement D kept, not 0.2 (r + D); per axis and muscle likewise.
+TEST(SweepDeformer, ScaleGrowsTheEllipseAndKeepsTheDetail) {
+    const Scene scene = testing::make_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed p = bind_pose(asset, rig);
+    const Frame rest = deform(asset, rig, p.pose, &p.state);
+    const Limb& limb = asset.limbs[0];
+    const std::vector<bool> alone = swept_alone(asset, rig)[0];
+    for (const LimbControls controls : {LimbControls{1.2f, 1.0f, 1.0f, 0.0f},
+                                        LimbControls{0.8f, 1.0f, 1.0f, 0.0f},
+                                        LimbControls{1.0f, 1.3f, 0.9f, 0.0f}}) {
+        p.shape.controls[0] = controls;
+        update_sweep(asset, rig, p.pose, p.shape, p.state);
+        const Frame scaled = deform(asset, rig, p.pose, &p.state);
+        double worst = 0, worst_with_detail = 0, largest_detail = 0;
+        for (size_t i = 0; i < limb.vertices.size(); ++i) {
+            if (!alone[i]) continue;
+            const LimbVertex& v = limb.vertices[i];
+            const SectionFrame f = section_at(limb, rig.rest_limbs[0], v.s);
+            const float phi = 6.2831853f * v.u;
+            const float r = ellipse_radius(limb.profile.semi_x(v.s), limb.profile.semi_y(v.s), phi);
+            const glm::vec3 d = rest.positions[v.vertex] - sweep_point(limb, f, v.s, v.u, 0.0f);
+            const float big_d = glm::dot(d, std::cos(phi) * f.x + std::sin(phi) * f.y);
+            const float kx = controls.scale * controls.scale_x - 1.0f,
+                        ky = controls.scale * controls.scale_y - 1.0f;
+            const auto moved = [&](float radius) {
+                return kx * radius * std::cos(phi) * f.x + ky * radius * std::sin(phi) * f.y;
+            };
+            const glm::vec3 actual = scaled.positions[v.vertex] - rest.positions[v.vertex];
+            worst = std::max(worst, double(glm::distance(actual, moved(r))));
+            worst_with_detail =
+                std::max(worst_with_detail, double(glm::distance(actual, moved(r + big_d))));
+            largest_detail = std::max(largest_detail, double(std::abs(big_d)));
+        }
+        SCOPED_TRACE(controls.scale);
+        // The table samples the ellipse's center at 64 planes: its interpolation is all the
+        // error there is.
+        EXPECT_LT(worst, 2e-4 * asset.height);
+        EXPECT_GT(worst_with_detail, 0.05 * largest_detail);
+        EXPECT_LT(worst, 0.2 * worst_with_detail);
+    }
 }
 
 // Playing a clip, the sweep never pops. A jump of size d between two frames shows as a second
@@ -726,6 +864,7 @@ TEST(SweepDeformer, DetailScalingPerLevel) {
 struct ClipCase {
     const char* file;
     const char* clip;
+    bool keep_volume;
 };
 
 class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
@@ -742,6 +881,7 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
         for (const Limb& limb : asset.limbs)
             for (const LimbVertex& v : limb.vertices) limb_vertices.push_back(v.vertex);
         Posed p{make_pose(asset.scene), make_sweep_shape(asset), make_sweep_state(asset)};
+        p.shape.keep_volume = GetParam().keep_volume;
         std::vector<Frame> sweep, lbs;  // the last three frames
         Motion m;
         const int frames = int(clip.duration * fps) + 1;
@@ -788,9 +928,10 @@ TEST_P(ClipPlayback, NeverPops) {
     const Clip& clip = asset.scene.clips[size_t(index)];
     const Motion at30 = play(asset, rig, clip, 30.0f), at120 = play(asset, rig, clip, 120.0f);
     std::printf(
-        "%s %s: largest second difference %.3g at 30 fps (%.3f x skinning's), %.3g at 120 fps "
+        "%s %s%s: largest second difference %.3g at 30 fps (%.3f x skinning's), %.3g at 120 fps "
         "(ratio %.1f); per-frame displacement up to %.3f x skinning's\n",
-        GetParam().file, GetParam().clip, at30.second, at30.second / at30.second_skinning,
+        GetParam().file, GetParam().clip, GetParam().keep_volume ? " (volume kept)" : "",
+        at30.second, at30.second / at30.second_skinning,
         at120.second, at30.second / at120.second, at30.step_vs_skinning);
     EXPECT_LT(at120.second, 0.5 * at30.second);
     // A pop is a jump off the motion's smooth path: the sweep's largest is skinning's at most
@@ -800,14 +941,18 @@ TEST_P(ClipPlayback, NeverPops) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Clips, ClipPlayback,
-                         ::testing::Values(ClipCase{"mannequiny.glb", "walk"},
-                                           ClipCase{"mannequiny.glb", "run"},
-                                           ClipCase{"CesiumMan.glb", "0"}),
+                         ::testing::Values(ClipCase{"mannequiny.glb", "walk", false},
+                                           ClipCase{"mannequiny.glb", "run", false},
+                                           ClipCase{"CesiumMan.glb", "0", false},
+                                           ClipCase{"mannequiny.glb", "walk", true},
+                                           ClipCase{"mannequiny.glb", "run", true},
+                                           ClipCase{"CesiumMan.glb", "0", true}),
                          [](const ::testing::TestParamInfo<ClipCase>& param) {
                              const std::string file = param.param.file;
                              return file.substr(0, file.find('.')) + "_" +
                                     (std::string(param.param.clip) == "0" ? "clip0"
-                                                                          : param.param.clip);
+                                                                          : param.param.clip) +
+                                    (param.param.keep_volume ? "_volume" : "");
                          });
 
 }  // namespace

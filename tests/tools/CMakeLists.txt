@@ -20,7 +20,7 @@ target_link_libraries(quality_test PRIVATE sweepskin_quality)
 
 # sweepskin pose on baked assets: modes, shape controls, errors, .glb output.
 sweepskin_add_test(pose_test pose_test.cpp)
-target_link_libraries(pose_test PRIVATE nlohmann_json::nlohmann_json glm::glm)
+target_link_libraries(pose_test PRIVATE sweepskin::runtime nlohmann_json::nlohmann_json glm::glm)
 target_compile_definitions(pose_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")

@@ -1,8 +1,10 @@
 // `sweepskin pose` on baked assets: the sweep at the bind pose gives the skinned source back, the
 // shape controls change only their limb, bad arguments fail with one sentence and no output,
 // and the .glb output passes the Khronos glTF validator; `sweepskin quality` on a bent elbow.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <glm/common.hpp>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "process.h"
+#include "sweepskin/asset.h"
 
 namespace {
 
@@ -261,5 +264,91 @@ TEST_F(Pose, GlbOutputIsValidGltf) {
         0)
         << log;
 }
+
+// Every vertex of a pose output, in the asset's vertex order (its meshes one after another).
+std::vector<glm::vec3> positions_of(const nlohmann::json& posed) {
+    std::vector<glm::vec3> out;
+    for (const auto& mesh : posed["meshes"]) {
+        const auto& p = mesh["positions"];
+        for (size_t i = 0; i + 2 < p.size(); i += 3)
+            out.emplace_back(p[i].get<float>(), p[i + 1].get<float>(), p[i + 2].get<float>());
+    }
+    return out;
+}
+
+// A lattice-only asset draws its lattices: at --bind each limb is off the skinned source by the
+// bake report's lattice-only error (RMS and max within 1 %), which is most of the lattices' own
+// fit error at the vertices (drawing the source instead would give none), and three levels draw
+// closer than one.
+class LatticeOnly : public sweepskin::testing::TempDirTest,
+                    public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(LatticeOnly, BindPoseShowsTheReportedError) {
+    const std::string source = std::string(SWEEPSKIN_TEST_DATA) + "/" + GetParam();
+    std::map<std::string, double> rms_by_levels[2];
+    for (int levels : {1, 3}) {
+        SCOPED_TRACE("levels " + std::to_string(levels));
+        const fs::path asset = dir_ / "a.sweep", report = dir_ / "report.json";
+        const fs::path lbs = dir_ / "lbs.json", sweep = dir_ / "sweep.json";
+        std::string log;
+        ASSERT_EQ(sweepskin("bake " + shell_word(source) + " --lattice-only --levels " +
+                                std::to_string(levels) + " -o " + shell_word(asset.string()) +
+                                " --report " + shell_word(report.string()),
+                            &log),
+                  0)
+            << log;
+        for (const auto& [mode, out] : {std::pair{"lbs", lbs}, std::pair{"sweep", sweep}})
+            ASSERT_EQ(sweepskin("pose " + shell_word(asset.string()) + " --bind --mode " + mode +
+                                    " --out " + shell_word(out.string()),
+                                &log),
+                      0)
+                << log;
+        nlohmann::json j;
+        std::ifstream(report) >> j;
+        std::ifstream lbs_in(lbs), sweep_in(sweep);
+        nlohmann::json lbs_json, sweep_json;
+        lbs_in >> lbs_json, sweep_in >> sweep_json;
+        const std::vector<glm::vec3> skinned = positions_of(lbs_json),
+                                     drawn = positions_of(sweep_json);
+        sweepskin::SweepAsset loaded;
+        ASSERT_TRUE(sweepskin::load_asset(asset.string(), &loaded, &log)) << log;
+        ASSERT_EQ(skinned.size(), sweepskin::vertex_count(loaded.scene));
+        ASSERT_EQ(drawn.size(), skinned.size());
+        for (const sweepskin::Limb& limb : loaded.limbs) {
+            double sum = 0, worst = 0;
+            for (const sweepskin::LimbVertex& v : limb.vertices) {
+                const double e = glm::distance(drawn[v.vertex], skinned[v.vertex]);
+                sum += e * e, worst = std::max(worst, e);
+            }
+            const double rms = std::sqrt(sum / double(limb.vertices.size()));
+            const nlohmann::json* reported = nullptr;
+            for (const auto& l : j["limbs"])
+                if (l["name"] == limb.name) reported = &l;
+            ASSERT_NE(reported, nullptr) << limb.name;
+            const auto& as_drawn = (*reported)["error_lattice_only"];
+            const auto& fit = (*reported)["error_lattice_fit"];
+            std::printf("%s %s, %d levels: drawn RMS %.4g, max %.4g (report %.4g, %.4g; fit %.4g, "
+                        "%.4g)\n",
+                        GetParam(), limb.name.c_str(), levels, rms, worst,
+                        as_drawn["rms"].get<double>(), as_drawn["max"].get<double>(),
+                        fit["rms"].get<double>(), fit["max"].get<double>());
+            EXPECT_NEAR(rms, as_drawn["rms"].get<double>(), 0.01 * rms) << limb.name;
+            EXPECT_NEAR(worst, as_drawn["max"].get<double>(), 0.01 * worst) << limb.name;
+            EXPECT_GT(rms, 0.5 * fit["rms"].get<double>()) << limb.name;
+            EXPECT_LE(worst, 1.01 * fit["max"].get<double>()) << limb.name;
+            rms_by_levels[levels == 3][limb.name] = rms;
+        }
+    }
+    for (const auto& [name, coarse] : rms_by_levels[0])
+        EXPECT_LT(rms_by_levels[1][name], coarse) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Characters, LatticeOnly,
+                         ::testing::Values("mannequiny.glb", "quaternius_men_casual.glb",
+                                           "CesiumMan.glb", "RobotExpressive.glb"),
+                         [](const auto& param_info) {
+                             std::string name = param_info.param;
+                             return name.substr(0, name.find('.'));
+                         });
 
 }  // namespace

@@ -52,7 +52,10 @@ struct LimbReport {
     // fitted twist profile: a twist of T cuts the faces there to about cos^2(share T / 2).
     double largest_edge_twist = 0;
     std::vector<LayerReport> layers;  // one displacement lattice per source surface
-    ErrorStats lattice_only, with_residuals;
+    // The rest-pose error: of the lattices' fit at the vertices, in their rest planes; and as the
+    // runtime draws the asset at the bind pose (the seam band at the torso cut blended into the
+    // skinning), with the lattices alone and with the residuals too (exact assets).
+    ErrorStats lattice_fit, lattice_only, with_residuals;
     bool modelled = false;  // false: the limb falls back to linear blend skinning
     std::string problem;    // why it was not modelled
 };
