@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include <glm/common.hpp>
@@ -34,6 +35,13 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
             "20 % fatter), and bulge it mid-bone (muscle=0.3: 30 % more there)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    command
+        ->add_option("--detail", o.details,
+                     "LIMB=W0,W1,...[,residual=R]: weigh a sweep limb's lattice levels (coarse "
+                     "first; missing ones 1) and its residuals (default 1); `all` for every limb, "
+                     "all=0,residual=0 for the base sweep")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     command->add_flag("--volume", o.keep_volume,
                       "sweep: bulge bent elbows and knees so each limb keeps its volume");
     command->add_option("--pose-file", o.pose_file,
@@ -63,6 +71,22 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
+namespace {
+
+// The limbs that LIMB names (`all`: every one), or CommandError.
+std::vector<size_t> named_limbs(const SweepAsset& asset, const std::string& name) {
+    std::vector<size_t> out;
+    for (size_t l = 0; l < asset.limbs.size(); ++l)
+        if (name == "all" || asset.limbs[l].name == name) out.push_back(l);
+    if (!out.empty()) return out;
+    std::string names;
+    for (const Limb& l : asset.limbs) names += (names.empty() ? "" : ", ") + l.name;
+    throw CommandError(asset.scene.source + ": has no sweep limb '" + name + "' (limbs: " + names +
+                       ").");
+}
+
+}  // namespace
+
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& shape) {
     const size_t eq = spec.find('=');
     float factor, muscle = 0.0f;
@@ -75,17 +99,39 @@ void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& s
         throw CommandError("--scale '" + spec +
                            "' is not of the form LIMB=FACTOR[,muscle=AMOUNT] with a positive "
                            "factor and an amount above -1.");
-    const std::string name = spec.substr(0, eq);
-    for (size_t l = 0; l < asset.limbs.size(); ++l)
-        if (asset.limbs[l].name == name) {
-            shape.controls[l].scale = factor;
-            shape.controls[l].muscle = muscle;
-            return;
-        }
-    std::string names;
-    for (const Limb& l : asset.limbs) names += (names.empty() ? "" : ", ") + l.name;
-    throw CommandError(asset.scene.source + ": has no sweep limb '" + name + "' (limbs: " + names +
-                       ").");
+    for (size_t l : named_limbs(asset, spec.substr(0, eq))) {
+        shape.controls[l].scale = factor;
+        shape.controls[l].muscle = muscle;
+    }
+}
+
+void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& rig) {
+    const size_t eq = spec.find('=');
+    std::vector<float> levels;
+    float residual = 1.0f;
+    bool parsed = eq != std::string::npos && eq + 1 < spec.size();
+    for (size_t at = eq + 1; parsed && at <= spec.size();) {
+        const size_t comma = std::min(spec.find(',', at), spec.size());
+        const std::string item = spec.substr(at, comma - at);
+        const bool is_residual = item.rfind("residual=", 0) == 0;
+        const std::string number = is_residual ? item.substr(9) : item;
+        char* end = nullptr;
+        const float w = std::strtof(number.c_str(), &end);
+        parsed = !number.empty() && *end == '\0' && std::isfinite(w) && w >= 0.0f && w <= 10.0f;
+        if (is_residual)
+            residual = w;
+        else
+            parsed = parsed && levels.size() < 32, levels.push_back(w);
+        at = comma + 1;
+    }
+    if (!parsed)
+        throw CommandError("--detail '" + spec +
+                           "' is not of the form LIMB=W0,W1,...[,residual=R] with weights from 0 "
+                           "to 10.");
+    std::string error;
+    for (size_t l : named_limbs(asset, spec.substr(0, eq)))
+        if (!set_detail(asset, rig, l, levels, residual, &error))
+            throw CommandError(asset.scene.source + ": " + error + ".");
 }
 
 PosedCharacter::PosedCharacter(const Character& character, const std::string& input,
@@ -98,9 +144,11 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
                                     : DeformMode::lbs;
     backend_ = options.backend == "gpu" ? Backend::gpu : Backend::cpu;
     check_mode(mode_);
-    if (mode_ != DeformMode::sweep && (!options.scales.empty() || options.keep_volume))
+    if (mode_ != DeformMode::sweep &&
+        (!options.scales.empty() || !options.details.empty() || options.keep_volume))
         throw CommandError(
-            "--scale and --volume control the sweep deformer: use them with --mode sweep.");
+            "--scale, --detail and --volume control the sweep deformer: use them with --mode "
+            "sweep.");
     if (!options.clip.empty()) {
         clip_ = scene.find_clip(options.clip);
         if (clip_ < 0)
@@ -115,6 +163,7 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
         state_ = make_sweep_state(asset);
         shape_.keep_volume = options.keep_volume;
         for (const std::string& spec : options.scales) apply_scale(asset, spec, shape_);
+        for (const std::string& spec : options.details) apply_detail(asset, spec, rig_);
     }
     if (!options.pose_file.empty()) rotations_ = read_pose_file(scene, options.pose_file);
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
@@ -130,6 +179,15 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
                           : gpu::Deformer::create(scene, &deformer_, &error)))
         throw CommandError(input + ": the GPU backend cannot be set up: " + error);
     cpu_vertices_.resize(6 * vertex_count(scene));
+}
+
+void PosedCharacter::set_detail(size_t limb, const std::vector<float>& level_weights,
+                                float residual_weight) {
+    std::string error;
+    if (!sweepskin::set_detail(character_.asset, rig_, limb, level_weights, residual_weight,
+                               &error) ||
+        (backend_ == Backend::gpu && !deformer_.update_rig(rig_, &error)))
+        throw CommandError(input_ + ": " + error + ".");
 }
 
 void PosedCharacter::check_mode(DeformMode mode) const {

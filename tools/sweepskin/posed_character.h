@@ -1,5 +1,5 @@
 // Posing and deforming a character the way `pose`, `render` and the viewer share: the options
-// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --volume), their checks
+// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --detail, --volume), their checks
 // against the character, and every vertex deformed on the CPU or by gpu::Deformer in the Deformer's
 // layout.
 #pragma once
@@ -31,6 +31,7 @@ struct PoseOptions {
     std::vector<std::string> rotations;  // JOINT=x,y,z,DEG (rotate_option.h)
     std::vector<std::string> bends, flexes, twists;  // LIMB=DEG
     std::vector<std::string> scales;                 // LIMB=FACTOR[,muscle=AMOUNT]
+    std::vector<std::string> details;                // LIMB=W0,W1,...[,residual=R]
     bool keep_volume = false;
 };
 
@@ -40,6 +41,11 @@ void add_pose_options(CLI::App* command, PoseOptions& options);
 // LIMB=F[,muscle=M]: the uniform scale and muscle controls of a sweep limb's moving ellipse. Throws
 // CommandError naming the problem for a malformed spec or an unknown limb.
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& shape);
+
+// LIMB=W0,W1,...[,residual=R] (LIMB may be `all`): the detail weights of a sweep limb's lattice
+// levels, coarse first (missing ones 1), and of its residuals (default 1), drawn through
+// set_detail. Throws CommandError naming the problem for a malformed spec or an unknown limb.
+void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& rig);
 
 class PosedCharacter {
   public:
@@ -78,6 +84,8 @@ class PosedCharacter {
     SweepShape& shape() { return shape_; }  // shape controls: edit, then pose_at
     const SweepState& state() const { return state_; }
     const SweepRig& rig() const { return rig_; }  // baked assets only
+    // Redraws a limb with these detail weights (set_detail), on the GPU too; then pose_at.
+    void set_detail(size_t limb, const std::vector<float>& level_weights, float residual_weight);
     int32_t clip() const { return clip_; }
     void set_clip(int32_t clip) { clip_ = clip; }
     // Limb motions applied after the options' (the viewer's twists).
