@@ -307,7 +307,8 @@ TEST(GpuDeformerContract, DualQuaternionsBlendAcrossHemispheres) {
 }
 
 // Editing a limb's detail (set_detail) changes its cached displacements; update_rig carries the
-// edit to the GPU.
+// edit to the GPU, which then draws what the CPU does, with shape controls that scale the ellipse
+// and keep the detail (SectionTransform::detail) and with all detail off (the base sweep).
 TEST(GpuDeformerContract, FollowsEditedDetail) {
     SWEEPSKIN_SKIP_WITHOUT_GL();
     const Scene scene = load_character("mannequiny.glb");
@@ -318,18 +319,24 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
     SweepRig rig = make_sweep_rig(asset);
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
-    const std::vector<float> weights = {1.0f, 0.5f, 0.0f};
-    ASSERT_TRUE(set_detail(asset, rig, 0, weights, 1.0f, &error)) << error;
-    ASSERT_TRUE(deformer.update_rig(rig, &error)) << error;
     SweepShape shape = make_sweep_shape(asset);
     SweepState state = make_sweep_state(asset);
+    shape.controls[0] = {1.2f, 1.1f, 0.9f, 0.3f};
     const ScenePose pose = test_poses(scene, &asset).back();
     update_sweep(asset, rig, pose, shape, state);
-    ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-    const Difference d =
-        compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, asset.height);
-    EXPECT_LE(d.position, kPositionTolerance);
-    EXPECT_LE(d.normal, kNormalTolerance);
+    const Frame before = cpu_frame(scene, pose, &asset, &rig, &state);
+    for (const float residual : {1.0f, 0.0f}) {
+        const std::vector<float> weights = {1.0f, 0.5f, residual};
+        ASSERT_TRUE(set_detail(asset, rig, 0, weights, residual, &error)) << error;
+        ASSERT_TRUE(deformer.update_rig(rig, &error)) << error;
+        update_sweep(asset, rig, pose, shape, state);
+        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
+        const Frame cpu = cpu_frame(scene, pose, &asset, &rig, &state);
+        EXPECT_NE(cpu.positions, before.positions);
+        const Difference d = compare(cpu, deformer, asset.height);
+        EXPECT_LE(d.position, kPositionTolerance);
+        EXPECT_LE(d.normal, kNormalTolerance);
+    }
     SweepRig other = rig;
     other.primitives.pop_back();
     EXPECT_FALSE(deformer.update_rig(other, &error));
