@@ -31,14 +31,15 @@ namespace {
 using cli::CommandError;
 
 constexpr float kScrubSeconds = 1.0f / 30.0f;
-constexpr float kScaleStep = 0.1f, kMuscleStep = 0.1f, kTwistStep = 30.0f;
+constexpr float kScaleStep = 0.1f, kMuscleStep = 0.1f, kTwistStep = 30.0f, kDetailStep = 0.25f;
 constexpr float kGlyphWidth = 6.0f;  // stb_easy_font's advance at scale 1, about
 const char* const kHelp[] = {
     "space play  left/right scrub  [ ] speed  C clip  1 2 3 sweep/lbs/dqs  G cpu/gpu  "
     "drag orbit  wheel zoom",
-    "K bones  E ellipsoids  B base  H heat  Tab limb  F/T fat/thin  U/J muscle  W/S twist  "
-    "R reset  Esc quit",
+    "K bones  E ellipsoids  B base  H heat  Tab limb  F/T fat/thin  U/J muscle  W/S twist",
+    "L detail level  -/= its weight  X lattice-only/exact  R reset  Esc quit",
 };
+constexpr size_t kHelpLines = sizeof(kHelp) / sizeof(kHelp[0]);
 
 struct Args {
     std::string input;
@@ -72,6 +73,13 @@ class Viewer {
         make_posed(options_);
         options_.scales.clear();  // applied once; the controls carry them from now on
         twist_degrees_.assign(character_.asset.limbs.size(), 0.0f);
+        // Per limb: each lattice level's detail weight, coarse first, then the residuals'.
+        for (const Limb& limb : character_.asset.limbs) {
+            size_t levels = 0;
+            for (const DisplacementLayer& layer : limb.layers)
+                levels = std::max(levels, layer.levels.size());
+            detail_.emplace_back(levels + 1, 1.0f);
+        }
         time_ =
             posed_->clip() >= 0 ? character_.asset.scene.clips[size_t(posed_->clip())].start : 0.0f;
         frame_camera();
@@ -169,8 +177,8 @@ class Viewer {
         const float scale = std::clamp(float(width - 16) / (kGlyphWidth * 100.0f), 1.0f, 2.0f);
         const float line = 7.0f * scale + 6.0f;
         renderer_.draw_text(8.0f, 8.0f, status(), scale, glm::vec3(1.0f));
-        for (size_t i = 0; i < 2; ++i)
-            renderer_.draw_text(8.0f, float(height) - (2.0f - float(i)) * line, kHelp[i], scale,
+        for (size_t i = 0; i < kHelpLines; ++i)
+            renderer_.draw_text(8.0f, float(height) - float(kHelpLines - i) * line, kHelp[i], scale,
                                 glm::vec3(1.0f, 0.95f, 0.7f));
     }
 
@@ -185,10 +193,14 @@ class Viewer {
                               posed_->backend() == cli::Backend::gpu ? "GPU" : "CPU");
         if (!character_.asset.limbs.empty() && n > 0 && size_t(n) < sizeof status_) {
             const LimbControls& c = posed_->shape().controls[limb_];
+            const std::vector<float>& detail = detail_[limb_];
+            const std::string level = level_ + 1 == detail.size() ? std::string("residual")
+                                                                  : "level " + std::to_string(level_);
             n += std::snprintf(status_ + n, sizeof status_ - size_t(n),
-                               "   %s: scale %.1f muscle %.1f twist %.0f",
+                               "   %s: scale %.1f muscle %.1f twist %.0f %s detail %.2f",
                                character_.asset.limbs[limb_].name.c_str(), double(c.scale),
-                               double(c.muscle), double(twist_degrees_[limb_]));
+                               double(c.muscle), double(twist_degrees_[limb_]), level.c_str(),
+                               double(detail[level_]));
         }
         if (!message_.empty() && n > 0 && size_t(n) < sizeof status_)
             std::snprintf(status_ + n, sizeof status_ - size_t(n), "   | %s", message_.c_str());
@@ -205,6 +217,7 @@ class Viewer {
         const int32_t clip = posed_->clip();
         const auto motions = posed_->extra_motions;
         make_posed(options);
+        for (size_t l = 0; l < detail_.size(); ++l) apply_detail(l);
         posed_->shape().controls = controls;
         posed_->set_clip(clip);
         posed_->extra_motions = motions;
@@ -214,6 +227,12 @@ class Viewer {
         if (needs_sweep && !character_.baked)
             throw CommandError("this overlay shows the sweep model: open a baked .sweep asset");
         *flag = !*flag;
+    }
+
+    // A limb's detail weights (detail_) drawn: its lattices re-evaluated through OpenSubdiv.
+    void apply_detail(size_t limb) {
+        const std::vector<float>& w = detail_[limb];
+        posed_->set_detail(limb, std::vector<float>(w.begin(), w.end() - 1), w.back());
     }
 
     // The twist controls as extra motions: each limb's wrist or ankle about its lower bone.
@@ -286,7 +305,29 @@ class Viewer {
             case GLFW_KEY_TAB:
                 need_limbs();
                 limb_ = (limb_ + 1) % character_.asset.limbs.size();
+                level_ = std::min(level_, detail_[limb_].size() - 1);
                 break;
+            case GLFW_KEY_L:
+                need_limbs();
+                level_ = (level_ + 1) % detail_[limb_].size();
+                break;
+            case GLFW_KEY_MINUS:
+            case GLFW_KEY_EQUAL: {
+                need_limbs();
+                float& w = detail_[limb_][level_];
+                w = std::clamp(w + (key == GLFW_KEY_EQUAL ? kDetailStep : -kDetailStep), 0.0f, 2.0f);
+                apply_detail(limb_);
+                break;
+            }
+            case GLFW_KEY_X: {  // every limb's residuals off, or back on
+                need_limbs();
+                const float residual = detail_[limb_].back() > 0.0f ? 0.0f : 1.0f;
+                for (size_t l = 0; l < detail_.size(); ++l) {
+                    detail_[l].back() = residual;
+                    apply_detail(l);
+                }
+                break;
+            }
             case GLFW_KEY_F:
             case GLFW_KEY_T:
                 need_limbs();
@@ -311,6 +352,8 @@ class Viewer {
                 *controls = LimbControls();
                 twist_degrees_[limb_] = 0.0f;
                 update_twists();
+                std::fill(detail_[limb_].begin(), detail_[limb_].end(), 1.0f);
+                apply_detail(limb_);
                 break;
             default:
                 break;
@@ -347,6 +390,8 @@ class Viewer {
     double cursor_x_ = 0.0, cursor_y_ = 0.0;
     size_t limb_ = 0;
     std::vector<float> twist_degrees_;  // per limb
+    std::vector<std::vector<float>> detail_;  // per limb: level weights, then the residuals'
+    size_t level_ = 0;                        // the selected entry of detail_[limb_]
     std::string message_;
     const std::string no_clip_ = "(none)";
     const std::string file_name_ = std::filesystem::path(args_.input).filename().string();

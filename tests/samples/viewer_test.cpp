@@ -88,4 +88,17 @@ TEST_F(Viewer, ScriptedKeysSwitchDeformersBackendsOverlaysAndControls) {
     EXPECT_GT(character_pixels(gltf), size_t(0));
 }
 
+// The detail keys draw the lattices: every level and the residuals of the first limb turned
+// down to 0 (its base sweep) changes the picture, and turned up again gives it back.
+TEST_F(Viewer, DetailKeysRedrawTheLimbsLattices) {
+    std::string all_off;
+    for (int entry = 0; entry < 8; ++entry) all_off += "----L";
+    const Picture baked = screenshot(asset_, "--keys 1");
+    if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
+    const Picture base = screenshot(asset_, "--keys 1" + all_off);
+    const Picture back = screenshot(asset_, "--keys 1" + all_off + "R");
+    EXPECT_NE(base.rgb, baked.rgb);
+    EXPECT_EQ(back.rgb, baked.rgb);
+}
+
 }  // namespace
