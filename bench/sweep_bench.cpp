@@ -150,6 +150,28 @@ void section_tables(benchmark::State& state, const Asset* a) {
     state.counters["sections"] = double(sweep.sections.size());
 }
 
+// An edit of one limb's detail (set_detail with one level's weight changed, as the viewer's
+// keys do): its lattices re-evaluated through OpenSubdiv's patch tables and its vertices redrawn.
+// Not per frame; on its own copy of the rig, since the edit writes it.
+void detail_edit(benchmark::State& state, const Asset* a) {
+    if (!a || a->asset.limbs.empty()) {
+        state.SkipWithError("cannot load or bake the character");
+        return;
+    }
+    sweepskin::SweepRig rig = a->rig;
+    std::vector<float> weights(16, 1.0f);
+    std::string error;
+    for (auto _ : state) {
+        weights[1] = weights[1] == 1.0f ? 0.5f : 1.0f;
+        if (!sweepskin::set_detail(a->asset, rig, 0, weights, 1.0f, &error)) {
+            state.SkipWithError(error.c_str());
+            return;
+        }
+        benchmark::ClobberMemory();
+    }
+    state.counters["limb vertices"] = double(a->asset.limbs[0].vertices.size());
+}
+
 // BM_<character>Crowd[AllThreads]_<deformer>/<characters>, registered for every character,
 // deformer and threading.
 const bool registered = [] {
@@ -184,6 +206,11 @@ const bool registered = [] {
         benchmark::RegisterBenchmark(
             (std::string("BM_") + c.name + "SectionTables").c_str(),
             [asset = c.asset](benchmark::State& s) { section_tables(s, asset()); })
+            ->Unit(benchmark::kMicrosecond);
+    for (const Crowds& c : characters)
+        benchmark::RegisterBenchmark(
+            (std::string("BM_") + c.name + "DetailEdit").c_str(),
+            [asset = c.asset](benchmark::State& s) { detail_edit(s, asset()); })
             ->Unit(benchmark::kMicrosecond);
     return true;
 }();

@@ -72,3 +72,15 @@ if (gpu.size > 0) {
 } else if (skipped) {
   console.log(`\nGPU backend skipped: ${skipped.error_message}`);
 }
+
+// An edit of one limb's detail (not per frame).
+const edits = medians.filter((b) => /^BM_\w+DetailEdit/.test(b.run_name));
+if (edits.length > 0) {
+  console.log('\nEditing one limb\'s detail (set_detail: its lattices through OpenSubdiv, its ' +
+              'vertices redrawn):');
+  console.log('| character | limb vertices | one edit |');
+  console.log('|---|---|---|');
+  for (const b of edits)
+    console.log(`| ${/^BM_(\w+?)DetailEdit/.exec(b.run_name)[1]} | ${b['limb vertices']} | ` +
+                `${format(b.cpu_time)} |`);
+}
