@@ -3,7 +3,7 @@
 # scripts/setup.sh): mannequiny's walk, the rest pose with its key ellipsoids, the base and the
 # displaced surface, bent elbows and knees and twisted forearms under the sweep, linear blend
 # and dual quaternion skinning (mannequiny and quaternius_men_casual), quaternius' elbow at 150
-# degrees with the volume option, the paper's scaling, and
+# degrees with the volume option, the paper's scaling, a limb's lattice levels one by one, and
 # the viewer (under xvfb-run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -59,6 +59,21 @@ for variant in "original 1" "fat 1.2" "thin 0.8" "muscular 1,muscle=0.5"; do
   scales=()
   for limb in "${limbs[@]}"; do scales+=(--scale "$limb=$factor"); done
   render "${m[@]}" --mode sweep "${scales[@]}" --size 200x300 -o "$images/scale_$name.png"
+done
+# Multi-resolution editing (the paper's lattice hierarchy): quaternius' left arm drawn with its
+# lattice levels 0..k (residuals off), from the base sweep (no detail) to the exact surface.
+for k in base 0 1 2 3 exact; do
+  case $k in
+    base) detail="all=0,residual=0" ;;
+    exact) detail="all=1,residual=1" ;;
+    *)
+      weights=""
+      for level in 0 1 2 3 4 5; do weights+=",$([ "$level" -le "$k" ] && echo 1 || echo 0)"; done
+      detail="all=${weights#,},residual=0"
+      ;;
+  esac
+  render "${q[@]}" --mode sweep --detail "$detail" --size 200x200 \
+    --camera yaw=0,pitch=10,zoom=3,joint=LowerArm.L -o "$images/levels_$k.png"
 done
 # The viewer, where an X server can be started.
 if command -v xvfb-run >/dev/null; then
