@@ -1,4 +1,4 @@
-// An ellipsoidal-sweep limb (Hyun, Yoon, Kim, Jung, "Modeling and Deformation of Arms and Legs
+// An ellipsoidal-sweep limb (Hyun, Yoon, Kim, Jüttler, "Modeling and Deformation of Arms and Legs
 // Based on Ellipsoidal Sweeping", §3-4): a three-joint chain (shoulder/hip, elbow/knee,
 // wrist/ankle), the cross-sectional ellipse of the moving key ellipsoid as C2 splines over the
 // rest arc length s, and a displacement lattice over (u, v).

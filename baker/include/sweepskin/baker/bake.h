@@ -1,5 +1,5 @@
 // The offline baker: a skinned character (sweepskin::Scene) to a `.sweep` asset, following
-// Hyun, Yoon, Kim, Jung, "Modeling and Deformation of Arms and Legs Based on Ellipsoidal
+// Hyun, Yoon, Kim, Jüttler, "Modeling and Deformation of Arms and Legs Based on Ellipsoidal
 // Sweeping" §3-4.5. One file per stage in baker/src: skeleton (limbs), cross_section, segment,
 // ellipsoid_fit, displacement, mba.
 #pragma once
