@@ -72,6 +72,17 @@ std::pair<double, double> difference(const nlohmann::json& a, const nlohmann::js
     return {worst, double(glm::distance(lo, hi))};
 }
 
+// Every vertex of a pose output, in the asset's vertex order (its meshes one after another).
+std::vector<glm::vec3> positions_of(const nlohmann::json& posed) {
+    std::vector<glm::vec3> out;
+    for (const auto& mesh : posed["meshes"]) {
+        const auto& p = mesh["positions"];
+        for (size_t i = 0; i + 2 < p.size(); i += 3)
+            out.emplace_back(p[i].get<float>(), p[i + 1].get<float>(), p[i + 2].get<float>());
+    }
+    return out;
+}
+
 TEST_F(Pose, SweepAtTheBindPoseIsTheSkinnedSource) {
     const auto [worst, extent] = difference(pose("--bind --mode lbs"), pose("--bind --mode sweep"));
     EXPECT_LT(worst, 1e-5 * extent);
@@ -116,7 +127,26 @@ TEST_F(Pose, GpuBackendGivesTheCpuPositions) {
 
 TEST_F(Pose, ScaleChangesOnlyItsLimbAndVolumeOnlyBentLimbs) {
     const nlohmann::json rest = pose("--bind --mode sweep");
-    EXPECT_GT(difference(rest, pose("--bind --mode sweep --scale arm_left=1.2")).first, 0.0);
+    const nlohmann::json fat = pose("--bind --mode sweep --scale arm_left=1.2");
+    EXPECT_GT(difference(rest, fat).first, 0.0);
+    // Every vertex off the left arm stays put, to the bit.
+    sweepskin::SweepAsset asset;
+    std::string log;
+    ASSERT_TRUE(sweepskin::load_asset(asset_, &asset, &log)) << log;
+    std::vector<bool> on_arm(sweepskin::vertex_count(asset.scene), false);
+    for (const sweepskin::Limb& limb : asset.limbs)
+        if (limb.name == "arm_left")
+            for (const sweepskin::LimbVertex& v : limb.vertices) on_arm[v.vertex] = true;
+    const std::vector<glm::vec3> before = positions_of(rest), after = positions_of(fat);
+    ASSERT_EQ(before.size(), on_arm.size());
+    size_t moved = 0;
+    for (size_t v = 0; v < before.size(); ++v) {
+        if (!on_arm[v]) {
+            ASSERT_EQ(after[v], before[v]) << v;
+        }
+        moved += after[v] != before[v];
+    }
+    EXPECT_GT(moved, 300u);
     EXPECT_LT(difference(rest, pose("--bind --mode sweep --volume")).first, 1e-9);
     const nlohmann::json bent = pose("--bind --mode sweep --rotate LowerArm.L=0,0,1,100");
     EXPECT_GT(
@@ -131,7 +161,7 @@ TEST_F(Pose, BendAndTwistMatchTheRigsOwnAxes) {
         {"--bend arm_left=90", "--rotate LowerArm.L=0,0,1,-90"},
         {"--bend leg_left=60", "--rotate LowerLeg.L=1,0,0,60"},
         {"--twist arm_left=360", ""},  // a full turn of the wrist is no turn
-        {"--rotate '#0=0,1,0,30'", "--rotate '#0=0,1,0,30'"},  // unnamed nodes by index
+        {"--rotate '#0=0,1,0,30'", "--rotate RootNode=0,1,0,30"},  // nodes by index too
     };
     for (const auto& [motion, rotation] : same) {
         const auto [worst, extent] = difference(pose("--bind --mode sweep " + motion),
@@ -263,17 +293,6 @@ TEST_F(Pose, GlbOutputIsValidGltf) {
             &log),
         0)
         << log;
-}
-
-// Every vertex of a pose output, in the asset's vertex order (its meshes one after another).
-std::vector<glm::vec3> positions_of(const nlohmann::json& posed) {
-    std::vector<glm::vec3> out;
-    for (const auto& mesh : posed["meshes"]) {
-        const auto& p = mesh["positions"];
-        for (size_t i = 0; i + 2 < p.size(); i += 3)
-            out.emplace_back(p[i].get<float>(), p[i + 1].get<float>(), p[i + 2].get<float>());
-    }
-    return out;
 }
 
 // A lattice-only asset draws its lattices: at --bind each limb is off the skinned source by the
