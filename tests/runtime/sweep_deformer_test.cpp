@@ -80,9 +80,7 @@ void rotate_joint(const Scene& scene, Posed& p, const char* joint, glm::vec3 axi
 class BindPose : public ::testing::TestWithParam<const char*> {};
 
 // Exact mode: the bind pose reproduces the source mesh to 1e-5 of the character's height.
-TEST_P(BindPose, ReproducesTheSourceMesh) {
-    const Scene scene = load_fixture(GetParam());
-    ASSERT_FALSE(scene.meshes.empty());
+void expect_exact_bind_pose(const Scene& scene, const char* name) {
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
@@ -95,9 +93,19 @@ TEST_P(BindPose, ReproducesTheSourceMesh) {
             std::max(worst_normal, double(glm::distance(swept.normals[v], skinned.normals[v])));
     }
     std::printf("%s: bind pose max |sweep - source| = %.3g (%.3g of height), normals %.3g\n",
-                GetParam(), worst, worst / asset.height, worst_normal);
+                name, worst, worst / asset.height, worst_normal);
     EXPECT_LE(worst, 1e-5 * asset.height);
     EXPECT_LE(worst_normal, 1e-3);
+}
+
+TEST_P(BindPose, ReproducesTheSourceMesh) {
+    const Scene scene = load_fixture(GetParam());
+    ASSERT_FALSE(scene.meshes.empty());
+    expect_exact_bind_pose(scene, GetParam());
+}
+
+TEST(SweepDeformer, SyntheticBindPoseReproducesTheSourceMesh) {
+    expect_exact_bind_pose(testing::make_character(), "synthetic humanoid");
 }
 
 INSTANTIATE_TEST_SUITE_P(Characters, BindPose,
