@@ -103,8 +103,8 @@ struct Io<Avx> {
         for (int k = 0; k < 4; ++k) c[k] = join(lo[k], hi[k]);
         return true;
     }
-    static bool row(const SectionTransform* table, const uint32_t* const section[2],
-                    __m256 weight, int row, int elements, __m256 out[4]) {
+    static bool row(const SectionTransform* table, const uint32_t* const section[2], __m256 weight,
+                    int row, int elements, __m256 out[4]) {
         __m128 lo[4] = {}, hi[4] = {};
         const bool any_low = transposed_row(table, section[0], low(weight), row, elements, lo);
         const bool any_high = transposed_row(table, section[1], high(weight), row, elements, hi);

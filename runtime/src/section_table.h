@@ -93,9 +93,8 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         Records<W>::store(tx.x, tx.y, tx.z, stretch0, &out[k].x.x, kStride);
         Records<W>::store(ty.x, ty.y, ty.z, stretch_x, &out[k].y.x, kStride);
         Records<W>::store(normal.x, normal.y, normal.z, stretch_y, &out[k].normal.x, kStride);
-        const V extras = contact || shaped
-                             ? one
-                             : W::select(W::greater(lift[3], W::zero()), one, W::zero());
+        const V extras =
+            contact || shaped ? one : W::select(W::greater(lift[3], W::zero()), one, W::zero());
         Records<W>::store(origin.x, origin.y, origin.z, extras, &out[k].origin.x, kStride);
         Records<W>::store(lift[0], lift[1], lift[2], lift[3], &out[k].lift.x, kStride);
         Records<W>::store(detail[0], detail[1], W::zero(), W::zero(), &out[k].detail.x, kStride);
@@ -139,8 +138,8 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         V scale = madd<W>(W::set1(controls.scale * controls.muscle), r[2], W::set1(controls.scale));
         if (shaped) {
             const auto kept = [&](float axis_scale) {
-                return W::sub(W::div(one, W::max(W::mul(scale, W::set1(axis_scale)), W::set1(1e-6f))),
-                              one);
+                return W::sub(
+                    W::div(one, W::max(W::mul(scale, W::set1(axis_scale)), W::set1(1e-6f))), one);
             };
             detail[0] = kept(controls.scale_x), detail[1] = kept(controls.scale_y);
         }

@@ -247,8 +247,9 @@ std::vector<SectionTransform> rest_table(const SweepAsset& asset, const SweepRig
 
 // The representation of limb vertex `lv` bound as `v` (its section and weight set) in the rest
 // table `rest`, its lattice's value there `lattice`: where the interpolated rest frame takes its
-// point on the sweep as its displacement d (lattice plus residual) varies. The frame is affine in the plane, so q is linear in d (but for
-// a bind pose bent enough to lift or stretch it, where this is the tangent at d).
+// point on the sweep as its displacement d (lattice plus residual) varies. The frame is affine in
+// the plane, so q is linear in d (but for a bind pose bent enough to lift or stretch it, where this
+// is the tangent at d).
 SweepRig::DetailPoint detail_point(const Limb& limb, const LimbPose& rest_limb,
                                    const SectionTransform* rest, const LimbVertex& lv,
                                    float lattice, SweepRig::BoundVertex v) {
@@ -650,7 +651,8 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
             *error = limb.name + ": its detail levels do not add up to its lattice's size";
             return false;
         }
-        for (size_t k = 0; k < layer.members.size(); ++k) detail[layer.members[k]].lattice = values[k];
+        for (size_t k = 0; k < layer.members.size(); ++k)
+            detail[layer.members[k]].lattice = values[k];
     }
     for (size_t i = 0; i < limb.vertices.size(); ++i)
         detail[i].residual = residual_weight * limb.vertices[i].residual;
@@ -880,10 +882,10 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         // what eases in from none at a straight limb to kMaxBulge at kFullBulgeBend: smooth in
         // the bend, as the fan appears, so that clips do not pop.
         const float cap = kMaxBulge * smoothstep01(lp.bend_angle / kFullBulgeBend);
-        state.bulge[l] = std::min(
-            solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
-                       shape.target_volume[l]),
-            cap);
+        state.bulge[l] =
+            std::min(solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
+                                shape.target_volume[l]),
+                     cap);
         // A section is linear in the gain (its axes, origin and stretch), so the gain-g table
         // lies on the line through the gain-0 and gain-1 tables: no third fill.
         const float g = state.bulge[l];

@@ -194,8 +194,9 @@ class Viewer {
         if (!character_.asset.limbs.empty() && n > 0 && size_t(n) < sizeof status_) {
             const LimbControls& c = posed_->shape().controls[limb_];
             const std::vector<float>& detail = detail_[limb_];
-            const std::string level = level_ + 1 == detail.size() ? std::string("residual")
-                                                                  : "level " + std::to_string(level_);
+            const std::string level = level_ + 1 == detail.size()
+                                          ? std::string("residual")
+                                          : "level " + std::to_string(level_);
             n += std::snprintf(status_ + n, sizeof status_ - size_t(n),
                                "   %s: scale %.1f muscle %.1f twist %.0f %s detail %.2f",
                                character_.asset.limbs[limb_].name.c_str(), double(c.scale),
@@ -315,7 +316,8 @@ class Viewer {
             case GLFW_KEY_EQUAL: {
                 need_limbs();
                 float& w = detail_[limb_][level_];
-                w = std::clamp(w + (key == GLFW_KEY_EQUAL ? kDetailStep : -kDetailStep), 0.0f, 2.0f);
+                w = std::clamp(w + (key == GLFW_KEY_EQUAL ? kDetailStep : -kDetailStep), 0.0f,
+                               2.0f);
                 apply_detail(limb_);
                 break;
             }
@@ -389,7 +391,7 @@ class Viewer {
     bool dragging_ = false;
     double cursor_x_ = 0.0, cursor_y_ = 0.0;
     size_t limb_ = 0;
-    std::vector<float> twist_degrees_;  // per limb
+    std::vector<float> twist_degrees_;        // per limb
     std::vector<std::vector<float>> detail_;  // per limb: level weights, then the residuals'
     size_t level_ = 0;                        // the selected entry of detail_[limb_]
     std::string message_;

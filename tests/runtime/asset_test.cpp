@@ -85,7 +85,8 @@ TEST(Asset, RoundTripsAndIsDeterministic) {
     EXPECT_EQ(lb.rest_length[0], la.rest_length[0]);
     EXPECT_EQ(lb.hinge_offset, 0.2f);
     EXPECT_EQ(lb.s_end, 2.0f);
-    for (const float at : {0.0f, 0.7f, 2.0f}) EXPECT_EQ(lb.profile.semi_x(at), la.profile.semi_x(at));
+    for (const float at : {0.0f, 0.7f, 2.0f})
+        EXPECT_EQ(lb.profile.semi_x(at), la.profile.semi_x(at));
     ASSERT_EQ(lb.keys.size(), 1u);
     EXPECT_EQ(lb.keys[0].half_length, 0.2f);
     ASSERT_EQ(lb.vertices.size(), 1u);

@@ -92,8 +92,8 @@ void expect_exact_bind_pose(const Scene& scene, const char* name) {
         worst_normal =
             std::max(worst_normal, double(glm::distance(swept.normals[v], skinned.normals[v])));
     }
-    std::printf("%s: bind pose max |sweep - source| = %.3g (%.3g of height), normals %.3g\n",
-                name, worst, worst / asset.height, worst_normal);
+    std::printf("%s: bind pose max |sweep - source| = %.3g (%.3g of height), normals %.3g\n", name,
+                worst, worst / asset.height, worst_normal);
     EXPECT_LE(worst, 1e-5 * asset.height);
     EXPECT_LE(worst_normal, 1e-3);
 }
@@ -828,9 +828,9 @@ TEST(SweepDeformer, ScaleGrowsTheEllipseAndKeepsTheDetail) {
     const Frame rest = deform(asset, rig, p.pose, &p.state);
     const Limb& limb = asset.limbs[0];
     const std::vector<bool> alone = swept_alone(asset, rig)[0];
-    for (const LimbControls controls : {LimbControls{1.2f, 1.0f, 1.0f, 0.0f},
-                                        LimbControls{0.8f, 1.0f, 1.0f, 0.0f},
-                                        LimbControls{1.0f, 1.3f, 0.9f, 0.0f}}) {
+    for (const LimbControls controls :
+         {LimbControls{1.2f, 1.0f, 1.0f, 0.0f}, LimbControls{0.8f, 1.0f, 1.0f, 0.0f},
+          LimbControls{1.0f, 1.3f, 0.9f, 0.0f}}) {
         p.shape.controls[0] = controls;
         update_sweep(asset, rig, p.pose, p.shape, p.state);
         const Frame scaled = deform(asset, rig, p.pose, &p.state);
@@ -939,8 +939,8 @@ TEST_P(ClipPlayback, NeverPops) {
         "%s %s%s: largest second difference %.3g at 30 fps (%.3f x skinning's), %.3g at 120 fps "
         "(ratio %.1f); per-frame displacement up to %.3f x skinning's\n",
         GetParam().file, GetParam().clip, GetParam().keep_volume ? " (volume kept)" : "",
-        at30.second, at30.second / at30.second_skinning,
-        at120.second, at30.second / at120.second, at30.step_vs_skinning);
+        at30.second, at30.second / at30.second_skinning, at120.second, at30.second / at120.second,
+        at30.step_vs_skinning);
     EXPECT_LT(at120.second, 0.5 * at30.second);
     // A pop is a jump off the motion's smooth path: the sweep's largest is skinning's at most
     // (the outside of a volume-keeping knee moves on a longer arc, so its steps may be larger).

@@ -346,11 +346,11 @@ TEST_P(LatticeOnly, BindPoseShowsTheReportedError) {
             ASSERT_NE(reported, nullptr) << limb.name;
             const auto& as_drawn = (*reported)["error_lattice_only"];
             const auto& fit = (*reported)["error_lattice_fit"];
-            std::printf("%s %s, %d levels: drawn RMS %.4g, max %.4g (report %.4g, %.4g; fit %.4g, "
-                        "%.4g)\n",
-                        GetParam(), limb.name.c_str(), levels, rms, worst,
-                        as_drawn["rms"].get<double>(), as_drawn["max"].get<double>(),
-                        fit["rms"].get<double>(), fit["max"].get<double>());
+            std::printf(
+                "%s %s, %d levels: drawn RMS %.4g, max %.4g (report %.4g, %.4g; fit %.4g, "
+                "%.4g)\n",
+                GetParam(), limb.name.c_str(), levels, rms, worst, as_drawn["rms"].get<double>(),
+                as_drawn["max"].get<double>(), fit["rms"].get<double>(), fit["max"].get<double>());
             EXPECT_NEAR(rms, as_drawn["rms"].get<double>(), 0.01 * rms) << limb.name;
             EXPECT_NEAR(worst, as_drawn["max"].get<double>(), 0.01 * worst) << limb.name;
             EXPECT_GT(rms, 0.5 * fit["rms"].get<double>()) << limb.name;

@@ -1,7 +1,7 @@
 // Posing and deforming a character the way `pose`, `render` and the viewer share: the options
-// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --detail, --volume), their checks
-// against the character, and every vertex deformed on the CPU or by gpu::Deformer in the Deformer's
-// layout.
+// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --detail, --volume),
+// their checks against the character, and every vertex deformed on the CPU or by gpu::Deformer in
+// the Deformer's layout.
 #pragma once
 
 #include <CLI/CLI.hpp>
