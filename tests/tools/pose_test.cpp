@@ -154,6 +154,20 @@ TEST_F(Pose, ScaleChangesOnlyItsLimbAndVolumeOnlyBentLimbs) {
         0.0);
 }
 
+// --detail: a weight stands for every later level too, so LIMB=0 turns all of them off; the
+// base sweep differs from the baked surface, and unit weights give that back.
+TEST_F(Pose, DetailWeighsTheLatticeLevels) {
+    const nlohmann::json baked = pose("--bind --mode sweep");
+    const nlohmann::json base = pose("--bind --mode sweep --detail all=0,residual=0");
+    EXPECT_EQ(difference(base, pose("--bind --mode sweep --detail "
+                                    "all=0,0,0,0,0,0,0,0,0,0,0,0,residual=0"))
+                  .first,
+              0.0);
+    EXPECT_GT(difference(base, baked).first, 0.0);
+    const auto [worst, extent] = difference(baked, pose("--bind --mode sweep --detail all=1"));
+    EXPECT_LT(worst, 1e-6 * extent);  // the levels summed again: rounding only
+}
+
 // --bend and --twist find the anatomical axes themselves: on quaternius they are the local axes
 // found by hand (elbow about -z, knee about +x).
 TEST_F(Pose, BendAndTwistMatchTheRigsOwnAxes) {

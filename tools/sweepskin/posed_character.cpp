@@ -38,8 +38,8 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
     command
         ->add_option("--detail", o.details,
                      "LIMB=W0,W1,...[,residual=R]: weigh a sweep limb's lattice levels (coarse "
-                     "first; missing ones 1) and its residuals (default 1); `all` for every limb, "
-                     "all=0,residual=0 for the base sweep")
+                     "first; later levels take the last weight) and its residuals (default 1); "
+                     "`all` for every limb, all=0,residual=0 for the base sweep")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     command->add_flag("--volume", o.keep_volume,
@@ -128,9 +128,12 @@ void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& ri
         throw CommandError("--detail '" + spec +
                            "' is not of the form LIMB=W0,W1,...[,residual=R] with weights from 0 "
                            "to 10.");
+    // Levels past the last weight given take it, so that LIMB=0 turns them all off.
+    std::vector<float> weights(32, levels.empty() ? 1.0f : levels.back());
+    std::copy(levels.begin(), levels.end(), weights.begin());
     std::string error;
     for (size_t l : named_limbs(asset, spec.substr(0, eq)))
-        if (!set_detail(asset, rig, l, levels, residual, &error))
+        if (!set_detail(asset, rig, l, weights, residual, &error))
             throw CommandError(asset.scene.source + ": " + error + ".");
 }
 

@@ -43,8 +43,9 @@ void add_pose_options(CLI::App* command, PoseOptions& options);
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& shape);
 
 // LIMB=W0,W1,...[,residual=R] (LIMB may be `all`): the detail weights of a sweep limb's lattice
-// levels, coarse first (missing ones 1), and of its residuals (default 1), drawn through
-// set_detail. Throws CommandError naming the problem for a malformed spec or an unknown limb.
+// levels, coarse first (levels past the last take its weight), and of its residuals (default 1),
+// drawn through set_detail. Throws CommandError naming the problem for a malformed spec or an
+// unknown limb.
 void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& rig);
 
 class PosedCharacter {
