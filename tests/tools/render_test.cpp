@@ -43,10 +43,21 @@ class Render : public sweepskin::testing::TempDirTest {
         fs::remove(dir_ / "probe.png");
     }
 
-    // `sweepskin render ASSET ARGS`, expected to succeed.
+    // `sweepskin render ASSET ARGS`, expected to succeed. Mesa's driver is preloaded, as in the
+    // viewer's test, so that it stays loaded until LeakSanitizer runs: unloaded first, its
+    // threads' state crashed LeakSanitizer's tracer at exit (GPU sweep frames of a clip).
     void render(const std::string& args) {
         std::string log;
-        ASSERT_EQ(sweepskin("render " + shell_word(asset_) + " " + args, &log), 0) << log;
+        const std::string driver = SWEEPSKIN_MESA_DRIVER;
+        const std::string keep_driver =
+            driver.empty() ? ""
+                           : "env LD_PRELOAD=" + shell_word(driver) +
+                                 " ASAN_OPTIONS=\"$ASAN_OPTIONS:verify_asan_link_order=0\" ";
+        ASSERT_EQ(sweepskin::testing::run(keep_driver + shell_word(SWEEPSKIN_BINARY) + " render " +
+                                              shell_word(asset_) + " " + args,
+                                          &log),
+                  0)
+            << log;
     }
     Picture render_png(const std::string& args) {
         const fs::path out = dir_ / "out.png";
