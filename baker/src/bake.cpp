@@ -99,7 +99,7 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
     for (const KeyEllipsoid& k : rest.limb.keys)
         perimeter += 6.2831853f * std::sqrt(0.5f * (k.semi_x * k.semi_x + k.semi_y * k.semi_y));
     perimeter /= float(rest.limb.keys.size());
-    std::vector<double> lattice_err, exact_err;
+    std::vector<double> lattice_err;
     // One layer per connected piece of surface (segment vertices are in ascending order, so
     // pieces come in the order of their first vertex: deterministic).
     std::vector<uint32_t> pieces;
@@ -165,7 +165,6 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
     std::sort(rest.limb.vertices.begin(), rest.limb.vertices.end(),
               [](const LimbVertex& a, const LimbVertex& b) { return a.vertex < b.vertex; });
     report->lattice_fit = error_stats(lattice_err);
-    report->with_residuals = error_stats(exact_err);
     clock.lap("mba");
     TwistProfile twist = fit_twist_profile(rest.limb, mesh);
     rest.limb.twist_profile = std::move(twist.shares);

@@ -189,7 +189,10 @@ struct Bound {
     Vec3<W> q;
     typename W::V weight;
     Vec3<W> normal;
-    typename W::V detail[2];                  // BoundVertex::detail
+    // BoundVertex::detail's two rows in the first block, the next block's `stride` floats on:
+    // read only where a section keeps detail under the shape controls.
+    const float* detail[2];
+    size_t stride;
     typename W::V bits;                       // the sections' bits (kLowerBone: the sign bit)
     const uint32_t* section[Io<W>::kBlocks];  // each block's BoundBlock::section
     bool shared;  // every lane's section is one entry (the one pair of sections to blend)
@@ -204,7 +207,7 @@ Bound<W> load_bound(const SweepRig::BoundBlock& first, size_t stride) {
     v.q = {load(first.q[0]), load(first.q[1]), load(first.q[2])};
     v.weight = load(first.weight);
     v.normal = {load(first.normal[0]), load(first.normal[1]), load(first.normal[2])};
-    v.detail[0] = load(first.detail[0]), v.detail[1] = load(first.detail[1]);
+    v.detail[0] = first.detail[0], v.detail[1] = first.detail[1], v.stride = s;
     v.bits = load(reinterpret_cast<const float*>(first.section));
     // Shared where each block's entries, kLowerBone aside, equal the first lane's.
     const __m128i entry = _mm_set1_epi32(int(~SweepRig::kLowerBone));
@@ -280,8 +283,8 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
     Vec3<W> q = v.q, rest_normal = v.normal;
     V extra_row[4];
     if (extras && Io<W>::row(table, v.section, v.weight, kDetailRow, 3, extra_row)) {
-        q.x = madd<W>(extra_row[0], v.detail[0], q.x);
-        q.y = madd<W>(extra_row[1], v.detail[1], q.y);
+        q.x = madd<W>(extra_row[0], Io<W>::load(v.detail[0], v.stride), q.x);
+        q.y = madd<W>(extra_row[1], Io<W>::load(v.detail[1], v.stride), q.y);
     }
     if (extras && Io<W>::row(table, v.section, v.weight, kLiftRow, 8, extra_row))
         lift<W>(extra_row, &q, &rest_normal);

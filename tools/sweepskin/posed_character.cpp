@@ -161,7 +161,9 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
     }
     pose_ = make_pose(scene);
     if (character.baked) {
-        rig_ = make_sweep_rig(asset);
+        std::string error;
+        if (!make_sweep_rig(asset, &rig_, &error))
+            throw CommandError(input + ": cannot draw its sweep: " + error + ".");
         shape_ = make_sweep_shape(asset);
         state_ = make_sweep_state(asset);
         shape_.keep_volume = options.keep_volume;
