@@ -8,13 +8,15 @@
 layout(local_size_x = 64) in;
 
 struct SweepVertex {
-    float qx, qy, qz, weight;  // SweepRig::BoundVertex
+    float base_x, base_y, base_z, weight;  // SweepRig::DetailPoint and BoundVertex
     float nx, ny, nz;
     uint section;  // top bit: the vertex is on the lower bone
+    float ray_x, ray_y, ray_z;
     uint index;  // its vertex in out_vertices
     float seam;  // 1: the sweep alone; below 1: blended into the skinning about the center
     float center_x, center_y;
-    float detail_x, detail_y;  // the part of q.xy its displacement makes
+    float residual;
+    uint displacement;  // its lattice value in displacements
 };
 
 // SectionTransform: x (w: stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: extras),
@@ -36,6 +38,13 @@ layout(std430, binding = 1) readonly buffer SectionBuffer {  // per frame
 layout(std430, binding = 2) buffer OutBuffer {
     OutVertex out_vertices[];
 };
+layout(std430, binding = 3) readonly buffer DisplacementBuffer {  // OpenSubdiv's lattice values
+    float displacements[];
+};
+layout(std430, binding = 4) readonly buffer ResidualWeightBuffer {  // per limb
+    float residual_weights[];
+};
+layout(location = 1) uniform uint sections_per_limb;
 
 layout(location = 0) uniform uint vertex_count;
 
@@ -56,8 +65,13 @@ void main() {
     // of runtime/src/section_kernels.h): rho below it becomes kLiftStart^2 / (2 kLiftStart - rho).
     const float kLiftStart = 1.0;
     const vec4 lift = a.lift + w * (b.lift - a.lift);
+    // The vertex's point on the sweep under its displacement (sweep_deformer.cpp's bind_detail).
+    const float d = displacements[v.displacement] +
+                    residual_weights[entry / sections_per_limb] * v.residual;
+    const vec3 ray = vec3(v.ray_x, v.ray_y, v.ray_z);
+    const vec3 bound = vec3(v.base_x, v.base_y, v.base_z) + d * ray;
     const vec4 detail = a.detail + w * (b.detail - a.detail);
-    vec2 q = vec2(v.qx, v.qy) + detail.xy * vec2(v.detail_x, v.detail_y);
+    vec2 q = bound.xy + detail.xy * (d * ray.xy);
     vec3 nl = vec3(v.nx, v.ny, v.nz);
     const float rho = lift.x + lift.y * q.x + lift.z * q.y;
     if (lift.w > 0.0 && rho < kLiftStart) {
@@ -71,7 +85,7 @@ void main() {
     }
     const float stretch = max(x.w + y.w * q.x + normal.w * q.y, 1e-4);
     const vec3 across = stretch * normal.xyz;
-    vec3 p = origin.xyz + q.x * x.xyz + q.y * y.xyz + v.qz * across;
+    vec3 p = origin.xyz + q.x * x.xyz + q.y * y.xyz + bound.z * across;
     // The cofactor of (x, y, across), outward under mirroring (vertex_stream.h's cofactor_normal).
     const vec3 c0 = cross(y.xyz, across);
     vec3 r = c0 * nl.x + cross(across, x.xyz) * nl.y + cross(x.xyz, y.xyz) * nl.z;

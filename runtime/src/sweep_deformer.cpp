@@ -277,7 +277,7 @@ void bind_detail(const SweepRig::DetailPoint& p, SweepRig::BoundVertex& v) {
 }
 
 // Each layer's lattice of `limb` located at its vertices by OpenSubdiv, and their values
-// (`values`, per LimbVertex) under the collapsed lattices.
+// (`values`, per LimbVertex) under every detail weight 1.
 bool detail_layers(const Limb& limb, std::vector<SweepRig::DetailLayer>* out,
                    std::vector<float>* values, std::string* error) {
     values->assign(limb.vertices.size(), 0.0f);
@@ -294,7 +294,8 @@ bool detail_layers(const Limb& limb, std::vector<SweepRig::DetailLayer>* out,
         if (!d.members.empty()) {
             d.evaluator =
                 LatticeEvaluator::create(layer.lattice.columns, layer.lattice.cells, points, error);
-            if (!d.evaluator || !d.evaluator->evaluate(layer.lattice, at)) {
+            if (!d.evaluator ||
+                !d.evaluator->evaluate(weighted_lattice(layer, SweepRig::DetailWeights()), at)) {
                 if (error->empty()) *error = limb.name + ": cannot evaluate a displacement layer";
                 return false;
             }
@@ -505,6 +506,7 @@ bool make_sweep_rig(const SweepAsset& asset, SweepRig* out, std::string* error) 
         if (!detail_layers(asset.limbs[l], &rig.detail_layers[l], &lattice_values[l], error))
             return false;
     rig.detail.resize(asset.limbs.size());
+    rig.detail_weights.assign(asset.limbs.size(), SweepRig::DetailWeights());
     rig.detail_edits.assign(asset.limbs.size(), 0);
     // The mesh's welded vertices.
     const std::vector<uint32_t> welded = weld_positions(rest_positions);
@@ -641,11 +643,13 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
         return false;
     }
     const Limb& limb = asset.limbs[limb_index];
+    const SweepRig::DetailWeights weights = {
+        std::vector<float>(level_weights.begin(), level_weights.end()), residual_weight};
     std::vector<SweepRig::DetailPoint>& detail = rig.detail[limb_index];
     for (size_t layer_index = 0; layer_index < limb.layers.size(); ++layer_index) {
         const SweepRig::DetailLayer& layer = rig.detail_layers[limb_index][layer_index];
         if (layer.members.empty()) continue;
-        const Lattice scaled = scale_detail(limb.layers[layer_index].levels, level_weights);
+        const Lattice scaled = weighted_lattice(limb.layers[layer_index], weights);
         std::vector<float> values(layer.members.size());
         if (!layer.evaluator->evaluate(scaled, values)) {
             *error = limb.name + ": its detail levels do not add up to its lattice's size";
@@ -675,8 +679,13 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
     SweepRig::LimbSurface& surface = rig.surfaces[limb_index];
     for (size_t k = 0; k < surface.vertices.size(); ++k)
         bind_detail(detail[surface.limb_vertices[k]], surface.vertices[k]);
+    rig.detail_weights[limb_index] = weights;
     ++rig.detail_edits[limb_index];
     return true;
+}
+
+Lattice weighted_lattice(const DisplacementLayer& layer, const SweepRig::DetailWeights& weights) {
+    return layer.levels.empty() ? layer.lattice : scale_detail(layer.levels, weights.levels);
 }
 
 void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,

@@ -306,9 +306,9 @@ TEST(GpuDeformerContract, DualQuaternionsBlendAcrossHemispheres) {
     EXPECT_LE(d.normal, kNormalTolerance);
 }
 
-// Editing a limb's detail (set_detail) changes its cached displacements; update_rig carries the
-// edit to the GPU, which then draws what the CPU does, with shape controls that scale the ellipse
-// and keep the detail (SectionTransform::detail) and with all detail off (the base sweep).
+// Editing a limb's detail (set_detail) changes its detail weights; update_detail re-evaluates its
+// lattices on the GPU, which then draws what the CPU does, with shape controls that scale the
+// ellipse and keep the detail (SectionTransform::detail) and with all detail off (the base sweep).
 TEST(GpuDeformerContract, FollowsEditedDetail) {
     SWEEPSKIN_SKIP_WITHOUT_GL();
     const Scene scene = load_character("mannequiny.glb");
@@ -328,7 +328,7 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
     for (const float residual : {1.0f, 0.0f}) {
         const std::vector<float> weights = {1.0f, 0.5f, residual};
         ASSERT_TRUE(set_detail(asset, rig, 0, weights, residual, &error)) << error;
-        ASSERT_TRUE(deformer.update_rig(rig, &error)) << error;
+        ASSERT_TRUE(deformer.update_detail(asset, rig, 0, &error)) << error;
         update_sweep(asset, rig, pose, shape, state);
         ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
         const Frame cpu = cpu_frame(scene, pose, &asset, &rig, &state);
@@ -337,9 +337,51 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
         EXPECT_LE(d.position, kPositionTolerance);
         EXPECT_LE(d.normal, kNormalTolerance);
     }
-    SweepRig other = rig;
-    other.primitives.pop_back();
-    EXPECT_FALSE(deformer.update_rig(other, &error));
+    SweepAsset other = asset;
+    other.limbs[0].layers.pop_back();
+    EXPECT_FALSE(deformer.update_detail(other, rig, 0, &error));
+    EXPECT_FALSE(deformer.update_detail(asset, rig, asset.limbs.size(), &error));
+}
+
+// The GPU evaluates the lattices itself (OpenSubdiv's GL compute evaluator), not the CPU rig's
+// cache: one control value of an asset's finest level changed after the deformer was made, and
+// only update_detail told, moves the vertices in its support as a rig made from the edited asset
+// does on the CPU, while the CPU rig the deformer was made from stays as it was.
+TEST(GpuDeformerContract, EvaluatesTheLatticesItself) {
+    SWEEPSKIN_SKIP_WITHOUT_GL();
+    const Scene scene = load_character("mannequiny.glb");
+    SweepAsset asset;
+    baker::BakeReport report;
+    std::string error;
+    ASSERT_TRUE(baker::bake(scene, {}, &asset, &report, &error)) << error;
+    const SweepRig rig = make_sweep_rig(asset);
+    gpu::Deformer deformer;
+    ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
+    SweepShape shape = make_sweep_shape(asset);
+    SweepState state = make_sweep_state(asset);
+    const ScenePose pose = test_poses(scene, &asset).back();
+    update_sweep(asset, rig, pose, shape, state);
+    const Frame before = cpu_frame(scene, pose, &asset, &rig, &state);
+
+    SweepAsset edited = asset;
+    // The control value nearest the limb's first vertex, which its basis weighs most there.
+    const LimbVertex& vertex = asset.limbs[0].vertices[0];
+    Lattice& finest = edited.limbs[0].layers[vertex.layer].levels.back();
+    const LatticeCoordinate at = locate(finest, vertex.u, vertex.v);
+    finest.at(at.row + 1 + (at.t > 0.5f), (at.column + (at.s > 0.5f)) % finest.columns) +=
+        0.01f * asset.height;
+    const SweepRig edited_rig = make_sweep_rig(edited);
+    update_sweep(edited, edited_rig, pose, shape, state);
+    ASSERT_TRUE(deformer.update_detail(edited, rig, 0, &error)) << error;
+    ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
+    const Frame cpu = cpu_frame(scene, pose, &edited, &edited_rig, &state);
+    size_t moved = 0;
+    for (size_t v = 0; v < cpu.positions.size(); ++v)
+        moved += glm::distance(cpu.positions[v], before.positions[v]) > 1e-3f * asset.height;
+    EXPECT_GT(moved, 0u);  // the finest level is sparse: a control value's support holds few
+    const Difference d = compare(cpu, deformer, asset.height);
+    EXPECT_LE(d.position, kPositionTolerance);
+    EXPECT_LE(d.normal, kNormalTolerance);
 }
 
 }  // namespace

@@ -191,7 +191,8 @@ void PosedCharacter::set_detail(size_t limb, const std::vector<float>& level_wei
     std::string error;
     if (!sweepskin::set_detail(character_.asset, rig_, limb, level_weights, residual_weight,
                                &error) ||
-        (backend_ == Backend::gpu && !deformer_.update_rig(rig_, &error)))
+        (backend_ == Backend::gpu &&
+         !deformer_.update_detail(character_.asset, rig_, limb, &error)))
         throw CommandError(input_ + ": " + error + ".");
 }
 

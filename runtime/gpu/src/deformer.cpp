@@ -81,6 +81,7 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
         skin_joint_counts_ = std::move(other.skin_joint_counts_);
         first_primitive_ = std::move(other.first_primitive_);
         primitive_first_ = std::move(other.primitive_first_);
+        detail_layers_ = std::move(other.detail_layers_);
     }
     return *this;
 }
@@ -90,6 +91,7 @@ Deformer::~Deformer() {
 }
 
 void Deformer::release() {
+    detail_layers_.clear();  // their GL objects first, while the context is current
     if (buffers_[kRest]) glDeleteBuffers(kBufferCount, buffers_);
     for (GLuint program : {skin_program_, dual_quaternion_program_, sweep_program_})
         if (program) glDeleteProgram(program);
@@ -256,45 +258,97 @@ bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::s
     upload(buffers_[kSweepInfluences], influences, GL_STATIC_DRAW);
     allocate(buffers_[kMatrices], (twisted_first + twisted_bone_count_) * sizeof(glm::mat4),
              GL_STREAM_DRAW);
-    return update_rig(rig, error);
-}
-
-bool Deformer::update_rig(const SweepRig& rig, std::string* error) {
-    if (!sweep_program_) return fail(error, "The GPU deformer was made without a sweep rig.");
-    if (rig.primitives.size() != primitive_first_.size() ||
-        rig.sections.size() != limb_count_ * kSectionsPerLimb)
+    if (rig.sections.size() != limb_count_ * kSectionsPerLimb || rig.slots.size() != limb_count_ ||
+        rig.detail.size() != limb_count_ || rig.detail_layers.size() != limb_count_ ||
+        rig.detail_weights.size() != limb_count_)
         return fail(error, "The sweep rig was not made for this asset (its sizes differ).");
-    std::vector<layout::SweepVertex> vertices;
-    bool in_range = true;
+
+    // Each limb vertex's lattice value has its place in kDisplacements, layer by layer in the
+    // order of the layer's members (what its evaluator writes).
+    std::vector<std::vector<uint32_t>> displacement(limb_count_);
+    size_t displacement_count = 0;
+    detail_layers_.resize(limb_count_);
+    for (size_t l = 0; l < limb_count_; ++l) {
+        const Limb& limb = asset.limbs[l];
+        if (rig.slots[l].size() != limb.vertices.size() ||
+            rig.detail[l].size() != limb.vertices.size() ||
+            rig.detail_layers[l].size() != limb.layers.size())
+            return fail(error, "The sweep rig was not made for this asset (its limbs differ).");
+        displacement[l].resize(limb.vertices.size());
+        for (size_t k = 0; k < limb.layers.size(); ++k) {
+            const std::vector<uint32_t>& members = rig.detail_layers[l][k].members;
+            DetailLayer layer;
+            layer.first = displacement_count;
+            LatticePoints points;
+            for (uint32_t i : members) {
+                displacement[l][i] = uint32_t(displacement_count++);
+                points.u.push_back(limb.vertices[i].u), points.v.push_back(limb.vertices[i].v);
+            }
+            if (!members.empty() && !LatticeEvaluator::create(limb.layers[k].lattice.columns,
+                                                              limb.layers[k].lattice.cells, points,
+                                                              &layer.evaluator, error))
+                return false;
+            detail_layers_[l].push_back(std::move(layer));
+        }
+    }
+    allocate(buffers_[kDisplacements], displacement_count * sizeof(float), GL_DYNAMIC_COPY);
+    allocate(buffers_[kResidualWeights], limb_count_ * sizeof(float), GL_DYNAMIC_DRAW);
+
+    // The limb vertex each bound vertex of a primitive is (SweepRig::slots reversed).
+    struct Owner {
+        uint32_t limb, vertex;
+    };
+    constexpr Owner kNoOwner = {~0u, ~0u};
+    std::vector<std::vector<Owner>> swept_owner(rig.primitives.size()),
+        seam_owner(rig.primitives.size());
     for (size_t k = 0; k < rig.primitives.size(); ++k) {
+        swept_owner[k].assign(rig.primitives[k].swept_count, kNoOwner);
+        seam_owner[k].assign(rig.primitives[k].seam_count, kNoOwner);
+    }
+    bool in_range = true;
+    for (uint32_t l = 0; l < limb_count_; ++l)
+        for (uint32_t i = 0; i < rig.slots[l].size(); ++i) {
+            const SweepRig::Slot slot = rig.slots[l][i];
+            if (slot.primitive == SweepRig::kUnboundSlot) continue;
+            const uint32_t index = slot.index & ~SweepRig::kSeamSlot;
+            std::vector<std::vector<Owner>>& owners =
+                slot.index & SweepRig::kSeamSlot ? seam_owner : swept_owner;
+            in_range &= slot.primitive < owners.size() && index < owners[slot.primitive].size();
+            if (in_range) owners[slot.primitive][index] = {l, i};
+        }
+
+    std::vector<layout::SweepVertex> vertices;
+    for (size_t k = 0; k < rig.primitives.size() && in_range; ++k) {
         const size_t end =
             k + 1 < primitive_first_.size() ? primitive_first_[k + 1] : vertex_count_;
-        const auto add = [&](const SweepRig::BoundVertex& v, uint32_t local, float seam,
-                             float center_x, float center_y) {
+        const auto add = [&](const SweepRig::BoundVertex& v, Owner owner, uint32_t local,
+                             float seam, float center_x, float center_y) {
             const uint32_t section = v.section & ~SweepRig::kLowerBone;
-            in_range &= primitive_first_[k] + local < end &&
+            in_range &= owner.limb < limb_count_ && primitive_first_[k] + local < end &&
                         section % kSectionsPerLimb + 1 < kSectionsPerLimb &&
-                        section < limb_count_ * kSectionsPerLimb;
+                        section / kSectionsPerLimb == owner.limb;
+            if (!in_range) return;
+            const SweepRig::DetailPoint& p = rig.detail[owner.limb][owner.vertex];
             layout::SweepVertex g = {};
-            std::copy(v.q, v.q + 3, g.q), g.weight = v.weight;
+            std::copy(p.base, p.base + 3, g.base), g.weight = v.weight;
             std::copy(v.normal, v.normal + 3, g.normal), g.section = v.section;
-            g.index = primitive_first_[k] + local;
+            std::copy(p.ray, p.ray + 3, g.ray), g.index = primitive_first_[k] + local;
             g.seam = seam, g.center_x = center_x, g.center_y = center_y;
-            g.detail[0] = v.detail[0], g.detail[1] = v.detail[1];
+            g.residual = asset.limbs[owner.limb].vertices[owner.vertex].residual;
+            g.displacement = displacement[owner.limb][owner.vertex];
             vertices.push_back(g);
         };
         const SweepRig::Binding& b = rig.primitives[k];
         in_range &=
             b.swept.size() == (b.swept_count + 3) / 4 && b.seams.size() == (b.seam_count + 3) / 4;
-        if (!in_range) break;
-        for (uint32_t i = 0; i < b.swept_count; ++i) {
+        for (uint32_t i = 0; i < b.swept_count && in_range; ++i) {
             uint32_t local;
             const SweepRig::BoundVertex v = swept_vertex(b, i, &local);
-            add(v, local, 1.0f, 0.0f, 0.0f);
+            add(v, swept_owner[k][i], local, 1.0f, 0.0f, 0.0f);
         }
-        for (uint32_t i = 0; i < b.seam_count; ++i) {
+        for (uint32_t i = 0; i < b.seam_count && in_range; ++i) {
             const SweepRig::SeamVertex s = seam_vertex(b, i);
-            add(s.bound, s.local, s.seam, s.center_x, s.center_y);
+            add(s.bound, seam_owner[k][i], s.local, s.seam, s.center_x, s.center_y);
         }
     }
     if (!in_range)
@@ -304,6 +358,32 @@ bool Deformer::update_rig(const SweepRig& rig, std::string* error) {
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     if (glGetError() != GL_NO_ERROR)
         return fail(error, "The GPU deformer's buffers could not be allocated.");
+    for (size_t l = 0; l < limb_count_; ++l)
+        if (!update_detail(asset, rig, l, error)) return false;
+    return true;
+}
+
+bool Deformer::update_detail(const SweepAsset& asset, const SweepRig& rig, size_t limb_index,
+                             std::string* error) {
+    if (!sweep_program_) return fail(error, "The GPU deformer was made without a sweep rig.");
+    if (limb_index >= limb_count_ || asset.limbs.size() != limb_count_ ||
+        rig.detail_weights.size() != limb_count_ ||
+        asset.limbs[limb_index].layers.size() != detail_layers_[limb_index].size())
+        return fail(error, "The limb's lattices were not made for this deformer's asset.");
+    const Limb& limb = asset.limbs[limb_index];
+    const SweepRig::DetailWeights& weights = rig.detail_weights[limb_index];
+    for (size_t k = 0; k < limb.layers.size(); ++k) {
+        DetailLayer& layer = detail_layers_[limb_index][k];
+        if (layer.evaluator.point_count() == 0) continue;
+        if (!layer.evaluator.evaluate(weighted_lattice(limb.layers[k], weights),
+                                      buffers_[kDisplacements], layer.first))
+            return fail(error, limb.name + ": its lattices do not match this deformer's.");
+    }
+    glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kResidualWeights]);
+    glBufferSubData(GL_COPY_WRITE_BUFFER, GLintptr(limb_index * sizeof(float)), sizeof(float),
+                    &weights.residual);
+    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
+    glUseProgram(0);
     return true;
 }
 
@@ -384,9 +464,11 @@ bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode)
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
     glUseProgram(sweep_program_);
-    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kSections], buffers_[kOut]};
-    for (GLuint b = 0; b < 3; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
+    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kSections], buffers_[kOut],
+                               buffers_[kDisplacements], buffers_[kResidualWeights]};
+    for (GLuint b = 0; b < 5; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
     glUniform1ui(0, GLuint(sweep_vertex_count_));
+    glUniform1ui(1, GLuint(kSectionsPerLimb));
     dispatch(sweep_vertex_count_);
     finish_dispatch();
     return true;

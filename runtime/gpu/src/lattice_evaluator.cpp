@@ -21,7 +21,7 @@ namespace Osd = OpenSubdiv::Osd;
 
 struct LatticeEvaluator::Impl {
     uint32_t columns = 0, cells = 0;
-    size_t points = 0;
+    size_t points = 0, padded_points = 0;
     std::unique_ptr<Osd::GLPatchTable> patch_table;
     std::unique_ptr<Osd::GLComputeEvaluator> evaluator;
     GLuint control = 0, patch_coords = 0, values = 0;
@@ -128,13 +128,31 @@ bool LatticeEvaluator::create(uint32_t columns, uint32_t cells, const LatticePoi
         if (data && bytes > 0) glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(bytes), data);
     };
     allocate(impl->control, shape.rows() * columns * sizeof(float), nullptr, GL_STREAM_DRAW);
+    // Padded to whole work groups of any size up to 256 with copies of the last point: OpenSubdiv's
+    // kernel does not stop at the last point of its last group.
+    if (!coords.empty()) coords.resize((coords.size() + 255) / 256 * 256, coords.back());
     allocate(impl->patch_coords, coords.size() * sizeof(Osd::PatchCoord), coords.data(),
              GL_STATIC_DRAW);
-    allocate(impl->values, u.size() * sizeof(float), nullptr, GL_DYNAMIC_COPY);
+    allocate(impl->values, coords.size() * sizeof(float), nullptr, GL_DYNAMIC_COPY);
+    impl->padded_points = coords.size();
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     if (glGetError() != GL_NO_ERROR)
         return fail(error, "The lattice evaluator's buffers could not be allocated.");
     out->impl_ = std::move(impl);
+    return true;
+}
+
+bool LatticeEvaluator::evaluate(const Lattice& lattice, uint32_t buffer, size_t first) {
+    if (!evaluate(lattice)) return false;
+    // Copied rather than written in place: the padding would overwrite the values that follow
+    // the range in `buffer`.
+    glBindBuffer(GL_COPY_READ_BUFFER, impl_->values);
+    glBindBuffer(GL_COPY_WRITE_BUFFER, buffer);
+    glCopyBufferSubData(GL_COPY_READ_BUFFER, GL_COPY_WRITE_BUFFER, 0,
+                        GLintptr(first * sizeof(float)), GLsizeiptr(impl_->points * sizeof(float)));
+    glBindBuffer(GL_COPY_READ_BUFFER, 0);
+    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     return true;
 }
 
@@ -150,8 +168,8 @@ bool LatticeEvaluator::evaluate(const Lattice& lattice) {
     const Osd::GLPatchTable& table = *impl_->patch_table;
     const bool ok = impl_->evaluator->EvalPatches(
         impl_->control, kScalar, impl_->values, kScalar, 0, Osd::BufferDescriptor(), 0,
-        Osd::BufferDescriptor(), int(impl_->points), impl_->patch_coords, table.GetPatchArrays(),
-        table.GetPatchIndexBuffer(), table.GetPatchParamBuffer());
+        Osd::BufferDescriptor(), int(impl_->padded_points), impl_->patch_coords,
+        table.GetPatchArrays(), table.GetPatchIndexBuffer(), table.GetPatchParamBuffer());
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT |
                     GL_BUFFER_UPDATE_BARRIER_BIT);
     return ok;

@@ -45,15 +45,21 @@ struct OutVertex {
     float position[3], normal[3];
 };
 
-// sweep.comp, binding 0: SweepRig::BoundVertex with its vertex's index in the output and, for a
-// SeamVertex, its seam weight and ellipse center (seam 1 for the others). Binding 1 holds the
-// frame's SectionTransform table as it is on the CPU (112 bytes an entry, std430 vec4 rows).
+// sweep.comp, binding 0: SweepRig::BoundVertex made on the GPU from its representation
+// (SweepRig::DetailPoint: q = base + d ray, d its lattice value in binding 3 at `displacement`
+// plus `residual` times its limb's residual weight in binding 4), with its vertex's index in the
+// output and, for a SeamVertex, its seam weight and ellipse center (seam 1 for the others).
+// Binding 1 holds the frame's SectionTransform table as it is on the CPU (112 bytes an entry,
+// std430 vec4 rows).
 struct SweepVertex {
-    float q[3], weight;
+    float base[3], weight;
     float normal[3];
-    uint32_t section, index;
+    uint32_t section;
+    float ray[3];
+    uint32_t index;
     float seam, center_x, center_y;
-    float detail[2];
+    float residual;
+    uint32_t displacement;
 };
 
 // skin.comp with DUAL_QUATERNIONS, binding 7: ScenePose::skin_dual_quaternions uploaded as they
@@ -67,6 +73,6 @@ static_assert(sizeof(DualQuaternion) == 17 * sizeof(float) &&
 #endif
 
 static_assert(sizeof(RestVertex) == 32 && sizeof(PrimitiveInfo) == 32 && sizeof(Influence) == 8 &&
-              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 56);
+              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 68);
 
 }  // namespace sweepskin::gpu::layout

@@ -218,6 +218,12 @@ struct SweepRig {
         std::vector<uint32_t> members;
     };
     std::vector<std::vector<DetailLayer>> detail_layers;
+    // Per limb: the weights its detail is drawn with (set_detail's; at first every weight 1).
+    struct DetailWeights {
+        std::vector<float> levels;  // per lattice level; missing weights are 1
+        float residual = 1;
+    };
+    std::vector<DetailWeights> detail_weights;
     std::vector<uint32_t> detail_edits;  // per limb: how many times set_detail redrew it
 };
 
@@ -239,6 +245,10 @@ SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
 // frame may be deformed with `rig` while it runs. False with `error` on failure.
 bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
                 Span<const float> level_weights, float residual_weight, std::string* error);
+
+// A displacement layer's lattice under a limb's detail weights, as the rig draws it (CPU and
+// GPU): scale_detail of its levels (the collapsed lattice where it keeps none). Allocates.
+Lattice weighted_lattice(const DisplacementLayer& layer, const SweepRig::DetailWeights& weights);
 
 // A character's shape: its limbs' controls and the volume option, which update_sweep reads, and
 // the bind-pose volume of each limb under the controls it was last computed for, which

@@ -3,13 +3,14 @@
 // ellipsoidal sweep of the limbs with its seam bands), for every vertex of a character at once,
 // written into one GL buffer that draws as a vertex buffer without a copy.
 //
-// Static data (rest mesh, skin weights, morph targets, the sweep rig's per-vertex data) is
-// uploaded once by create(); update() uploads only what the pose changes — the skin matrices (or,
-// for dual quaternion skinning, the skins' dual quaternions instead), node matrices and morph
-// weights of the ScenePose, and for the sweep the SweepState's section table (controls and volume
-// included) and the lower bones twisted with the end joints (SweepState::skin_matrices) — then
-// dispatches one kernel over all vertices (skinning) and, in sweep mode, one
-// over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
+// Static data (rest mesh, skin weights, morph targets, the sweep rig's per-vertex data: each limb
+// vertex's point on the sweep as a function of its displacement) is uploaded once by create(),
+// which also evaluates the displacement lattices on the GPU (update_detail); update() uploads only
+// what the pose changes — the skin matrices (or, for dual quaternion skinning, the skins' dual
+// quaternions instead), node matrices and morph weights of the ScenePose, and for the sweep the
+// SweepState's section table (controls and volume included) and the lower bones twisted with the
+// end joints (SweepState::skin_matrices) — then dispatches one kernel over all vertices (skinning)
+// and, in sweep mode, one over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
 // current on the calling thread. update() binds its buffers to shader storage bindings 0..7 and
@@ -26,6 +27,7 @@
 #include <glm/vec3.hpp>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/gpu/lattice_evaluator.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
 
@@ -65,10 +67,13 @@ class Deformer {
     static bool create(const SweepAsset& asset, const SweepRig& rig, Deformer* out,
                        std::string* error);
 
-    // Re-uploads the rig's per-vertex data after an edit of its cached displacements
-    // (set_detail). An edit, not a per-frame call: it allocates. False with `error` when the rig
-    // does not fit this deformer's asset or the deformer was made without one.
-    bool update_rig(const SweepRig& rig, std::string* error);
+    // Re-evaluates one limb's displacement lattices on the GPU (Osd::GLComputeEvaluator) under
+    // the detail weights `rig` now has (set_detail): the GPU twin of set_detail's redraw, which
+    // create() does for every limb. An edit, not a per-frame call: it allocates on the CPU side.
+    // False with `error` when the limb or its lattices do not match this deformer's asset, or
+    // the deformer was made without one.
+    bool update_detail(const SweepAsset& asset, const SweepRig& rig, size_t limb,
+                       std::string* error);
 
     // Skins every vertex under `pose` (after update_matrices). Returns false, dispatching
     // nothing, when the pose was not made for this deformer's scene, or for
@@ -103,6 +108,8 @@ class Deformer {
         kSweepVertices,
         kSections,
         kSweepInfluences,  // kInfluences as the sweep skins them (SweepRig::Binding::joints)
+        kDisplacements,    // per limb vertex: its layer's lattice at it, as update_detail drew it
+        kResidualWeights,  // per limb: SweepRig::DetailWeights::residual
         kBufferCount
     };
     bool create_skinning(const Scene& scene, std::string* error);
@@ -122,6 +129,14 @@ class Deformer {
     std::vector<uint32_t> skin_joint_counts_;  // per skin
     std::vector<uint32_t> first_primitive_;    // per instance, its first entry in primitive_first_
     std::vector<uint32_t> primitive_first_;    // per (instance, primitive): its first vertex
+    // Per limb, per displacement layer: its lattice's evaluator at the layer's bound vertices
+    // (SweepRig::DetailLayer::members), which writes their values into kDisplacements from
+    // `first` on.
+    struct DetailLayer {
+        LatticeEvaluator evaluator;
+        size_t first = 0;
+    };
+    std::vector<std::vector<DetailLayer>> detail_layers_;
 };
 
 }  // namespace sweepskin::gpu

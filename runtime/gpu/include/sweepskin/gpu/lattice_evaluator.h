@@ -3,8 +3,8 @@
 // The periodic lattice is OpenSubdiv's quad-ring control mesh (DESIGN §5: vertex r * columns + i,
 // Catmull-Clark, VTX_BOUNDARY_NONE, adaptive refinement), whose patch table holds exactly one
 // regular bicubic B-spline patch per lattice cell, so the values are those of
-// sweepskin::evaluate up to float rounding. The cached path (SweepRig::Vertex::displacement)
-// needs none of this; it is for lattices that change after the rig is made.
+// sweepskin::evaluate up to float rounding. gpu::Deformer evaluates a baked character's lattices
+// with it when it is made and whenever their detail weights change.
 //
 // GL state: as for Deformer, the creating context must be current for every call and when the
 // evaluator is destroyed.
@@ -39,6 +39,9 @@ class LatticeEvaluator {
     // output_buffer(). Returns false, doing nothing, when the lattice's size differs from the
     // one given to create(). Never allocates on the CPU side.
     bool evaluate(const Lattice& lattice);
+    // The same, into `buffer` (a GL buffer of at least first + point_count() floats) from float
+    // `first` on, for a caller that gathers several lattices' values in one buffer.
+    bool evaluate(const Lattice& lattice, uint32_t buffer, size_t first);
 
     // The GL buffer name of the values: point_count() GL_FLOATs, tightly packed.
     uint32_t output_buffer() const;
