@@ -1,6 +1,7 @@
 // Per-frame cost of the GL compute deformer (gpu::Deformer) on baked mannequiny: linear blend and
 // dual quaternion skinning and the sweep, for one character and for crowds of 10 and 100 (one
-// Deformer per character, all made from one asset: about 100k and 1M vertices).
+// Deformer per character, all made from one asset: about 100k and 1M vertices), and one edit of a
+// limb's detail.
 //
 // The reported time is the GPU's: GL timestamps (glQueryCounter) around one frame's update()
 // calls, so it covers the per-frame uploads and the dispatches as the GPU executes them. The CPU's
@@ -149,5 +150,39 @@ void crowds(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_GpuCrowd_LinearBlend)->Apply(crowds);
 BENCHMARK(BM_GpuCrowd_DualQuaternion)->Apply(crowds);
 BENCHMARK(BM_GpuCrowd_Sweep)->Apply(crowds);
+
+// One edit of a limb's detail on the GPU (update_detail: its lattices re-evaluated by OpenSubdiv's
+// GL compute evaluator), wall time until the GPU is done; the CPU rig's set_detail, which gives
+// the weights, is timed by sweep_bench's BM_<character>DetailEdit and left out here.
+void BM_GpuDetailEdit(benchmark::State& state) {
+    std::string error;
+    if (!context(&error)) {
+        state.SkipWithError(("no OpenGL 4.3 context: " + error).c_str());
+        return;
+    }
+    const BakedCharacter* a = sweepskin::bench::mannequiny();
+    std::vector<GpuCharacter>* characters = a ? crowd(*a, 1, &error) : nullptr;
+    if (!characters) {
+        state.SkipWithError(("the GPU deformer cannot be set up: " + error).c_str());
+        return;
+    }
+    sweepskin::SweepRig rig = a->rig;
+    std::vector<float> weights(16, 1.0f);
+    for (auto _ : state) {
+        state.PauseTiming();
+        weights[1] = weights[1] == 1.0f ? 0.5f : 1.0f;
+        const bool set = sweepskin::set_detail(a->asset, rig, 0, weights, 1.0f, &error);
+        glFinish();
+        state.ResumeTiming();
+        if (!set || !characters->front().deformer.update_detail(a->asset, rig, 0, &error)) {
+            state.SkipWithError(error.c_str());
+            return;
+        }
+        glFinish();
+    }
+    state.counters["limb vertices"] = double(a->asset.limbs[0].vertices.size());
+    state.SetLabel(context(&error)->description());
+}
+BENCHMARK(BM_GpuDetailEdit)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace

@@ -80,7 +80,10 @@ if (edits.length > 0) {
               'vertices redrawn):');
   console.log('| character | limb vertices | one edit |');
   console.log('|---|---|---|');
-  for (const b of edits)
-    console.log(`| ${/^BM_(\w+?)DetailEdit/.exec(b.run_name)[1]} | ${b['limb vertices']} | ` +
-                `${format(b.cpu_time)} |`);
+  for (const b of edits) {
+    const gpuEdit = /^BM_GpuDetailEdit/.test(b.run_name);
+    const who = gpuEdit ? `mannequiny on the GPU (update_detail; ${b.label})`
+                        : /^BM_(\w+?)DetailEdit/.exec(b.run_name)[1];
+    console.log(`| ${who} | ${b['limb vertices']} | ${format(gpuEdit ? b.real_time : b.cpu_time)} |`);
+  }
 }

@@ -45,6 +45,7 @@ layout(std430, binding = 4) readonly buffer ResidualWeightBuffer {  // per limb
     float residual_weights[];
 };
 layout(location = 1) uniform uint sections_per_limb;
+layout(location = 2) uniform uint limb_count;  // a table's limbs (there may be several tables)
 
 layout(location = 0) uniform uint vertex_count;
 
@@ -67,7 +68,7 @@ void main() {
     const vec4 lift = a.lift + w * (b.lift - a.lift);
     // The vertex's point on the sweep under its displacement (sweep_deformer.cpp's bind_detail).
     const float d = displacements[v.displacement] +
-                    residual_weights[entry / sections_per_limb] * v.residual;
+                    residual_weights[entry / sections_per_limb % limb_count] * v.residual;
     const vec3 ray = vec3(v.ray_x, v.ray_y, v.ray_z);
     const vec3 bound = vec3(v.base_x, v.base_y, v.base_z) + d * ray;
     const vec4 detail = a.detail + w * (b.detail - a.detail);

@@ -181,6 +181,14 @@ nlohmann::ordered_json stats_json(const ErrorStats& e, float length) {
             {"max_relative", e.max / length}};
 }
 
+// The skin placing `node` at the bind pose, by name (or index where it has none).
+std::string skin_label(const Scene& scene, int32_t node) {
+    const int32_t skin = bind_skin(scene, node);
+    if (skin < 0) return "none";
+    const std::string& name = scene.skins[size_t(skin)].name;
+    return name.empty() ? "#" + std::to_string(skin) : "'" + name + "'";
+}
+
 nlohmann::ordered_json limb_json(const LimbReport& l) {
     nlohmann::ordered_json j = {
         {"name", l.name}, {"joints", l.joints}, {"reason", l.reason}, {"modelled", l.modelled}};
@@ -193,6 +201,7 @@ nlohmann::ordered_json limb_json(const LimbReport& l) {
     j["cross_sections"] = l.cross_sections;
     j["key_ellipsoids"] = l.keys;
     j["largest_edge_twist"] = l.largest_edge_twist;
+    if (!l.fitted_in_skin.empty()) j["fitted_in_skin"] = l.fitted_in_skin;
     nlohmann::ordered_json layers = nlohmann::ordered_json::array();
     for (const LayerReport& layer : l.layers) {
         nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -314,6 +323,7 @@ bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, Bak
     SweepAsset out;
     out.scene = scene;
     out.height = mesh.height;
+    report->skin_disagreement = skin_bind_disagreement(scene);
     for (const LimbChain& chain : search.limbs) {
         LimbReport lr;
         lr.name = limb_name(chain.kind, chain.side);
@@ -322,6 +332,8 @@ bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, Bak
                                     ? "#" + std::to_string(scene.source_nodes[j])
                                     : scene.skeleton.names[j]);
         lr.reason = chain.reason;
+        if (report->skin_disagreement > 0.0f)
+            lr.fitted_in_skin = skin_label(scene, chain.joints[0]);
         Limb limb;
         lr.problem =
             bake_limb(mesh, scene.skeleton, chain, search.body, options, &limb, &lr, clock);
@@ -359,6 +371,7 @@ std::string report_json(const BakeReport& report) {
     j["height"] = report.height;
     j["vertices"] = report.vertices;
     j["limb_vertices"] = report.limb_vertices;
+    j["skin_disagreement"] = report.skin_disagreement;
     nlohmann::ordered_json limbs = nlohmann::ordered_json::array();
     for (const LimbReport& l : report.limbs) limbs.push_back(limb_json(l));
     j["limbs"] = limbs;
@@ -377,6 +390,13 @@ std::string report_json(const BakeReport& report) {
 std::string report_table(const BakeReport& report) {
     std::string out;
     char line[256];
+    if (report.skin_disagreement > 0.0f) {
+        std::snprintf(line, sizeof line,
+                      "The skins disagree on the bind pose by up to %.3g %% of the height; each "
+                      "limb is fitted in one skin's (below) and each mesh bound at its own.\n",
+                      100.0 * report.skin_disagreement / report.height);
+        out += line;
+    }
     std::snprintf(line, sizeof line, "%-10s %-36s %7s %4s %-18s %22s %22s %11s\n", "limb", "joints",
                   "verts", "keys", "lattice (finest)", "lattice-only rms/max %",
                   "with residuals max", "edge twist");
@@ -397,10 +417,11 @@ std::string report_table(const BakeReport& report) {
             controls += size_t(layer.levels.back().first) * (layer.levels.back().second + 3);
         std::snprintf(lattice, sizeof lattice, "%zu layers, %zu ctl", l.layers.size(), controls);
         std::snprintf(line, sizeof line,
-                      "%-10s %-36s %7zu %4zu %-18s %10.3f / %9.3f %22.2e %11.2f\n", l.name.c_str(),
-                      joints.c_str(), l.vertices, l.keys, lattice,
+                      "%-10s %-36s %7zu %4zu %-18s %10.3f / %9.3f %22.2e %11.2f%s%s\n",
+                      l.name.c_str(), joints.c_str(), l.vertices, l.keys, lattice,
                       100.0 * l.lattice_only.rms / l.length, 100.0 * l.lattice_only.max / l.length,
-                      l.with_residuals.max, l.largest_edge_twist);
+                      l.with_residuals.max, l.largest_edge_twist,
+                      l.fitted_in_skin.empty() ? "" : "  fitted in ", l.fitted_in_skin.c_str());
         out += line;
     }
     return out;

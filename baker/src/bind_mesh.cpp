@@ -54,10 +54,11 @@ std::vector<uint32_t> connected_pieces(const BindMesh& mesh) {
 
 }  // namespace
 
-BindMesh make_bind_mesh(const Scene& scene) {
+BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton) {
     BindMesh mesh;
     ScenePose pose = make_pose(scene);
-    set_bind_pose(scene, pose);
+    skeleton == BindSkeleton::shared ? set_bind_pose(scene, pose)
+                                     : set_bind_pose_per_skin(scene, pose);
     mesh.bind_models = pose.models;
     std::vector<glm::vec3> scratch_p, scratch_n;
     for (size_t i = 0; i < scene.instances.size(); ++i) {

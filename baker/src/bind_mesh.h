@@ -37,7 +37,13 @@ struct BindMesh {
     float weight_on(size_t vertex, const std::vector<char>& in_set) const;
 };
 
+// Which bind pose the meshes are skinned into where a scene's skins disagree on it.
+enum class BindSkeleton {
+    shared,    // set_bind_pose: one skeleton, as the sweep rig binds (what the bake fits)
+    each_skin  // set_bind_pose_per_skin: every mesh as modelled (a glTF read as a scan)
+};
+
 // Vertices are numbered instance by instance, primitive by primitive, as Scene stores them.
-BindMesh make_bind_mesh(const Scene& scene);
+BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton = BindSkeleton::shared);
 
 }  // namespace sweepskin::baker

@@ -1,5 +1,6 @@
 // Scan readers (paper §3: "a point cloud or a polygonal model"): OBJ through tinyobjloader, PLY
-// and OFF here, glTF through the runtime's loader at its bind pose with the skin ignored.
+// and OFF here, glTF through the runtime's loader with every mesh at its own skin's bind pose (as
+// modelled) and the skin ignored.
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -245,7 +246,7 @@ void load_gltf(const std::string& path, ScanGeometry& scan) {
     Scene scene;
     std::string error;
     if (!gltf::load(path, &scene, &error)) throw Failure{error, true};
-    const BindMesh mesh = make_bind_mesh(scene);
+    const BindMesh mesh = make_bind_mesh(scene, BindSkeleton::each_skin);
     scan.positions = mesh.positions;
     scan.normals = mesh.normals;
     scan.faces = mesh.triangles;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <numeric>
+#include <optional>
 
 #include <glm/matrix.hpp>
 
@@ -36,44 +39,196 @@ ScenePose make_pose(const Scene& scene) {
 void set_rest_pose(const Scene& scene, ScenePose& pose) {
     pose.locals = scene.skeleton.rest;
     pose.weights = scene.rest_weights;
+    pose.skin_bind_corrections.clear(), pose.skin_models.clear();
 }
+
+namespace {
+
+// Per skin, per joint: the summed weight its meshes' vertices give it.
+std::vector<std::vector<double>> joint_weights(const Scene& scene) {
+    std::vector<std::vector<double>> out;
+    for (const Skin& skin : scene.skins) out.emplace_back(skin.joints.size(), 0.0);
+    for (const MeshInstance& inst : scene.instances) {
+        if (inst.skin < 0) continue;
+        std::vector<double>& weights = out[size_t(inst.skin)];
+        for (const Primitive& prim : scene.meshes[inst.mesh].primitives)
+            for (size_t k = 0; k < prim.positions.size() * prim.influences; ++k)
+                if (prim.joints[k] < weights.size()) weights[prim.joints[k]] += prim.weights[k];
+    }
+    return out;
+}
+
+// Per node, its joint index in `skin`, or -1.
+std::vector<int32_t> joint_of_node(const Scene& scene, const Skin& skin) {
+    std::vector<int32_t> out(scene.skeleton.size(), -1);
+    for (size_t j = 0; j < skin.joints.size(); ++j) out[size_t(skin.joints[j])] = int32_t(j);
+    return out;
+}
+
+// How `skin`'s bind differs from the principal skin's, as the map from the first to the second:
+// where the two disagree by one move at the joints they both list and the principal's meshes
+// weight, that move (what most of those joints agree on, as a skin may carry any matrix for a
+// joint its own meshes never weight); the identity where they list none in common.
+glm::mat4 to_principal_bind(const Skin& skin, const Skin& principal,
+                            const std::vector<double>& principal_weights,
+                            const std::vector<int32_t>& in_principal) {
+    std::vector<glm::mat4> moves;
+    float size = 0.0f;  // of the skeleton, for the tolerance
+    for (size_t j = 0; j < skin.joints.size(); ++j) {
+        const int32_t k = in_principal[size_t(skin.joints[j])];
+        if (k < 0 || principal_weights[size_t(k)] <= 0.0) continue;
+        const glm::mat4 bind = glm::inverse(principal.inverse_binds[size_t(k)]);
+        moves.push_back(bind * skin.inverse_binds[j]);
+        size = std::max(size, glm::length(glm::vec3(bind[3])));
+    }
+    const auto close = [tolerance = 1e-4f * std::max(size, 1e-30f)](const glm::mat4& a,
+                                                                    const glm::mat4& b) {
+        for (int c = 0; c < 4; ++c)
+            if (glm::length(glm::vec3(a[c] - b[c])) > (c < 3 ? 1e-4f : tolerance)) return false;
+        return true;
+    };
+    size_t best = 0, most = 0;
+    for (size_t i = 0; i < moves.size(); ++i) {
+        const size_t agree = size_t(std::count_if(
+            moves.begin(), moves.end(), [&](const glm::mat4& m) { return close(moves[i], m); }));
+        if (agree > most) most = agree, best = i;
+    }
+    return moves.empty() ? glm::mat4(1.0f) : moves[best];
+}
+
+// Per node, its model matrix in the shared bind skeleton (set_bind_pose), or null for a node no
+// skin lists. The principal skin (whose meshes weight the most) places every joint its meshes
+// weight; any other joint is placed by the skin weighting it the most (or, where no mesh weights
+// it, the first skin listing it) moved into the principal's frame (to_principal_bind), so that
+// skins that differ from the principal by one rigid move, as exports' do, do so at every joint.
+struct SharedBind {
+    std::vector<std::optional<glm::mat4>> models;  // per node
+    std::vector<int32_t> skins;                    // per node: the skin placing it, or -1
+    std::vector<glm::mat4> to_principal;           // per skin: to_principal_bind
+};
+
+SharedBind shared_bind(const Scene& scene) {
+    const std::vector<std::vector<double>> weights = joint_weights(scene);
+    std::vector<double> totals;
+    for (const std::vector<double>& w : weights)
+        totals.push_back(std::accumulate(w.begin(), w.end(), 0.0));
+    const size_t principal =
+        size_t(std::max_element(totals.begin(), totals.end()) - totals.begin());
+    SharedBind out;
+    out.models.resize(scene.skeleton.size());
+    out.skins.assign(scene.skeleton.size(), -1);
+    std::vector<double> best(scene.skeleton.size(), -1.0);
+    if (scene.skins.empty()) return out;
+    const std::vector<int32_t> in_principal = joint_of_node(scene, scene.skins[principal]);
+    for (size_t s = 0; s < scene.skins.size(); ++s) {
+        const Skin& skin = scene.skins[s];
+        const glm::mat4 move = s == principal ? glm::mat4(1.0f)
+                                              : to_principal_bind(skin, scene.skins[principal],
+                                                                  weights[principal], in_principal);
+        out.to_principal.push_back(move);
+        for (size_t j = 0; j < skin.joints.size(); ++j) {
+            const size_t node = size_t(skin.joints[j]);
+            const double rank = weights[s][j] > 0.0 && s == principal ? INFINITY : weights[s][j];
+            if (rank > best[node])
+                best[node] = rank, out.models[node] = move * glm::inverse(skin.inverse_binds[j]),
+                out.skins[node] = int32_t(s);
+        }
+    }
+    return out;
+}
+
+}  // namespace
 
 void set_bind_pose(const Scene& scene, ScenePose& pose) {
     set_rest_pose(scene, pose);
     const Skeleton& skeleton = scene.skeleton;
-    // First pass: bind-time model matrices (pose.models is the scratch space).
-    std::vector<bool> is_joint_placed(skeleton.size(), false);
+    const std::vector<std::optional<glm::mat4>> placed = shared_bind(scene).models;
+    // Bind-time model matrices first (pose.models is the scratch space); nodes that are not
+    // joints keep their rest local relative to their (bind-placed) parent.
     for (size_t i = 0; i < skeleton.size(); ++i) {
         const int32_t p = skeleton.parents[i];
-        pose.models[i] = (p < 0 ? glm::mat4(1.0f) : pose.models[p]) * to_matrix(skeleton.rest[i]);
-    }
-    for (const Skin& skin : scene.skins)
-        for (size_t j = 0; j < skin.joints.size(); ++j) {
-            const int32_t node = skin.joints[j];
-            if (is_joint_placed[node]) continue;
-            is_joint_placed[node] = true;
-            pose.models[node] = glm::inverse(skin.inverse_binds[j]);
+        const glm::mat4 parent = p < 0 ? glm::mat4(1.0f) : pose.models[p];
+        if (!placed[i]) {
+            pose.models[i] = parent * to_matrix(skeleton.rest[i]);
+            continue;
         }
-    // Nodes that are not joints keep their rest local relative to their (bind-placed) parent.
-    for (size_t i = 0; i < skeleton.size(); ++i) {
-        const int32_t p = skeleton.parents[i];
-        if (is_joint_placed[i]) {
-            const glm::mat4 parent = p < 0 ? glm::mat4(1.0f) : pose.models[p];
-            decompose(glm::inverse(parent) * pose.models[i], &pose.locals[i]);
-        } else if (p >= 0) {
-            pose.models[i] = pose.models[p] * to_matrix(skeleton.rest[i]);
+        pose.models[i] = *placed[i];
+        decompose(glm::inverse(parent) * pose.models[i], &pose.locals[i]);
+    }
+    update_matrices(scene, pose);
+}
+
+void set_bind_pose_per_skin(const Scene& scene, ScenePose& pose) {
+    set_bind_pose(scene, pose);
+    const size_t nodes = scene.skeleton.size(), skins = scene.skins.size();
+    if (skins < 2) return;  // one skin: set_bind_pose is its own bind
+    pose.skin_bind_corrections.resize(skins * nodes);
+    pose.skin_models.resize(skins * nodes);
+    const std::vector<std::vector<double>> weights = joint_weights(scene);
+    const std::vector<glm::mat4> to_principal = shared_bind(scene).to_principal;
+    for (size_t s = 0; s < skins; ++s) {
+        const Skin& skin = scene.skins[s];
+        const std::vector<int32_t> joint = joint_of_node(scene, skin);
+        glm::mat4* models = &pose.skin_models[s * nodes];
+        for (size_t i = 0; i < nodes; ++i) {
+            const int32_t p = scene.skeleton.parents[i];
+            const glm::mat4 parent = p < 0 ? glm::mat4(1.0f) : models[p];
+            const glm::mat4 shared_local = to_matrix(pose.locals[i]);
+            // A joint the skin's meshes never weight keeps to the shared skeleton moved into this
+            // skin's frame: its matrix may be anything.
+            const bool own = joint[i] >= 0 && weights[s][size_t(joint[i])] > 0.0;
+            models[i] = own     ? glm::inverse(skin.inverse_binds[size_t(joint[i])])
+                        : p < 0 ? glm::inverse(to_principal[s]) * shared_local
+                                : parent * shared_local;
+            pose.skin_bind_corrections[s * nodes + i] =
+                glm::inverse(parent) * models[i] * glm::inverse(shared_local);
         }
     }
     update_matrices(scene, pose);
 }
 
+int32_t bind_skin(const Scene& scene, int32_t node) {
+    const std::vector<int32_t> skins = shared_bind(scene).skins;
+    return node >= 0 && size_t(node) < skins.size() ? skins[size_t(node)] : -1;
+}
+
+float skin_bind_disagreement(const Scene& scene) {
+    ScenePose pose = make_pose(scene);
+    set_bind_pose(scene, pose);
+    const std::vector<std::vector<double>> weights = joint_weights(scene);
+    float largest = 0.0f;
+    for (size_t s = 0; s < scene.skins.size(); ++s)
+        for (size_t j = 0; j < scene.skins[s].joints.size(); ++j)
+            if (weights[s][j] > 0.0) {
+                const glm::vec3 own(glm::inverse(scene.skins[s].inverse_binds[j])[3]);
+                const glm::vec3 shared(pose.models[size_t(scene.skins[s].joints[j])][3]);
+                largest = std::max(largest, glm::distance(own, shared));
+            }
+    return largest;
+}
+
 void update_matrices(const Scene& scene, ScenePose& pose) {
     local_to_model(scene.skeleton, pose.locals, pose.models);
+    const size_t nodes = scene.skeleton.size();
+    const bool per_skin = pose.skin_bind_corrections.size() == scene.skins.size() * nodes &&
+                          pose.skin_models.size() == pose.skin_bind_corrections.size() &&
+                          !pose.skin_models.empty();
     for (size_t s = 0; s < scene.skins.size(); ++s) {
         const Skin& skin = scene.skins[s];
+        const glm::mat4* models = pose.models.data();
+        if (per_skin) {  // this skin's own skeleton under the same locals
+            glm::mat4* own = &pose.skin_models[s * nodes];
+            const glm::mat4* corrections = &pose.skin_bind_corrections[s * nodes];
+            for (size_t i = 0; i < nodes; ++i) {
+                const int32_t p = scene.skeleton.parents[i];
+                const glm::mat4 local = corrections[i] * to_matrix(pose.locals[i]);
+                own[i] = p < 0 ? local : own[p] * local;
+            }
+            models = own;
+        }
         glm::mat4* out = pose.skin_matrices.data() + pose.skin_offsets[s];
         for (size_t j = 0; j < skin.joints.size(); ++j)
-            out[j] = pose.models[skin.joints[j]] * skin.inverse_binds[j];
+            out[j] = models[skin.joints[j]] * skin.inverse_binds[j];
     }
     if (pose.dual_quaternions) to_dual_quaternions(pose.skin_matrices, pose.skin_dual_quaternions);
 }

@@ -237,6 +237,12 @@ std::vector<SweepRig::TwistChords> twist_chords(const Limb& limb,
 }
 
 // The rest table of every limb, without controls.
+// The section table that sweeps an instance's limb vertices (section_tables).
+size_t section_table(const Scene& scene, size_t instance) {
+    const int32_t skin = scene.instances[instance].skin;
+    return section_tables(scene) > 1 && skin >= 0 ? size_t(skin) + 1 : 0;
+}
+
 std::vector<SectionTransform> rest_table(const SweepAsset& asset, const SweepRig& rig) {
     std::vector<SectionTransform> table(asset.limbs.size() * kSectionsPerLimb);
     for (size_t l = 0; l < asset.limbs.size(); ++l)
@@ -598,15 +604,18 @@ bool make_sweep_rig(const SweepAsset& asset, SweepRig* out, std::string* error) 
         const uint32_t global = asset.limbs[c.limb].vertices[c.index].vertex;
         const uint32_t p = where[global].primitive;
         SweepRig::Binding& b = rig.primitives[p];
-        if (c.vertex.seam >= 1.0f) {
+        SweepRig::SeamVertex vertex = c.vertex;
+        vertex.bound.section += uint32_t(section_table(scene, primitive_source[p].first) *
+                                         asset.limbs.size() * kSectionsPerLimb);
+        if (vertex.seam >= 1.0f) {
             rig.slots[c.limb][c.index] = {p, b.swept_count};
             if (b.swept_count++ % 4 == 0) b.swept.emplace_back();
-            set_swept_vertex(b, b.swept_count - 1, c.vertex.bound, c.vertex.local);
-            bound[p][c.vertex.local] = true;
+            set_swept_vertex(b, b.swept_count - 1, vertex.bound, vertex.local);
+            bound[p][vertex.local] = true;
         } else {
             rig.slots[c.limb][c.index] = {p, b.seam_count | SweepRig::kSeamSlot};
             if (b.seam_count++ % 4 == 0) b.seams.emplace_back();
-            set_seam_vertex(b, b.seam_count - 1, c.vertex);
+            set_seam_vertex(b, b.seam_count - 1, vertex);
         }
     }
     // Skinning moves exactly the vertices the sweep does not: its four-lane steps run across the
@@ -720,10 +729,14 @@ SweepShape make_sweep_shape(const SweepAsset& asset) {
     return shape;
 }
 
+size_t section_tables(const Scene& scene) {
+    return scene.skins.size() > 1 ? scene.skins.size() + 1 : 1;
+}
+
 SweepState make_sweep_state(const SweepAsset& asset) {
     SweepState state;
     state.limbs.resize(asset.limbs.size());
-    state.sections.resize(asset.limbs.size() * kSectionsPerLimb);
+    state.sections.resize(section_tables(asset.scene) * asset.limbs.size() * kSectionsPerLimb);
     state.bulge.assign(asset.limbs.size(), 0.0f);
     for (const Skin& skin : asset.scene.skins) {
         state.skin_offsets.push_back(uint32_t(state.skin_matrices.size()));
@@ -804,6 +817,34 @@ float solve_gain(const std::array<double, 4>& c, double target) {
 }
 
 // SweepState::skin_matrices, after its limbs are posed.
+// `t` moved by the affine map `m`: its frame and contact plane; what is in the plane's
+// coordinates (the lift, the detail, the stretches) stays.
+void move_section(const glm::mat4& m, SectionTransform& t) {
+    const glm::mat3 linear(m);
+    t.x = linear * t.x, t.y = linear * t.y, t.normal = linear * t.normal;
+    t.origin = glm::vec3(m * glm::vec4(t.origin, 1.0f));
+    t.contact = glm::transpose(glm::inverse(m)) * t.contact;
+}
+
+// Each skin's section table from the shared skeleton's (section_tables).
+void update_skin_tables(const SweepAsset& asset, const ScenePose& pose, SweepState& state) {
+    const Scene& scene = asset.scene;
+    const size_t table = asset.limbs.size() * kSectionsPerLimb, nodes = scene.skeleton.size();
+    const bool per_skin = pose.skin_models.size() == scene.skins.size() * nodes;
+    for (size_t s = 0; s + 1 < section_tables(scene); ++s) {
+        SectionTransform* own = &state.sections[(s + 1) * table];
+        std::copy(state.sections.begin(), state.sections.begin() + long(table), own);
+        if (!per_skin) continue;
+        for (size_t l = 0; l < asset.limbs.size(); ++l) {
+            const size_t root = size_t(asset.limbs[l].joints[0]);
+            const glm::mat4 move =
+                pose.skin_models[s * nodes + root] * glm::inverse(pose.models[root]);
+            for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
+                move_section(move, own[l * kSectionsPerLimb + k]);
+        }
+    }
+}
+
 void update_skin_matrices(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
                           SweepState& state) {
     const size_t limbs = asset.limbs.size();
@@ -846,7 +887,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
     if (shape.controls.size() != limbs || shape.target_controls.size() != limbs ||
         shape.target_volume.size() != limbs || shape.target_edits.size() != limbs ||
         rig.detail_edits.size() != limbs || state.limbs.size() != limbs ||
-        state.bulge.size() != limbs || state.sections.size() != limbs * kSectionsPerLimb ||
+        state.bulge.size() != limbs ||
+        state.sections.size() != section_tables(asset.scene) * limbs * kSectionsPerLimb ||
         rig.sections.size() != limbs * kSectionsPerLimb)
         return;  // made for another asset
     for (size_t l = 0; l < limbs; ++l) {
@@ -909,6 +951,7 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
                 t.stretch_y += g * (b.stretch_y - t.stretch_y);
             }
     }
+    update_skin_tables(asset, pose, state);
     update_skin_matrices(asset, rig, pose, state);
 }
 
@@ -953,7 +996,8 @@ bool SweepJob::validate() const {
         return false;
     const size_t n = scene.meshes[inst.mesh].primitives[primitive].positions.size();
     return first <= n && count <= n - first && state->limbs.size() == asset->limbs.size() &&
-           state->sections.size() == asset->limbs.size() * kSectionsPerLimb &&
+           state->sections.size() ==
+               section_tables(scene) * asset->limbs.size() * kSectionsPerLimb &&
            pose->models.size() == scene.skeleton.size() &&
            state->skin_offsets.size() == scene.skins.size() &&
            (inst.skin < 0 || state->skin_offsets[inst.skin] + scene.skins[inst.skin].joints.size() +

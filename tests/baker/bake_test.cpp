@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "sweepskin/gltf/load.h"
 #include "synthetic_character.h"
 
@@ -43,6 +45,27 @@ TEST(Bake, SyntheticCharacterReconstructsItsLimbs) {
     }
     EXPECT_EQ(asset.limbs.size(), 4u);
     for (const Limb& limb : asset.limbs) EXPECT_EQ(limb.twist_profile.size(), 65u);
+}
+
+// Skins that disagree on the bind pose: the report says by how much and in which skin's bind
+// pose each limb was fitted (the body's, whose meshes weight the most, not the hat's that comes
+// first); with one skin it says nothing of the kind.
+TEST(Bake, ReportSaysWhenSkinsDisagree) {
+    SweepAsset asset;
+    const baker::BakeReport plain = bake_ok(make_character(), &asset);
+    EXPECT_EQ(plain.skin_disagreement, 0.0f);
+    EXPECT_EQ(baker::report_table(plain).find("disagree"), std::string::npos);
+    for (const baker::LimbReport& l : plain.limbs) EXPECT_TRUE(l.fitted_in_skin.empty());
+
+    const Scene scene = testing::make_character_with_disagreeing_skins(
+        glm::translate(glm::mat4(1.0f), glm::vec3(0, 0.02f, 0)));
+    const baker::BakeReport report = bake_ok(scene, &asset);
+    EXPECT_NEAR(report.skin_disagreement, 0.02f, 1e-5f);
+    EXPECT_NE(baker::report_table(report).find("disagree on the bind pose by up to"),
+              std::string::npos);
+    EXPECT_NE(baker::report_json(report).find("\"skin_disagreement\""), std::string::npos);
+    ASSERT_EQ(report.limbs.size(), 4u);
+    for (const baker::LimbReport& l : report.limbs) EXPECT_EQ(l.fitted_in_skin, "'skin'") << l.name;
 }
 
 TEST(Bake, SameInputGivesTheSameBytes) {

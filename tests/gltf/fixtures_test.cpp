@@ -120,9 +120,12 @@ TEST_P(RealFixture, EveryClipSamplesToFiniteValues) {
     }
 }
 
+// Each skin at its own bind (quaternius' four skins disagree by up to 6.6e-5 of their size, so one
+// shared skeleton would move its meshes by that much): every skinned vertex where the mesh stores
+// it, up to float rounding.
 TEST_P(RealFixture, BindPoseLeavesSkinnedVerticesWhereTheMeshStoresThem) {
     ScenePose pose = make_pose(scene());
-    set_bind_pose(scene(), pose);
+    set_bind_pose_per_skin(scene(), pose);
     for (size_t i = 0; i < scene().instances.size(); ++i) {
         const MeshInstance& inst = scene().instances[i];
         if (inst.skin < 0) continue;
@@ -131,7 +134,7 @@ TEST_P(RealFixture, BindPoseLeavesSkinnedVerticesWhereTheMeshStoresThem) {
             const Deformed d = deform(scene(), pose, i, p);
             for (size_t v = 0; v < prim.positions.size(); ++v) {
                 const float size = std::max(1.0f, glm::length(prim.positions[v]));
-                ASSERT_LE(glm::length(d.positions[v] - prim.positions[v]), 1e-3f * size)
+                ASSERT_LE(glm::length(d.positions[v] - prim.positions[v]), 1e-5f * size)
                     << "instance " << i << " primitive " << p << " vertex " << v;
             }
         }

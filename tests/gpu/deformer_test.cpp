@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "gl_context.h"
@@ -72,10 +73,10 @@ void rotate(ScenePose& pose, int32_t node, const glm::vec3& axis, float degrees)
     t.rotation = t.rotation * glm::angleAxis(glm::radians(degrees), glm::normalize(axis));
 }
 
-// The poses both backends go through: the bind pose; frames across the first and the last clip;
-// with limbs, elbows and knees bent to 30, 90 and 150 degrees about two axes and the wrists and
-// ankles twisted; without, every joint turned a little; and, where the character has morph
-// targets, a clip frame with every weight set.
+// The poses both backends go through: the bind pose (each skin at its own); frames across the first
+// and the last clip; with limbs, elbows and knees bent to 30, 90 and 150 degrees about two axes and
+// the wrists and ankles twisted; without, every joint turned a little; and, where the character has
+// morph targets, a clip frame with every weight set.
 std::vector<ScenePose> test_poses(const Scene& scene, const SweepAsset* asset) {
     std::vector<ScenePose> poses;
     const auto add = [&](ScenePose pose) {
@@ -84,7 +85,7 @@ std::vector<ScenePose> test_poses(const Scene& scene, const SweepAsset* asset) {
         poses.push_back(std::move(pose));
     };
     ScenePose bind = make_pose(scene);
-    set_bind_pose(scene, bind);
+    set_bind_pose_per_skin(scene, bind);  // the bent poses below turn each skin's own skeleton
     add(bind);
     std::vector<const Clip*> clips;
     if (!scene.clips.empty()) clips.push_back(&scene.clips.front());
@@ -148,6 +149,9 @@ Difference compare(const Frame& cpu, const gpu::Deformer& deformer, float height
 
 Scene load_character(const std::string& name) {
     if (name == "synthetic") return testing::make_character();
+    if (name == "synthetic_skins")  // each mesh its own skin, disagreeing on the bind pose
+        return testing::make_character_with_disagreeing_skins(
+            glm::translate(glm::mat4(1.0f), glm::vec3(0.01f, 0.03f, -0.02f)));
     Scene scene;
     std::string error;
     EXPECT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/" + name, &scene, &error)) << error;
@@ -235,7 +239,7 @@ TEST_P(GpuDeformer, MatchesTheCpuBackend) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Characters, GpuDeformer,
-                         ::testing::Values("synthetic", "mannequiny.glb",
+                         ::testing::Values("synthetic", "synthetic_skins", "mannequiny.glb",
                                            "quaternius_men_casual.glb", "CesiumMan.glb",
                                            "RobotExpressive.glb", "RiggedFigure.glb",
                                            "RiggedSimple.glb", "SimpleSkin.gltf",

@@ -6,6 +6,7 @@ sweepskin_add_test(runtime_tests
   dual_quaternion_skinning_test.cpp
   lattice_test.cpp
   limb_test.cpp
+  scene_test.cpp
   skeleton_test.cpp
   section_kernels_test.cpp
   skinning_test.cpp

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <thread>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "sweepskin/baker/bake.h"
@@ -65,9 +66,10 @@ struct Posed {
     SweepState state;
 };
 
+// Every skin at its own bind (set_bind_pose_per_skin), as the source models each mesh.
 Posed bind_pose(const SweepAsset& asset, const SweepRig& rig) {
     Posed p{make_pose(asset.scene), make_sweep_shape(asset), make_sweep_state(asset)};
-    set_bind_pose(asset.scene, p.pose);
+    set_bind_pose_per_skin(asset.scene, p.pose);
     update_sweep(asset, rig, p.pose, p.shape, p.state);
     return p;
 }
@@ -106,6 +108,56 @@ TEST_P(BindPose, ReproducesTheSourceMesh) {
 
 TEST(SweepDeformer, SyntheticBindPoseReproducesTheSourceMesh) {
     expect_exact_bind_pose(testing::make_character(), "synthetic humanoid");
+}
+
+const glm::mat4 kSleeveOffset = glm::translate(glm::mat4(1.0f), glm::vec3(0.01f, 0.03f, -0.02f));
+
+// Skins that disagree on the bind pose: each mesh is bound where its own skin puts it in the
+// shared skeleton, and swept by its own skin's section table, so every mesh keeps its own bind.
+TEST(SweepDeformer, SkinsThatDisagreeEachKeepTheirBind) {
+    expect_exact_bind_pose(testing::make_character_with_disagreeing_skins(kSleeveOffset),
+                           "synthetic humanoid with disagreeing skins");
+}
+
+// The sleeve's vertices (instance 2) and the body's (instance 1) it copies, by global index.
+std::vector<std::pair<size_t, size_t>> sleeve_on_body(const Scene& scene, const glm::mat4& offset) {
+    const std::vector<glm::vec3>& body = scene.meshes[1].primitives[0].positions;
+    const std::vector<glm::vec3>& sleeve = scene.meshes[2].primitives[0].positions;
+    const size_t body_first = scene.meshes[0].primitives[0].positions.size(),
+                 sleeve_first = body_first + body.size();
+    std::vector<std::pair<size_t, size_t>> out;
+    for (size_t k = 0; k < sleeve.size(); ++k)
+        for (size_t v = 0; v < body.size(); ++v)
+            if (glm::distance(glm::vec3(offset * glm::vec4(body[v], 1.0f)), sleeve[k]) < 1e-6f)
+                out.push_back({sleeve_first + k, body_first + v});
+    return out;
+}
+
+// Bent in one shared skeleton (a clip), the sleeve rides on the body's arm as skinning puts it
+// there; bent from each skin's own bind (pose --bind --rotate), it rides its offset's arm.
+TEST(SweepDeformer, DisagreeingSkinsFollowOneSkeletonOrTheirOwn) {
+    const Scene scene = testing::make_character_with_disagreeing_skins(kSleeveOffset);
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    const auto pairs = sleeve_on_body(scene, kSleeveOffset);
+    ASSERT_GT(pairs.size(), 50u);
+    EXPECT_GT(rig.primitives[rig.first_primitive[2]].swept_count, 50u);  // the sweep moves it
+    for (const bool own : {false, true}) {
+        Posed p{make_pose(scene), make_sweep_shape(asset), make_sweep_state(asset)};
+        own ? set_bind_pose_per_skin(scene, p.pose) : set_bind_pose(scene, p.pose);
+        rotate_joint(scene, p, "lowerarm.l", {0, 0, 1}, 90.0f);
+        update_matrices(scene, p.pose);
+        update_sweep(asset, rig, p.pose, p.shape, p.state);
+        const Frame swept = deform(asset, rig, p.pose, &p.state);
+        double worst = 0;
+        for (const auto& [sleeve, body] : pairs) {
+            const glm::vec3 expected =
+                own ? glm::vec3(kSleeveOffset * glm::vec4(swept.positions[body], 1.0f))
+                    : swept.positions[body];
+            worst = std::max(worst, double(glm::distance(swept.positions[sleeve], expected)));
+        }
+        EXPECT_LT(worst, 1e-5 * asset.height) << (own ? "own skeletons" : "one skeleton");
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Characters, BindPose,

@@ -1,5 +1,6 @@
 #include "synthetic_character.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -131,6 +132,62 @@ Scene make_character(const CharacterNames& names) {
     s.skins = {skin};
     s.meshes = {{"body", {p}, {}}};
     s.instances = {{pelvis, 0, 0, 0, 0}};
+    return s;
+}
+
+Scene make_character_with_disagreeing_skins(const glm::mat4& sleeve_offset) {
+    Scene s = make_character();
+    const Skin body_skin = s.skins[0];
+    const Primitive& body = s.meshes[0].primitives[0];
+    const int32_t spine = s.skeleton.find("spine");
+
+    Skin hat = body_skin;
+    hat.name = "hat";
+    for (size_t j = 0; j < hat.joints.size(); ++j)
+        if (hat.joints[j] != spine) hat.inverse_binds[j] = glm::mat4(1.0f);
+    Primitive brim;
+    brim.influences = 1;
+    for (const glm::vec3& p :
+         {glm::vec3(-0.1f, 1.7f, 0), glm::vec3(0.1f, 1.7f, 0), glm::vec3(0, 1.7f, 0.1f)}) {
+        brim.positions.push_back(p), brim.normals.push_back({0, 1, 0});
+        brim.joints.push_back(uint16_t(spine)), brim.weights.push_back(1.0f);
+    }
+    brim.indices = {0, 1, 2};
+
+    // The vertices the left upper and lower arm weight wholly, and the triangles among them.
+    const std::vector<int32_t> arm = {s.skeleton.find("upperarm.l"), s.skeleton.find("lowerarm.l")};
+    Primitive sleeve;
+    sleeve.influences = body.influences;
+    std::vector<int64_t> index(body.positions.size(), -1);
+    for (size_t v = 0; v < body.positions.size(); ++v) {
+        float on_arm = 0.0f;
+        for (uint32_t k = 0; k < body.influences; ++k)
+            if (std::count(arm.begin(), arm.end(),
+                           body_skin.joints[body.joints[v * body.influences + k]]))
+                on_arm += body.weights[v * body.influences + k];
+        if (on_arm < 0.999f) continue;
+        index[v] = int64_t(sleeve.positions.size());
+        sleeve.positions.push_back(glm::vec3(sleeve_offset * glm::vec4(body.positions[v], 1.0f)));
+        sleeve.normals.push_back(glm::mat3(sleeve_offset) * body.normals[v]);
+        for (uint32_t k = 0; k < body.influences; ++k) {
+            sleeve.joints.push_back(body.joints[v * body.influences + k]);
+            sleeve.weights.push_back(body.weights[v * body.influences + k]);
+        }
+    }
+    for (size_t t = 0; t + 2 < body.indices.size(); t += 3)
+        if (index[body.indices[t]] >= 0 && index[body.indices[t + 1]] >= 0 &&
+            index[body.indices[t + 2]] >= 0)
+            for (int c = 0; c < 3; ++c)
+                sleeve.indices.push_back(uint32_t(index[body.indices[t + c]]));
+    Skin sleeve_skin = body_skin;
+    sleeve_skin.name = "sleeve";
+    const glm::mat4 back = glm::inverse(sleeve_offset);
+    for (glm::mat4& m : sleeve_skin.inverse_binds) m = m * back;
+
+    s.skins = {hat, body_skin, sleeve_skin};
+    s.meshes = {{"hat", {brim}, {}}, s.meshes[0], {"sleeve", {sleeve}, {}}};
+    const int32_t pelvis = s.instances[0].node;
+    s.instances = {{pelvis, 0, 0, 0, 0}, {pelvis, 1, 1, 0, 0}, {pelvis, 2, 2, 0, 0}};
     return s;
 }
 

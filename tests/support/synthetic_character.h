@@ -19,4 +19,11 @@ CharacterNames blender_names();
 
 Scene make_character(const CharacterNames& names = blender_names());
 
+// make_character with skins that disagree on the bind pose, as exports give each mesh its own:
+// first a "hat" skin listing every joint but carrying the identity for all but the spine, which
+// its three vertices follow (a skin may hold any matrix for joints its mesh never weights); then
+// the body's; then a "sleeve", the left upper and lower arm's triangles again as their own mesh,
+// modelled moved by `sleeve_offset` with its skin's inverse bind matrices moved to match.
+Scene make_character_with_disagreeing_skins(const glm::mat4& sleeve_offset);
+
 }  // namespace sweepskin::testing

@@ -1,6 +1,7 @@
 // `sweepskin inspect`: a readable summary of a character file.
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "character_file.h"
@@ -57,6 +58,17 @@ void print_scene(const Scene& scene) {
             std::printf("%s%s", j ? ", " : "", node_label(scene, skin.joints[j]).c_str());
         std::printf(")\n");
     }
+    if (const float apart = skin_bind_disagreement(scene); apart > 0.0f) {
+        std::map<int32_t, size_t> placed;  // joints each skin places in the shared bind pose
+        for (size_t n = 0; n < scene.skeleton.size(); ++n)
+            if (const int32_t s = bind_skin(scene, int32_t(n)); s >= 0) ++placed[s];
+        std::printf("    the skins' bind poses disagree by up to %.4g; the shared bind pose takes",
+                    double(apart));
+        for (const auto& [s, count] : placed)
+            std::printf("%s %zu joints from skin %d", s == placed.begin()->first ? "" : ",", count,
+                        s);
+        std::printf(" (pose --bind shows every mesh at its own)\n");
+    }
     std::printf("  clips: %zu\n", scene.clips.size());
     for (size_t c = 0; c < scene.clips.size(); ++c) {
         const Clip& clip = scene.clips[c];
@@ -81,6 +93,9 @@ void print_limbs(const SweepAsset& asset) {
             node_label(asset.scene, l.joints[1]).c_str(),
             node_label(asset.scene, l.joints[2]).c_str(), double(l.rest_length[0]),
             double(l.rest_length[1]), l.vertices.size(), l.keys.size(), double(l.hinge_offset));
+        if (asset.scene.skins.size() > 1)
+            std::printf("      fitted in the bind pose of skin %d\n",
+                        bind_skin(asset.scene, l.joints[0]));
         for (const DisplacementLayer& layer : l.layers) {
             std::printf("      layer (instance %u, primitive %u): %zu levels, finest %ux%u cells",
                         layer.instance, layer.primitive, layer.levels.size(), layer.lattice.columns,

@@ -211,7 +211,7 @@ void PosedCharacter::pose_at(float time) {
     const Scene& scene = character_.asset.scene;
     if (!std::isfinite(time)) throw CommandError("--time must be a finite number of seconds.");
     pose_.dual_quaternions = mode_ == DeformMode::dqs;
-    bind_ ? set_bind_pose(scene, pose_) : set_rest_pose(scene, pose_);
+    bind_ ? set_bind_pose_per_skin(scene, pose_) : set_rest_pose(scene, pose_);
     if (clip_ >= 0) sample(scene.clips[size_t(clip_)], time, pose_.locals, pose_.weights);
     for (const JointRotation& r : rotations_) apply_rotation(r, pose_);
     for (const LimbMotionSpec& m : motions_) apply_limb_motion(character_.asset, m, pose_);

@@ -77,6 +77,7 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
         vertex_count_ = other.vertex_count_, sweep_vertex_count_ = other.sweep_vertex_count_;
         skin_matrix_count_ = other.skin_matrix_count_, model_count_ = other.model_count_;
         weight_count_ = other.weight_count_, limb_count_ = other.limb_count_;
+        section_count_ = other.section_count_;
         twisted_bone_count_ = other.twisted_bone_count_;
         skin_joint_counts_ = std::move(other.skin_joint_counts_);
         first_primitive_ = std::move(other.first_primitive_);
@@ -219,8 +220,8 @@ bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::s
     sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel, "", error);
     if (!sweep_program_) return false;
     limb_count_ = asset.limbs.size();
-    allocate(buffers_[kSections], limb_count_ * kSectionsPerLimb * sizeof(SectionTransform),
-             GL_STREAM_DRAW);
+    section_count_ = section_tables(asset.scene) * limb_count_ * kSectionsPerLimb;
+    allocate(buffers_[kSections], section_count_ * sizeof(SectionTransform), GL_STREAM_DRAW);
     if (rig.primitives.size() != primitive_first_.size())
         return fail(error, "The sweep rig was not made for this asset (its sizes differ).");
     // The influences in create_skinning's order, those SweepRig::Binding::joints remaps naming
@@ -326,7 +327,8 @@ bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::s
             const uint32_t section = v.section & ~SweepRig::kLowerBone;
             in_range &= owner.limb < limb_count_ && primitive_first_[k] + local < end &&
                         section % kSectionsPerLimb + 1 < kSectionsPerLimb &&
-                        section / kSectionsPerLimb == owner.limb;
+                        section < section_count_ &&
+                        section / kSectionsPerLimb % limb_count_ == owner.limb;
             if (!in_range) return;
             const SweepRig::DetailPoint& p = rig.detail[owner.limb][owner.vertex];
             layout::SweepVertex g = {};
@@ -445,7 +447,7 @@ bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode)
     if (mode != Mode::sweep)
         return update(pose, mode == Mode::dqs ? Skinning::dual_quaternion : Skinning::linear);
     if (!sweep_program_ || state.limbs.size() != limb_count_ ||
-        state.sections.size() != limb_count_ * kSectionsPerLimb ||
+        state.sections.size() != section_count_ ||
         state.skin_offsets.size() != skin_joint_counts_.size())
         return false;
     for (size_t s = 0; s < skin_joint_counts_.size(); ++s)  // each skin's twisted bones
@@ -469,6 +471,7 @@ bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode)
     for (GLuint b = 0; b < 5; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
     glUniform1ui(0, GLuint(sweep_vertex_count_));
     glUniform1ui(1, GLuint(kSectionsPerLimb));
+    glUniform1ui(2, GLuint(limb_count_));
     dispatch(sweep_vertex_count_);
     finish_dispatch();
     return true;

@@ -49,15 +49,32 @@ struct ScenePose {
     // update_matrices only when `dual_quaternions` is set, so skinning alone does not pay for it
     std::vector<DualQuaternion> skin_dual_quaternions;
     bool dual_quaternions = false;
+    // Set by set_bind_pose_per_skin, cleared by set_rest_pose; per skin, per node: the change of
+    // the node's local matrix that gives that skin's own bind skeleton, and the node's model
+    // matrix in it, by which update_matrices then skins each skin (empty: one skeleton).
+    std::vector<glm::mat4> skin_bind_corrections, skin_models;
 };
 
 ScenePose make_pose(const Scene& scene);
 
-// The stored node pose and default morph weights.
+// The stored node pose and default morph weights; one skeleton for every skin.
 void set_rest_pose(const Scene& scene, ScenePose& pose);
-// Locals that put every joint at its bind transform (the inverse of its inverse bind matrix);
-// other nodes keep their rest locals relative to their parent, so rigid parts follow the bones.
+// Locals that put every joint at its bind transform (the inverse of its inverse bind matrix) in
+// one skin: skins may disagree, and may carry any matrix for a joint their meshes never weight,
+// so the principal skin (whose meshes weight the most) places the joints its meshes weight, and
+// the skin weighting it the most any other joint. Other nodes keep their rest locals relative to
+// their parent, so rigid parts follow the bones. One skeleton for every skin.
 void set_bind_pose(const Scene& scene, ScenePose& pose);
+// set_bind_pose, and where a scene has several skins, each skin skinned by its own bind
+// skeleton: every skinned mesh exactly as modelled (its skinning matrices the identity), and a
+// later edit of the locals (a rotation of a joint) acting on each skin's own skeleton as on the
+// shared one. Allocates.
+void set_bind_pose_per_skin(const Scene& scene, ScenePose& pose);
+// The skin whose bind matrix places `node` in set_bind_pose's skeleton, or -1 for none.
+int32_t bind_skin(const Scene& scene, int32_t node);
+// How far the skins' bind poses are apart: the largest distance between a joint's bind position
+// in a skin whose meshes weight it and in set_bind_pose's skeleton (0 with one skin).
+float skin_bind_disagreement(const Scene& scene);
 // Computes models, skin matrices and their dual quaternions from locals (call after sampling or
 // editing locals).
 void update_matrices(const Scene& scene, ScenePose& pose);

@@ -276,8 +276,9 @@ SweepShape make_sweep_shape(const SweepAsset& asset);
 // back every frame.
 struct SweepState {
     std::vector<LimbPose> limbs;
-    std::vector<SectionTransform> sections;  // kSectionsPerLimb per limb, s_begin..s_end
-    std::vector<float> bulge;                // per limb: this frame's gain g (SweepShape)
+    // section_tables(scene) tables of kSectionsPerLimb entries per limb (s_begin..s_end).
+    std::vector<SectionTransform> sections;
+    std::vector<float> bulge;  // per limb: this frame's gain g (SweepShape)
     // The joint matrices the sweep skins by (SweepRig::Binding::joints): per skin, from
     // skin_offsets[skin], ScenePose's for its joints and then one per limb, its lower bone's
     // turned about the bone by LimbPose::end_twist (identity, never named, where the skin lacks
@@ -289,6 +290,14 @@ struct SweepState {
 };
 
 SweepState make_sweep_state(const SweepAsset& asset);
+
+// How many section tables a frame has: the shared skeleton's, and where the scene has several
+// skins one more per skin, by which that skin's limb vertices are swept. Each skin's table is
+// the shared one, but under set_bind_pose_per_skin moved with the limb's root joint from the
+// shared skeleton to the skin's own, so that every mesh keeps its own bind as skinning does.
+// (A limb vertex is bound at its position skinned into the shared bind pose, which is where its
+// own skin puts it for skins that differ by a rigid move, as exports' do.)
+size_t section_tables(const Scene& scene);
 
 // Poses every limb from the joints' model matrices in `pose` (after update_matrices), shaped by
 // `shape`, into `state`; nothing where either was made for another asset. No allocation.

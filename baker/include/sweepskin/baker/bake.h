@@ -56,6 +56,9 @@ struct LimbReport {
     // runtime draws the asset at the bind pose (the seam band at the torso cut blended into the
     // skinning), with the lattices alone and with the residuals too (exact assets).
     ErrorStats lattice_fit, lattice_only, with_residuals;
+    // The skin whose bind pose the limb was fitted in (bind_skin of its root joint), where the
+    // character's skins disagree on the bind pose; empty otherwise.
+    std::string fitted_in_skin;
     bool modelled = false;  // false: the limb falls back to linear blend skinning
     std::string problem;    // why it was not modelled
 };
@@ -65,6 +68,8 @@ struct BakeReport {
     float height = 0;
     size_t vertices = 0, limb_vertices = 0;
     std::vector<LimbReport> limbs;
+    // How far the skins' bind poses are apart (skin_bind_disagreement), in the character's units.
+    float skin_disagreement = 0;
     std::vector<std::pair<std::string, double>> stage_seconds;
     std::vector<std::pair<std::string, size_t>> section_bytes;
     std::vector<std::string> warnings;

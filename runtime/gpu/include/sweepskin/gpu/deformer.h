@@ -123,6 +123,7 @@ class Deformer {
     size_t vertex_count_ = 0, sweep_vertex_count_ = 0;
     // What the poses given to update() must match.
     size_t skin_matrix_count_ = 0, model_count_ = 0, weight_count_ = 0, limb_count_ = 0;
+    size_t section_count_ = 0;  // entries of SweepState::sections
     // After the node matrices, per skin, per limb: its lower bone twisted with the end joint
     // (SweepState::skin_matrices), which only kSweepInfluences name.
     size_t twisted_bone_count_ = 0;
