@@ -23,7 +23,6 @@
 namespace sweepskin::baker {
 namespace {
 
-constexpr size_t kMinLimbVertices = 32;
 constexpr uint32_t kMaxLevels = 10;
 constexpr size_t kControlsPerVertex = 64;
 
@@ -58,6 +57,16 @@ ErrorStats error_stats(const std::vector<double>& errors) {
 }
 
 // Bakes one limb into `limb`; returns an empty string or the reason it cannot be modelled.
+// How many cross-sections (rings of the source mesh) hold vertices at these arc lengths: each
+// vertex lies on its own plane, and planes closer than 1e-4 of the limb count as one.
+size_t cross_sections(std::vector<float> s, float length) {
+    std::sort(s.begin(), s.end());
+    size_t count = 0;
+    for (size_t i = 0; i < s.size(); ++i)
+        if (i == 0 || s[i] - s[i - 1] > 1e-4f * length) ++count;
+    return count;
+}
+
 std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const LimbChain& chain,
                       const BodyFrame& body, const BakeOptions& options, Limb* limb,
                       LimbReport* report, StageClock& clock) {
@@ -75,18 +84,23 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
     report->vertices = segment.vertices.size();
     report->behind_hinge = segment.behind_hinge;
     report->s_begin = segment.s_begin, report->s_end = segment.s_end;
-    // Each vertex lies on its own plane; planes closer than 1e-4 of the limb count as one
-    // cross-section (a ring of the source mesh).
-    std::vector<float> planes = segment.s;
-    std::sort(planes.begin(), planes.end());
-    for (size_t i = 0; i < planes.size(); ++i)
-        if (i == 0 || planes[i] - planes[i - 1] > 1e-4f * length) ++report->cross_sections;
+    report->cross_sections = cross_sections(segment.s, length);
     clock.lap("segment");
-    if (segment.vertices.size() < kMinLimbVertices)
-        return "only " + std::to_string(segment.vertices.size()) + " vertices follow its bones";
-
-    if (!fit_key_ellipsoids(mesh, segment, options.keys_per_bone, rest))
-        return "too few vertices along the bones to fit key ellipsoids";
+    // The sweep needs each bone to span two rings of the mesh (two cross-sections): one ring
+    // is a disc, not a limb.
+    for (int bone = 0; bone < 2; ++bone) {
+        std::vector<float> on_bone;  // a ring on the joint belongs to both bones
+        const float joint = rest.limb.rest_length[0], near = 1e-4f * length;
+        for (const float s : segment.s)
+            if (bone == 0 ? s < joint + near : s > joint - near) on_bone.push_back(s);
+        const size_t rings = cross_sections(on_bone, length);
+        if (rings < 2)
+            return std::string("its ") + (bone == 0 ? "upper" : "lower") + " bone spans " +
+                   (rings == 1 ? "only one ring" : "no ring") + " of the mesh (two are needed)";
+    }
+    if (std::string why = fit_key_ellipsoids(mesh, segment, options.keys_per_bone, rest);
+        !why.empty())
+        return why;
     report->keys = rest.limb.keys.size();
     clock.lap("ellipsoid_fit");
 

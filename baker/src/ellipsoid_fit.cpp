@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace sweepskin::baker {
 namespace {
 
-constexpr size_t kMinPoints = 8;
+constexpr size_t kMinPoints = 4;  // two rings of a box-section limb
 
 float percentile(std::vector<float> values, float q) {
     const size_t k = std::min(values.size() - 1, size_t(q * float(values.size() - 1) + 0.5f));
@@ -34,33 +35,47 @@ bool fit_ellipse(const std::vector<glm::vec2>& points, KeyEllipsoid* key) {
 
 }  // namespace
 
-bool fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment, uint32_t keys_per_bone,
-                        RestSections& rest) {
+std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
+                               uint32_t keys_per_bone, RestSections& rest) {
     Limb& limb = rest.limb;
     const float joint = limb.rest_length[0];
-    const float lo = segment.s_begin, hi = segment.s_end;
-    std::vector<std::pair<float, float>> stations;  // (s, half window)
-    const float upper_step = (joint - lo) / float(keys_per_bone),
-                lower_step = (hi - joint) / float(keys_per_bone);
-    for (uint32_t i = 0; i < keys_per_bone; ++i)
-        stations.push_back({lo + upper_step * (float(i) + 0.5f), 0.5f * upper_step});
-    stations.push_back({joint, 0.5f * std::min(upper_step, lower_step)});
-    for (uint32_t i = 0; i < keys_per_bone; ++i)
-        stations.push_back({joint + lower_step * (float(i) + 0.5f), 0.5f * lower_step});
-
-    limb.keys.clear();
     std::vector<glm::vec2> points;
-    for (const auto& [s, half] : stations) {
-        if (!(half > 0.0f)) continue;
+    // The key at s fitted to the vertices within `half` of it; false if too few lie there.
+    const auto fit_at = [&](float s, float half, KeyEllipsoid* key) {
         points.clear();
         for (size_t i = 0; i < segment.vertices.size(); ++i)
             if (std::abs(segment.s[i] - s) <= half)
                 points.push_back(
                     plane_coordinates(rest, segment.s[i], mesh.positions[segment.vertices[i]]));
-        KeyEllipsoid key{s, 0, 0, 0, 0, half};
-        if (fit_ellipse(points, &key)) limb.keys.push_back(key);
+        *key = KeyEllipsoid{s, 0, 0, 0, 0, half};
+        return half > 0.0f && fit_ellipse(points, key);
+    };
+    // Each bone's keys spread evenly over it: keys_per_bone where every one of them finds enough
+    // vertices, else as many as do (a short or coarsely meshed bone gets fewer, wider keys).
+    const float bounds[2][2] = {{segment.s_begin, joint}, {joint, segment.s_end}};
+    std::vector<KeyEllipsoid> bones[2];
+    float steps[2] = {0.0f, 0.0f};
+    for (int b = 0; b < 2; ++b) {
+        const auto [from, to] = bounds[b];
+        for (uint32_t count = std::max(keys_per_bone, 1u); count > 0 && bones[b].empty(); --count) {
+            const float step = (to - from) / float(count);
+            std::vector<KeyEllipsoid> keys(count);
+            bool all = true;
+            for (uint32_t i = 0; i < count && all; ++i)
+                all = fit_at(from + step * (float(i) + 0.5f), 0.5f * step, &keys[i]);
+            if (all) bones[b] = std::move(keys), steps[b] = step;
+        }
+        if (bones[b].empty())
+            return std::string("too few vertices along its ") + (b == 0 ? "upper" : "lower") +
+                   " bone to fit a key ellipsoid (" + std::to_string(kMinPoints) +
+                   " in a cross-section are needed)";
     }
-    if (limb.keys.size() < 2) return false;
+    limb.keys = bones[0];
+    KeyEllipsoid at_joint;  // the joint ellipsoid, where the vertices about the joint allow it
+    if (fit_at(joint, 0.5f * std::min(steps[0], steps[1]), &at_joint))
+        limb.keys.push_back(at_joint);
+    limb.keys.insert(limb.keys.end(), bones[1].begin(), bones[1].end());
+
     std::vector<float> knots, cx, cy, a, b;
     for (const KeyEllipsoid& k : limb.keys)
         knots.push_back(k.s), cx.push_back(k.center_x), cy.push_back(k.center_y),
@@ -69,7 +84,7 @@ bool fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment, uint32
     limb.profile.center_y = make_natural_spline(knots, cy);
     limb.profile.semi_x = make_natural_spline(knots, a);
     limb.profile.semi_y = make_natural_spline(knots, b);
-    return true;
+    return {};
 }
 
 }  // namespace sweepskin::baker

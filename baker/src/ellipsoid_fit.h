@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "bind_mesh.h"
@@ -13,9 +14,10 @@
 
 namespace sweepskin::baker {
 
-// Fits keys_per_bone keys on each bone plus the joint key and sets limb.keys and limb.profile.
-// Returns false when fewer than two subvolumes hold enough vertices to fit.
-bool fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment, uint32_t keys_per_bone,
-                        RestSections& rest);
+// Fits keys_per_bone keys on each bone (fewer on a bone whose vertices cannot fill that many
+// cross-sections) plus the joint key, and sets limb.keys and limb.profile. Returns why not where
+// a bone cannot hold one key; empty on success.
+std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
+                               uint32_t keys_per_bone, RestSections& rest);
 
 }  // namespace sweepskin::baker

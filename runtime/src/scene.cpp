@@ -196,15 +196,17 @@ float skin_bind_disagreement(const Scene& scene) {
     ScenePose pose = make_pose(scene);
     set_bind_pose(scene, pose);
     const std::vector<std::vector<double>> weights = joint_weights(scene);
-    float largest = 0.0f;
+    float largest = 0.0f, size = 0.0f;
     for (size_t s = 0; s < scene.skins.size(); ++s)
         for (size_t j = 0; j < scene.skins[s].joints.size(); ++j)
             if (weights[s][j] > 0.0) {
                 const glm::vec3 own(glm::inverse(scene.skins[s].inverse_binds[j])[3]);
                 const glm::vec3 shared(pose.models[size_t(scene.skins[s].joints[j])][3]);
                 largest = std::max(largest, glm::distance(own, shared));
+                size = std::max(size, glm::length(shared));
             }
-    return largest;
+    // Below float rounding of the inverted matrices the skins agree.
+    return largest > 1e-5f * size ? largest : 0.0f;
 }
 
 void update_matrices(const Scene& scene, ScenePose& pose) {

@@ -68,6 +68,59 @@ TEST(Bake, ReportSaysWhenSkinsDisagree) {
     for (const baker::LimbReport& l : report.limbs) EXPECT_EQ(l.fitted_in_skin, "'skin'") << l.name;
 }
 
+// Chibi proportions, two rings of six vertices per bone: every limb is modelled, with fewer,
+// wider key ellipsoids than the default four per bone and one on the joint.
+TEST(Bake, ChibiLimbsAreModelled) {
+    SweepAsset asset;
+    const baker::BakeReport report = bake_ok(testing::make_chibi_character(), &asset);
+    ASSERT_EQ(report.limbs.size(), 4u);
+    for (const baker::LimbReport& l : report.limbs) {
+        EXPECT_TRUE(l.modelled) << l.name << ": " << l.problem;
+        EXPECT_GE(l.keys, 2u) << l.name;
+        EXPECT_LT(l.keys, 9u) << l.name;
+        EXPECT_LT(l.lattice_only.max / l.length, 0.01) << l.name;
+    }
+    EXPECT_EQ(asset.limbs.size(), 4u);
+}
+
+// RiggedFigure's limbs are 16 to 22 vertices, a few rings to a bone: each is modelled.
+TEST(Bake, RiggedFigureModelsItsShortLimbs) {
+    Scene scene;
+    std::string error;
+    ASSERT_TRUE(gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/RiggedFigure.glb", &scene, &error))
+        << error;
+    SweepAsset asset;
+    const baker::BakeReport report = bake_ok(scene, &asset);
+    ASSERT_EQ(report.limbs.size(), 4u);
+    for (const baker::LimbReport& l : report.limbs) {
+        EXPECT_TRUE(l.modelled) << l.name << ": " << l.problem;
+        EXPECT_LE(l.vertices, 22u) << l.name;
+    }
+}
+
+// Below two rings a bone is a disc, not a limb: the chibi's left upper arm with its shoulder and
+// middle rings pressed into its elbow's falls back to skinning, and the report says which rule
+// it misses.
+TEST(Bake, ABoneOfOneRingFallsBackSayingWhy) {
+    Scene scene = testing::make_chibi_character();
+    const int32_t shoulder = scene.skeleton.find("upperarm.l"),
+                  elbow = scene.skeleton.find("lowerarm.l");
+    const float x0 = glm::inverse(scene.skins[0].inverse_binds[size_t(shoulder)])[3].x,
+                x1 = glm::inverse(scene.skins[0].inverse_binds[size_t(elbow)])[3].x;
+    size_t pressed = 0;
+    for (glm::vec3& p : scene.meshes[0].primitives[0].positions)
+        if ((std::abs(p.x - x0) < 1e-4f || std::abs(p.x - 0.5f * (x0 + x1)) < 1e-4f) && p.y > 1.3f)
+            p.x = x1, ++pressed;
+    ASSERT_EQ(pressed, 12u);
+    SweepAsset asset;
+    const baker::BakeReport report = bake_ok(scene, &asset);
+    ASSERT_EQ(report.limbs.size(), 4u);
+    EXPECT_FALSE(report.limbs[0].modelled);
+    EXPECT_EQ(report.limbs[0].problem,
+              "its upper bone spans only one ring of the mesh (two are needed)");
+    for (size_t l = 1; l < 4; ++l) EXPECT_TRUE(report.limbs[l].modelled) << report.limbs[l].problem;
+}
+
 TEST(Bake, SameInputGivesTheSameBytes) {
     SweepAsset a, b;
     bake_ok(make_character(), &a);
@@ -151,6 +204,8 @@ TEST(Bake, ZeroLengthBoneFallsBackToSkinningUnlessStrict) {
     SweepAsset asset;
     const baker::BakeReport report = bake_ok(scene, &asset);
     EXPECT_EQ(asset.limbs.size(), 3u);
+    printf("cross %zu s %g..%g len %g\n", report.limbs[0].cross_sections, report.limbs[0].s_begin,
+           report.limbs[0].s_end, report.limbs[0].length);
     EXPECT_FALSE(report.limbs[0].modelled);
     ASSERT_FALSE(report.warnings.empty());
     EXPECT_NE(report.warnings.back().find(

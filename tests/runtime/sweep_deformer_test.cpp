@@ -79,7 +79,20 @@ void rotate_joint(const Scene& scene, Posed& p, const char* joint, glm::vec3 axi
     t.rotation = t.rotation * glm::angleAxis(glm::radians(degrees), glm::normalize(axis));
 }
 
+double arm_volume(const Scene& scene, const SweepAsset& asset, const Frame& f);
+
 class BindPose : public ::testing::TestWithParam<const char*> {};
+
+// The humanoids the deformer's checks run on: the regular one, and the chibi with two rings of
+// six vertices per bone.
+class Humanoid : public ::testing::TestWithParam<const char*> {
+  protected:
+    static Scene character() {
+        return std::string(GetParam()) == "chibi" ? testing::make_chibi_character()
+                                                  : testing::make_character();
+    }
+};
+INSTANTIATE_TEST_SUITE_P(Proportions, Humanoid, ::testing::Values("regular", "chibi"));
 
 // Exact mode: the bind pose reproduces the source mesh to 1e-5 of the character's height.
 void expect_exact_bind_pose(const Scene& scene, const char* name) {
@@ -106,8 +119,8 @@ TEST_P(BindPose, ReproducesTheSourceMesh) {
     expect_exact_bind_pose(scene, GetParam());
 }
 
-TEST(SweepDeformer, SyntheticBindPoseReproducesTheSourceMesh) {
-    expect_exact_bind_pose(testing::make_character(), "synthetic humanoid");
+TEST_P(Humanoid, BindPoseReproducesTheSourceMesh) {
+    expect_exact_bind_pose(character(), GetParam());
 }
 
 const glm::mat4 kSleeveOffset = glm::translate(glm::mat4(1.0f), glm::vec3(0.01f, 0.03f, -0.02f));
@@ -162,7 +175,8 @@ TEST(SweepDeformer, DisagreeingSkinsFollowOneSkeletonOrTheirOwn) {
 
 INSTANTIATE_TEST_SUITE_P(Characters, BindPose,
                          ::testing::Values("mannequiny.glb", "quaternius_men_casual.glb",
-                                           "CesiumMan.glb", "RobotExpressive.glb"),
+                                           "CesiumMan.glb", "RobotExpressive.glb",
+                                           "RiggedFigure.glb"),
                          [](const ::testing::TestParamInfo<const char*>& param) {
                              const std::string name = param.param;
                              return name.substr(0, name.find('.'));
@@ -171,24 +185,29 @@ INSTANTIATE_TEST_SUITE_P(Characters, BindPose,
 // The synthetic humanoid's left arm runs along +x; its forearm is the second 0.28 of it.
 struct Forearm {
     glm::vec3 elbow, axis;
+    float length;
 };
 Forearm forearm(const Scene& scene, const ScenePose& pose) {
     const glm::vec3 elbow(pose.models[scene.skeleton.find("lowerarm.l")][3]);
     const glm::vec3 wrist(pose.models[scene.skeleton.find("hand.l")][3]);
-    return {elbow, glm::normalize(wrist - elbow)};
+    return {elbow, glm::normalize(wrist - elbow), glm::distance(wrist, elbow)};
 }
 
-// The forearm's vertices at the bind pose between `from` and 0.23 past the elbow (short of the
-// wrist's seam band).
-std::vector<size_t> mid_forearm(const Frame& rest, const Forearm& arm, float from = 0.08f) {
+// The forearm's vertices at the bind pose between `from` past the elbow and 0.82 of the forearm
+// (short of the wrist's seam band), within 0.6 of its length from its axis.
+std::vector<size_t> mid_forearm(const Frame& rest, const Forearm& arm, float from) {
     std::vector<size_t> ids;
     for (size_t v = 0; v < rest.positions.size(); ++v) {
         const glm::vec3 q = rest.positions[v] - arm.elbow;
         const float along = glm::dot(q, arm.axis);
-        if (along > from && along < 0.23f && glm::length(q - along * arm.axis) < 0.1f)
+        if (along > from && along < 0.82f * arm.length &&
+            glm::length(q - along * arm.axis) < 0.6f * arm.length)
             ids.push_back(v);
     }
     return ids;
+}
+std::vector<size_t> mid_forearm(const Frame& rest, const Forearm& arm) {
+    return mid_forearm(rest, arm, 0.29f * arm.length);
 }
 
 // Their distances from the forearm's axis.
@@ -201,22 +220,33 @@ std::vector<float> radii(const Frame& f, const Forearm& arm, const std::vector<s
     return out;
 }
 
-TEST(SweepDeformer, TwistedForearmKeepsItsCrossSection) {
-    const Scene scene = testing::make_character();
+TEST_P(Humanoid, TwistedForearmKeepsItsCrossSection) {
+    const Scene scene = character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
     const Forearm arm = forearm(scene, p.pose);
-    const std::vector<size_t> ids = mid_forearm(deform(asset, rig, p.pose, &p.state), arm);
-    ASSERT_GT(ids.size(), 100u);
-    const std::vector<float> rest = radii(deform(asset, rig, p.pose, &p.state), arm, ids);
+    const Frame at_rest = deform(asset, rig, p.pose, &p.state);
+    const std::vector<size_t> ids = mid_forearm(at_rest, arm);
+    ASSERT_GE(ids.size(), 6u);  // a ring at least
+    const std::vector<float> rest = radii(at_rest, arm, ids);
     rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), 179.0f);
     update_matrices(scene, p.pose);
     update_sweep(asset, rig, p.pose, p.shape, p.state);
     EXPECT_NEAR(std::abs(p.state.limbs[0].twist), glm::radians(179.0f), 1e-3f);
-    const std::vector<float> twisted =
-        radii(deform(asset, rig, p.pose, &p.state), forearm(scene, p.pose), ids);
-    for (size_t i = 0; i < ids.size(); ++i) EXPECT_NEAR(twisted[i], rest[i], 0.1f * rest[i]);
+    const Frame twisted = deform(asset, rig, p.pose, &p.state);
+    const std::vector<float> r = radii(twisted, forearm(scene, p.pose), ids);
+    // The chibi's forearm is two spans of six-vertex rings: each turns 90 degrees, its chords
+    // pass 0.7 of the radius from the bone halfway, and the table widens its rings by a fifth
+    // (SweepRig::TwistChords) to keep their mean area; even so its arm keeps only 0.87 of its
+    // volume (the regular arm 0.997).
+    const bool coarse = std::string(GetParam()) == "chibi";
+    for (size_t i = 0; i < ids.size(); ++i) {
+        EXPECT_GT(r[i], 0.9f * rest[i]);
+        EXPECT_LT(r[i], (coarse ? 1.25f : 1.1f) * rest[i]);
+    }
+    EXPECT_NEAR(arm_volume(scene, asset, twisted) / arm_volume(scene, asset, at_rest), 1.0,
+                coarse ? 0.14 : 0.01);
 }
 
 TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
@@ -339,7 +369,7 @@ TEST(SweepDeformer, TwistedWristKeepsTheHandsBlendedRing) {
     ASSERT_GE(hand, 0);
     const auto axis_at = [&](const ScenePose& pose) {
         const glm::vec3 elbow(pose.models[lower][3]), wrist(pose.models[hand][3]);
-        return Forearm{elbow, glm::normalize(wrist - elbow)};
+        return Forearm{elbow, glm::normalize(wrist - elbow), glm::distance(wrist, elbow)};
     };
     const Forearm rest_arm = axis_at(p.pose);
     const Frame rest = deform(asset, rig, p.pose, &p.state);
@@ -498,8 +528,8 @@ double arm_volume(const Scene& scene, const SweepAsset& asset, const Frame& f) {
     return enclosed_volume(f.positions, {}, close_surface(triangles), glm::vec3(0.0f))[0];
 }
 
-TEST(SweepDeformer, VolumeOptionKeepsTheLimbsVolume) {
-    const Scene scene = testing::make_character();
+TEST_P(Humanoid, VolumeOptionKeepsTheLimbsVolume) {
+    const Scene scene = character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     // The target is the bind pose's volume with the same controls.

@@ -9,7 +9,14 @@ namespace sweepskin::testing {
 namespace {
 
 constexpr float kPi = 3.14159265f;
-constexpr int kRingVertices = 24;
+
+// What the humanoids differ in: bone lengths and thickness (arms, legs) and how finely the
+// limbs are meshed.
+struct Proportions {
+    float arm_bone = 0.28f, leg_bone = 0.42f;
+    float arm_a = 0.05f, arm_b = 0.04f, leg_a = 0.07f, leg_b = 0.06f;
+    int rings = 40, ring_vertices = 24;  // per limb
+};
 
 int add_node(Scene& s, int parent, const std::string& name, glm::vec3 translation) {
     s.skeleton.parents.push_back(parent);
@@ -33,15 +40,15 @@ void add_vertex(Primitive& p, glm::vec3 position, glm::vec3 normal, Influence in
     p.weights.insert(p.weights.end(), {inf.weight, 1.0f - inf.weight, 0, 0});
 }
 
-// A tube along the chain j0 -> j1 -> j2 (world positions w0, w1, w2, straight), rings every
-// `step`, elliptical with semi-axes (a, b) and a bump that the displacement lattice must carry.
+// A tube along the chain j0 -> j1 -> j2 (world positions w0, w1, w2, straight) of `rings` + 1
+// rings of `ring_vertices`, elliptical with semi-axes (a, b) and a bump that the displacement
+// lattice must carry.
 void add_limb(Primitive& p, int torso, const int j[3], glm::vec3 w0, glm::vec3 w1, glm::vec3 w2,
-              float a, float b) {
+              float a, float b, int rings, int ring_vertices) {
     const glm::vec3 dir = glm::normalize(w2 - w0);
     const glm::vec3 x = std::abs(dir.y) > 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     const glm::vec3 ex = glm::normalize(x - glm::dot(x, dir) * dir), ey = glm::cross(dir, ex);
     const float l0 = glm::length(w1 - w0), length = glm::length(w2 - w0);
-    const int rings = 40;
     const uint32_t first = uint32_t(p.positions.size());
     for (int r = 0; r <= rings; ++r) {
         const float t = length * float(r) / float(rings);
@@ -57,19 +64,19 @@ void add_limb(Primitive& p, int torso, const int j[3], glm::vec3 w0, glm::vec3 w
             inf = {{j[1], j[2]}, 1.0f};
         else
             inf = {{j[1], j[2]}, 0.5f};
-        for (int k = 0; k < kRingVertices; ++k) {
-            const float phi = 2.0f * kPi * float(k) / kRingVertices;
+        for (int k = 0; k < ring_vertices; ++k) {
+            const float phi = 2.0f * kPi * float(k) / float(ring_vertices);
             const float bump = 1.0f + 0.08f * std::sin(3.0f * phi) * std::sin(kPi * t / length);
             const glm::vec3 radial = a * bump * std::cos(phi) * ex + b * bump * std::sin(phi) * ey;
             add_vertex(p, w0 + t * dir + radial, radial, inf);
         }
     }
     for (int r = 0; r < rings; ++r)
-        for (int k = 0; k < kRingVertices; ++k) {
-            const uint32_t a0 = first + r * kRingVertices + k,
-                           a1 = first + r * kRingVertices + (k + 1) % kRingVertices;
-            p.indices.insert(p.indices.end(), {a0, a1, a1 + kRingVertices, a0, a1 + kRingVertices,
-                                               a0 + kRingVertices});
+        for (int k = 0; k < ring_vertices; ++k) {
+            const uint32_t a0 = first + r * ring_vertices + k,
+                           a1 = first + r * ring_vertices + (k + 1) % ring_vertices;
+            p.indices.insert(p.indices.end(), {a0, a1, a1 + ring_vertices, a0, a1 + ring_vertices,
+                                               a0 + ring_vertices});
         }
     // A hand or foot: a small blob past the end, following the end joint.
     for (int k = 0; k < 12; ++k) {
@@ -88,7 +95,9 @@ CharacterNames blender_names() {
               {"thigh.r", "calf.r", "foot.r"}}}};
 }
 
-Scene make_character(const CharacterNames& names) {
+namespace {
+
+Scene make_humanoid(const CharacterNames& names, const Proportions& shape) {
     Scene s;
     s.source = "synthetic.glb";
     const int pelvis = add_node(s, -1, "pelvis", glm::vec3(0, 1, 0));
@@ -98,10 +107,11 @@ Scene make_character(const CharacterNames& names) {
         glm::vec3 root, bone;  // root offset from the parent, one bone's vector
         float a, b;
     };
-    const Spec specs[4] = {{spine, {0.18f, 0.1f, 0}, {0.28f, 0, 0}, 0.05f, 0.04f},
-                           {spine, {-0.18f, 0.1f, 0}, {-0.28f, 0, 0}, 0.05f, 0.04f},
-                           {pelvis, {0.1f, -0.05f, 0}, {0, -0.42f, 0}, 0.07f, 0.06f},
-                           {pelvis, {-0.1f, -0.05f, 0}, {0, -0.42f, 0}, 0.07f, 0.06f}};
+    const float arm = shape.arm_bone, leg = shape.leg_bone;
+    const Spec specs[4] = {{spine, {0.18f, 0.1f, 0}, {arm, 0, 0}, shape.arm_a, shape.arm_b},
+                           {spine, {-0.18f, 0.1f, 0}, {-arm, 0, 0}, shape.arm_a, shape.arm_b},
+                           {pelvis, {0.1f, -0.05f, 0}, {0, -leg, 0}, shape.leg_a, shape.leg_b},
+                           {pelvis, {-0.1f, -0.05f, 0}, {0, -leg, 0}, shape.leg_a, shape.leg_b}};
     Primitive p;
     p.influences = 4;
     std::vector<glm::vec3> world = {glm::vec3(0, 1, 0), glm::vec3(0, 1.4f, 0)};
@@ -122,7 +132,7 @@ Scene make_character(const CharacterNames& names) {
     }
     for (int l = 0; l < 4; ++l)
         add_limb(p, specs[l].parent, joints[l], world[joints[l][0]], world[joints[l][1]],
-                 world[joints[l][2]], specs[l].a, specs[l].b);
+                 world[joints[l][2]], specs[l].a, specs[l].b, shape.rings, shape.ring_vertices);
     Skin skin;
     skin.name = "skin";
     for (size_t n = 0; n < s.skeleton.size(); ++n) {
@@ -132,6 +142,22 @@ Scene make_character(const CharacterNames& names) {
     s.skins = {skin};
     s.meshes = {{"body", {p}, {}}};
     s.instances = {{pelvis, 0, 0, 0, 0}};
+    return s;
+}
+
+}  // namespace
+
+Scene make_character(const CharacterNames& names) {
+    return make_humanoid(names, Proportions());
+}
+
+Scene make_chibi_character() {
+    Proportions chibi;
+    chibi.arm_bone = 0.12f, chibi.leg_bone = 0.15f;
+    chibi.arm_a = 0.06f, chibi.arm_b = 0.05f, chibi.leg_a = 0.08f, chibi.leg_b = 0.075f;
+    chibi.rings = 4, chibi.ring_vertices = 6;
+    Scene s = make_humanoid(blender_names(), chibi);
+    s.source = "chibi.glb";
     return s;
 }
 

@@ -19,6 +19,11 @@ CharacterNames blender_names();
 
 Scene make_character(const CharacterNames& names = blender_names());
 
+// make_character with chibi proportions: legs a third of the height, short thick arms, and each
+// limb meshed coarsely, two rings of six vertices per bone (the low-poly and chibi
+// characters of games).
+Scene make_chibi_character();
+
 // make_character with skins that disagree on the bind pose, as exports give each mesh its own:
 // first a "hat" skin listing every joint but carrying the identity for all but the spine, which
 // its three vertices follow (a skin may hold any matrix for joints its mesh never weights); then

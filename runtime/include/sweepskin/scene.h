@@ -73,7 +73,8 @@ void set_bind_pose_per_skin(const Scene& scene, ScenePose& pose);
 // The skin whose bind matrix places `node` in set_bind_pose's skeleton, or -1 for none.
 int32_t bind_skin(const Scene& scene, int32_t node);
 // How far the skins' bind poses are apart: the largest distance between a joint's bind position
-// in a skin whose meshes weight it and in set_bind_pose's skeleton (0 with one skin).
+// in a skin whose meshes weight it and in set_bind_pose's skeleton (0 with one skin, and where
+// they differ by float rounding only).
 float skin_bind_disagreement(const Scene& scene);
 // Computes models, skin matrices and their dual quaternions from locals (call after sampling or
 // editing locals).
