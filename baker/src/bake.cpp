@@ -80,12 +80,15 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
             return std::string(i == 0 ? "the upper" : "the lower") + " bone has zero length";
     clock.lap("cross_section");
 
-    const LimbSegment segment = segment_limb(mesh, rest, influence);
+    LimbSegment segment = segment_limb(mesh, rest, influence);
+    report->rigid_vertices = drop_rigid_pieces(mesh, segment);
     report->vertices = segment.vertices.size();
     report->behind_hinge = segment.behind_hinge;
     report->s_begin = segment.s_begin, report->s_end = segment.s_end;
     report->cross_sections = cross_sections(segment.s, length);
     clock.lap("segment");
+    if (segment.vertices.empty() && report->rigid_vertices > 0)
+        return "every piece of it is rigid, riding one bone (skinning moves it exactly)";
     // The sweep needs each bone to span two rings of the mesh (two cross-sections): one ring
     // is a disc, not a limb.
     for (int bone = 0; bone < 2; ++bone) {
@@ -209,6 +212,7 @@ nlohmann::ordered_json limb_json(const LimbReport& l) {
     if (!l.modelled) j["problem"] = l.problem;
     j["vertices"] = l.vertices;
     j["vertices_behind_hinge"] = l.behind_hinge;
+    j["rigid_vertices"] = l.rigid_vertices;
     j["length"] = l.length;
     j["arc_length_range"] = {l.s_begin, l.s_end};
     j["hinge_offset"] = l.hinge_offset;

@@ -52,6 +52,26 @@ std::vector<uint32_t> connected_pieces(const BindMesh& mesh) {
     return parent;
 }
 
+// Per vertex, the one node its piece follows wholly, or -1.
+std::vector<int32_t> rigid_nodes(const BindMesh& mesh) {
+    constexpr float kWholly = 0.999f;
+    const auto sole_node = [&](uint32_t v) {
+        for (int k = 0; k < kMaxInfluences; ++k)
+            if (mesh.nodes[v][k] >= 0 && mesh.weights[v][k] >= kWholly) return mesh.nodes[v][k];
+        return -1;
+    };
+    constexpr int32_t kUnseen = -2;
+    std::vector<int32_t> of_piece(mesh.positions.size(), kUnseen);  // by piece id
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        int32_t& node = of_piece[mesh.piece[v]];
+        const int32_t own = sole_node(v);
+        node = node == kUnseen || node == own ? own : -1;
+    }
+    std::vector<int32_t> out(mesh.positions.size());
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) out[v] = of_piece[mesh.piece[v]];
+    return out;
+}
+
 }  // namespace
 
 BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton) {
@@ -97,6 +117,7 @@ BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton) {
         }
     }
     mesh.piece = connected_pieces(mesh);
+    mesh.rigid_node = rigid_nodes(mesh);
     if (!mesh.positions.empty()) {
         mesh.min = mesh.max = mesh.positions[0];
         for (const glm::vec3& p : mesh.positions)

@@ -29,6 +29,10 @@ struct BindMesh {
     // vertices of one primitive), numbered by first vertex. Shells of a segmented character and
     // layered clothing are separate pieces; a primitive without triangles (a point cloud) is one.
     std::vector<uint32_t> piece;
+    // Per vertex: the node its piece follows wholly where every vertex of the piece is weighted to
+    // that one node (a rigid part: an armour plate, a robot's shell, a mesh parented to a bone),
+    // which skinning moves exactly rigidly; else -1.
+    std::vector<int32_t> rigid_node;
     std::vector<glm::mat4> bind_models;  // per skeleton node
     glm::vec3 min{0.0f}, max{0.0f};
     float height = 0.0f;  // largest extent of the bounding box

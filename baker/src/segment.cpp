@@ -95,4 +95,20 @@ LimbSegment segment_limb(const BindMesh& mesh, const RestSections& rest,
     return seg;
 }
 
+size_t drop_rigid_pieces(const BindMesh& mesh, LimbSegment& segment) {
+    LimbSegment soft;
+    soft.behind_hinge = segment.behind_hinge;
+    soft.s_begin = INFINITY, soft.s_end = -INFINITY;
+    for (size_t i = 0; i < segment.vertices.size(); ++i) {
+        if (mesh.rigid_node[segment.vertices[i]] >= 0) continue;
+        soft.vertices.push_back(segment.vertices[i]), soft.s.push_back(segment.s[i]);
+        soft.s_begin = std::min(soft.s_begin, segment.s[i]);
+        soft.s_end = std::max(soft.s_end, segment.s[i]);
+    }
+    const size_t dropped = segment.vertices.size() - soft.vertices.size();
+    if (soft.vertices.empty()) soft.s_begin = segment.s_begin, soft.s_end = segment.s_end;
+    segment = std::move(soft);
+    return dropped;
+}
+
 }  // namespace sweepskin::baker

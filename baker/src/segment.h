@@ -32,4 +32,9 @@ struct LimbSegment {
 LimbSegment segment_limb(const BindMesh& mesh, const RestSections& rest,
                          const LimbInfluence& influence);
 
+// Leaves the segment's vertices of rigid pieces (BindMesh::rigid_node) to skinning, which moves
+// them rigidly with their bone as the hard surface they are; the sweep serves the soft parts.
+// Returns how many it took out.
+size_t drop_rigid_pieces(const BindMesh& mesh, LimbSegment& segment);
+
 }  // namespace sweepskin::baker

@@ -83,6 +83,47 @@ TEST(Bake, ChibiLimbsAreModelled) {
     EXPECT_EQ(asset.limbs.size(), 4u);
 }
 
+// Rigid pieces (every vertex of a connected piece wholly on one bone) ride their bone: the
+// robot's arm plates are left to skinning and its soft elbow boot is swept; soft limbs keep every
+// vertex.
+TEST(Bake, RigidPiecesAreLeftToTheirBones) {
+    SweepAsset asset;
+    for (const baker::LimbReport& l : bake_ok(make_character(), &asset).limbs)
+        EXPECT_EQ(l.rigid_vertices, 0u) << l.name;
+    const baker::BakeReport report = bake_ok(testing::make_robot_character(), &asset);
+    ASSERT_EQ(report.limbs.size(), 4u);
+    for (const baker::LimbReport& l : report.limbs) {
+        EXPECT_TRUE(l.modelled) << l.name << ": " << l.problem;
+        const bool arm = l.name.rfind("arm", 0) == 0;
+        EXPECT_EQ(l.rigid_vertices, arm ? 2u * 13u * 16u : 0u) << l.name;
+        if (arm) {
+            EXPECT_EQ(l.vertices, 9u * 16u) << l.name;  // the boot
+        }
+    }
+}
+
+// RobotExpressive's limbs are rigid shells (and a few soft pieces on one bone only): none is
+// swept, and the report says why.
+TEST(Bake, RobotExpressiveRidesItsShells) {
+    Scene scene;
+    std::string error;
+    ASSERT_TRUE(
+        gltf::load(std::string(SWEEPSKIN_TEST_DATA) + "/RobotExpressive.glb", &scene, &error))
+        << error;
+    SweepAsset asset;
+    baker::BakeReport report;
+    ASSERT_TRUE(baker::bake(scene, {}, &asset, &report, &error)) << error;
+    EXPECT_TRUE(asset.limbs.empty());
+    ASSERT_EQ(report.limbs.size(), 4u);
+    for (const baker::LimbReport& l : report.limbs) {
+        EXPECT_FALSE(l.modelled) << l.name;
+        EXPECT_GT(l.rigid_vertices, 300u) << l.name;
+        EXPECT_TRUE(l.problem.find("rigid") != std::string::npos ||
+                    l.problem.find("ring") != std::string::npos)
+            << l.name << ": " << l.problem;
+    }
+}
+
 // RiggedFigure's limbs are 16 to 22 vertices, a few rings to a bone: each is modelled.
 TEST(Bake, RiggedFigureModelsItsShortLimbs) {
     Scene scene;
@@ -278,8 +319,6 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Fixture{"mannequiny.glb", {"upperarm.l", "upperarm.r", "thigh.l", "thigh.r"}},
                       Fixture{"quaternius_men_casual.glb",
                               {"UpperArm.L", "UpperArm.R", "UpperLeg.L", "UpperLeg.R"}},
-                      Fixture{"RobotExpressive.glb",
-                              {"UpperArmL", "UpperArmR", "UpperLegL", "UpperLegR"}},
                       Fixture{"CesiumMan.glb", {"#16", "#13", "#7", "#3"}}),
     [](const ::testing::TestParamInfo<Fixture>& param) {
         std::string name = param.param.file;

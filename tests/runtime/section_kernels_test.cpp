@@ -231,7 +231,7 @@ TEST(SectionKernels, PressedFleshKeepsItsLayersApart) {
         s.stretch0 = 1.0f, s.stretch_x = s.stretch_y = 0.0f;
         s.contact = glm::vec4(0, 0, 1, -0.5f) / 0.01f;  // the plane z = 0.5, a gap of 0.01
         s.extras = 1.0f;
-        s.lift = glm::vec4(0.0f);
+        s.lift = s.detail = glm::vec4(0.0f);
     }
     float last = 0.5f;
     for (float z : {0.4f, 0.55f, 0.7f, 0.9f}) {

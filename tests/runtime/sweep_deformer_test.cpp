@@ -125,6 +125,43 @@ TEST_P(Humanoid, BindPoseReproducesTheSourceMesh) {
 
 const glm::mat4 kSleeveOffset = glm::translate(glm::mat4(1.0f), glm::vec3(0.01f, 0.03f, -0.02f));
 
+// Hard surfaces ride their bones: bent 90 degrees at the elbows and 120 at the knees, the robot's
+// arm plates are where linear blend skinning puts them (rigidly on their bone), while its soft
+// elbow boots and legs are swept.
+TEST(SweepDeformer, RigidPlatesMoveAsSkinningMovesThem) {
+    const Scene scene = testing::make_robot_character();
+    const SweepAsset asset = bake(scene);
+    const SweepRig rig = make_sweep_rig(asset);
+    Posed p = bind_pose(asset, rig);
+    for (const char* elbow : {"lowerarm.l", "lowerarm.r"})
+        rotate_joint(scene, p, elbow, {0, 0, 1}, 90.0f);
+    for (const char* knee : {"calf.l", "calf.r"}) rotate_joint(scene, p, knee, {1, 0, 0}, 120.0f);
+    update_matrices(scene, p.pose);
+    update_sweep(asset, rig, p.pose, p.shape, p.state);
+    const Frame swept = deform(asset, rig, p.pose, &p.state),
+                skinned = deform(asset, rig, p.pose, nullptr);
+    // Plates are the vertices wholly on one arm bone; the boots blend two.
+    const Primitive& prim = scene.meshes[0].primitives[0];
+    const std::vector<int32_t> arm_bones = {
+        scene.skeleton.find("upperarm.l"), scene.skeleton.find("lowerarm.l"),
+        scene.skeleton.find("upperarm.r"), scene.skeleton.find("lowerarm.r")};
+    double plates = 0, soft = 0;
+    size_t plate_vertices = 0;
+    for (size_t v = 0; v < prim.positions.size(); ++v) {
+        const double d = glm::distance(swept.positions[v], skinned.positions[v]);
+        const bool plate =
+            prim.weights[v * 4] == 1.0f &&
+            std::count(arm_bones.begin(), arm_bones.end(), int32_t(prim.joints[v * 4]));
+        if (plate)
+            plates = std::max(plates, d), ++plate_vertices;
+        else
+            soft = std::max(soft, d);
+    }
+    EXPECT_EQ(plate_vertices, 4u * 13u * 16u);
+    EXPECT_LT(plates, 1e-5 * asset.height);
+    EXPECT_GT(soft, 1e-3 * asset.height);  // the sweep does move the soft parts
+}
+
 // Skins that disagree on the bind pose: each mesh is bound where its own skin puts it in the
 // shared skeleton, and swept by its own skin's section table, so every mesh keeps its own bind.
 TEST(SweepDeformer, SkinsThatDisagreeEachKeepTheirBind) {
@@ -743,7 +780,7 @@ TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
 }
 
 TEST(SweepRig, SkinnedRunsAreExactlyTheVerticesOffTheSweep) {
-    for (const char* file : {"mannequiny.glb", "RobotExpressive.glb"}) {
+    for (const char* file : {"mannequiny.glb", "quaternius_men_casual.glb"}) {
         SCOPED_TRACE(file);
         const Scene scene = load_fixture(file);
         ASSERT_FALSE(scene.meshes.empty());

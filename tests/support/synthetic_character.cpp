@@ -16,6 +16,7 @@ struct Proportions {
     float arm_bone = 0.28f, leg_bone = 0.42f;
     float arm_a = 0.05f, arm_b = 0.04f, leg_a = 0.07f, leg_b = 0.06f;
     int rings = 40, ring_vertices = 24;  // per limb
+    bool plated_arms = false;            // add_plated_limb for the arms
 };
 
 int add_node(Scene& s, int parent, const std::string& name, glm::vec3 translation) {
@@ -40,50 +41,76 @@ void add_vertex(Primitive& p, glm::vec3 position, glm::vec3 normal, Influence in
     p.weights.insert(p.weights.end(), {inf.weight, 1.0f - inf.weight, 0, 0});
 }
 
-// A tube along the chain j0 -> j1 -> j2 (world positions w0, w1, w2, straight) of `rings` + 1
-// rings of `ring_vertices`, elliptical with semi-axes (a, b) and a bump that the displacement
-// lattice must carry.
-void add_limb(Primitive& p, int torso, const int j[3], glm::vec3 w0, glm::vec3 w1, glm::vec3 w2,
-              float a, float b, int rings, int ring_vertices) {
-    const glm::vec3 dir = glm::normalize(w2 - w0);
+// A tube from `from` along the unit `dir` for `length`: `rings` + 1 rings of `ring_vertices`,
+// elliptical with semi-axes (a, b) and a bump that the displacement lattice must carry, each ring
+// weighted by influence_at(its distance along).
+template <typename InfluenceAt>
+void add_tube(Primitive& p, glm::vec3 from, glm::vec3 dir, float length, float a, float b,
+              int rings, int ring_vertices, InfluenceAt influence_at) {
     const glm::vec3 x = std::abs(dir.y) > 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     const glm::vec3 ex = glm::normalize(x - glm::dot(x, dir) * dir), ey = glm::cross(dir, ex);
-    const float l0 = glm::length(w1 - w0), length = glm::length(w2 - w0);
     const uint32_t first = uint32_t(p.positions.size());
     for (int r = 0; r <= rings; ++r) {
         const float t = length * float(r) / float(rings);
-        // Torso -> upper -> lower -> end, each blended over a short band.
-        Influence inf;
-        if (t < 0.03f)
-            inf = {{j[0], torso}, 0.5f + 0.5f * t / 0.03f};
-        else if (t < l0 - 0.04f)
-            inf = {{j[0], j[1]}, 1.0f};
-        else if (t < l0 + 0.04f)
-            inf = {{j[0], j[1]}, (l0 + 0.04f - t) / 0.08f};
-        else if (t < length - 0.02f)
-            inf = {{j[1], j[2]}, 1.0f};
-        else
-            inf = {{j[1], j[2]}, 0.5f};
         for (int k = 0; k < ring_vertices; ++k) {
             const float phi = 2.0f * kPi * float(k) / float(ring_vertices);
             const float bump = 1.0f + 0.08f * std::sin(3.0f * phi) * std::sin(kPi * t / length);
             const glm::vec3 radial = a * bump * std::cos(phi) * ex + b * bump * std::sin(phi) * ey;
-            add_vertex(p, w0 + t * dir + radial, radial, inf);
+            add_vertex(p, from + t * dir + radial, radial, influence_at(t));
         }
     }
     for (int r = 0; r < rings; ++r)
         for (int k = 0; k < ring_vertices; ++k) {
-            const uint32_t a0 = first + r * ring_vertices + k,
-                           a1 = first + r * ring_vertices + (k + 1) % ring_vertices;
-            p.indices.insert(p.indices.end(), {a0, a1, a1 + ring_vertices, a0, a1 + ring_vertices,
-                                               a0 + ring_vertices});
+            const uint32_t a0 = first + uint32_t(r * ring_vertices + k),
+                           a1 = first + uint32_t(r * ring_vertices + (k + 1) % ring_vertices);
+            p.indices.insert(p.indices.end(),
+                             {a0, a1, a1 + uint32_t(ring_vertices), a0,
+                              a1 + uint32_t(ring_vertices), a0 + uint32_t(ring_vertices)});
         }
-    // A hand or foot: a small blob past the end, following the end joint.
+}
+
+// A hand or foot: a small blob past the end w2 of a limb along `dir`, following the end joint.
+void add_end(Primitive& p, int end, int lower, glm::vec3 w2, glm::vec3 dir, float a, float b) {
+    const glm::vec3 x = std::abs(dir.y) > 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::vec3 ex = glm::normalize(x - glm::dot(x, dir) * dir), ey = glm::cross(dir, ex);
     for (int k = 0; k < 12; ++k) {
         const float phi = 2.0f * kPi * float(k) / 12.0f;
         const glm::vec3 radial = 0.6f * a * std::cos(phi) * ex + 0.6f * b * std::sin(phi) * ey;
-        add_vertex(p, w2 + 0.05f * dir + radial, radial, {{j[2], j[1]}, 1.0f});
+        add_vertex(p, w2 + 0.05f * dir + radial, radial, {{end, lower}, 1.0f});
     }
+}
+
+// A soft limb along the chain j0 -> j1 -> j2 (world positions w0, w1, w2, straight): one tube
+// skinned torso -> upper -> lower -> end, each blended over a short band.
+void add_limb(Primitive& p, int torso, const int j[3], glm::vec3 w0, glm::vec3 w1, glm::vec3 w2,
+              float a, float b, int rings, int ring_vertices) {
+    const glm::vec3 dir = glm::normalize(w2 - w0);
+    const float l0 = glm::length(w1 - w0), length = glm::length(w2 - w0);
+    add_tube(p, w0, dir, length, a, b, rings, ring_vertices, [&](float t) -> Influence {
+        if (t < 0.03f) return {{j[0], torso}, 0.5f + 0.5f * t / 0.03f};
+        if (t < l0 - 0.04f) return {{j[0], j[1]}, 1.0f};
+        if (t < l0 + 0.04f) return {{j[0], j[1]}, (l0 + 0.04f - t) / 0.08f};
+        if (t < length - 0.02f) return {{j[1], j[2]}, 1.0f};
+        return {{j[1], j[2]}, 0.5f};
+    });
+    add_end(p, j[2], j[1], w2, dir, a, b);
+}
+
+// A hard-surface limb: a rigid plate on each bone (its own piece, wholly on that bone, clear of
+// the joint), and under them a soft boot over the joint blending the two bones.
+void add_plated_limb(Primitive& p, const int j[3], glm::vec3 w0, glm::vec3 w1, glm::vec3 w2,
+                     float a, float b) {
+    const glm::vec3 dir = glm::normalize(w2 - w0);
+    const float l0 = glm::length(w1 - w0), l1 = glm::length(w2 - w1), gap = 0.02f, boot = 0.08f;
+    const auto on = [](int joint) {
+        return [joint](float) { return Influence{{joint, joint}, 1.0f}; };
+    };
+    add_tube(p, w0, dir, l0 - gap, 1.2f * a, 1.2f * b, 12, 16, on(j[0]));
+    add_tube(p, w1 + gap * dir, dir, l1 - gap, 1.2f * a, 1.2f * b, 12, 16, on(j[1]));
+    add_tube(p, w1 - boot * dir, dir, 2.0f * boot, a, b, 8, 16, [&](float t) {
+        return Influence{{j[0], j[1]}, 0.95f - 0.9f * t / (2.0f * boot)};
+    });
+    add_end(p, j[2], j[1], w2, dir, a, b);
 }
 
 }  // namespace
@@ -131,8 +158,12 @@ Scene make_humanoid(const CharacterNames& names, const Proportions& shape) {
         add_vertex(p, glm::vec3(0, 1.05f, 0) + q, q, {{i % 2 ? pelvis : spine, pelvis}, 1.0f});
     }
     for (int l = 0; l < 4; ++l)
-        add_limb(p, specs[l].parent, joints[l], world[joints[l][0]], world[joints[l][1]],
-                 world[joints[l][2]], specs[l].a, specs[l].b, shape.rings, shape.ring_vertices);
+        if (l < 2 && shape.plated_arms)
+            add_plated_limb(p, joints[l], world[joints[l][0]], world[joints[l][1]],
+                            world[joints[l][2]], specs[l].a, specs[l].b);
+        else
+            add_limb(p, specs[l].parent, joints[l], world[joints[l][0]], world[joints[l][1]],
+                     world[joints[l][2]], specs[l].a, specs[l].b, shape.rings, shape.ring_vertices);
     Skin skin;
     skin.name = "skin";
     for (size_t n = 0; n < s.skeleton.size(); ++n) {
@@ -158,6 +189,14 @@ Scene make_chibi_character() {
     chibi.rings = 4, chibi.ring_vertices = 6;
     Scene s = make_humanoid(blender_names(), chibi);
     s.source = "chibi.glb";
+    return s;
+}
+
+Scene make_robot_character() {
+    Proportions robot;
+    robot.plated_arms = true;
+    Scene s = make_humanoid(blender_names(), robot);
+    s.source = "robot.glb";
     return s;
 }
 

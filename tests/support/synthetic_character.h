@@ -24,6 +24,11 @@ Scene make_character(const CharacterNames& names = blender_names());
 // characters of games).
 Scene make_chibi_character();
 
+// make_character with hard-surface arms: a rigid plate on each bone, wholly weighted to it and
+// clear of the elbow, over a soft boot that blends the two bones at the elbow (robots, mechs,
+// armour). The legs are soft.
+Scene make_robot_character();
+
 // make_character with skins that disagree on the bind pose, as exports give each mesh its own:
 // first a "hat" skin listing every joint but carrying the identity for all but the spine, which
 // its three vertices follow (a skin may hold any matrix for joints its mesh never weights); then

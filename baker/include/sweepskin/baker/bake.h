@@ -45,6 +45,7 @@ struct LimbReport {
     std::vector<std::string> joints;  // root, middle, end joint names
     std::string reason;               // how the joints were chosen
     size_t vertices = 0, behind_hinge = 0;
+    size_t rigid_vertices = 0;  // on rigid pieces riding one bone, left to skinning
     float length = 0, s_begin = 0, s_end = 0, hinge_offset = 0;
     size_t cross_sections = 0;  // distinct planes holding the limb's vertices
     size_t keys = 0;
