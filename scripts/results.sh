@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 tool=build/tools/sweepskin/sweepskin
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-for f in mannequiny quaternius_men_casual CesiumMan RobotExpressive; do
+for f in mannequiny quaternius_men_casual CesiumMan RobotExpressive RiggedFigure; do
   echo "== $f.glb"
   start=$(date +%s.%N)
   "$tool" bake "tests/data/$f.glb" -o "$out/$f.sweep" --report "$out/$f.json" 2>/dev/null
