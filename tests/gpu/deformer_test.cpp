@@ -310,6 +310,15 @@ TEST(GpuDeformerContract, DualQuaternionsBlendAcrossHemispheres) {
     EXPECT_LE(d.normal, kNormalTolerance);
 }
 
+// `scene` baked with the default options into `asset`, or false with a test failure.
+bool bake(const Scene& scene, SweepAsset* asset) {
+    baker::BakeReport report;
+    std::string error;
+    const bool baked = baker::bake(scene, {}, asset, &report, &error);
+    EXPECT_TRUE(baked) << error;
+    return baked;
+}
+
 // Editing a limb's detail (set_detail) changes its detail weights; update_detail re-evaluates its
 // lattices on the GPU, which then draws what the CPU does, with shape controls that scale the
 // ellipse and keep the detail (SectionTransform::detail) and with all detail off (the base sweep).
@@ -317,9 +326,8 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
     SWEEPSKIN_SKIP_WITHOUT_GL();
     const Scene scene = load_character("mannequiny.glb");
     SweepAsset asset;
-    baker::BakeReport report;
+    ASSERT_TRUE(bake(scene, &asset));
     std::string error;
-    ASSERT_TRUE(baker::bake(scene, {}, &asset, &report, &error)) << error;
     SweepRig rig = make_sweep_rig(asset);
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
@@ -355,9 +363,8 @@ TEST(GpuDeformerContract, EvaluatesTheLatticesItself) {
     SWEEPSKIN_SKIP_WITHOUT_GL();
     const Scene scene = load_character("mannequiny.glb");
     SweepAsset asset;
-    baker::BakeReport report;
+    ASSERT_TRUE(bake(scene, &asset));
     std::string error;
-    ASSERT_TRUE(baker::bake(scene, {}, &asset, &report, &error)) << error;
     const SweepRig rig = make_sweep_rig(asset);
     gpu::Deformer deformer;
     ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
