@@ -19,6 +19,8 @@ include(cmake/warnings.cmake)
 # Every dependency is a Debian 12 package; nothing is downloaded at configure time.
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED)          # KHR_draco_mesh_compression
+find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -28,15 +28,19 @@ target_include_directories(sweepskin_runtime PUBLIC include)
 target_link_libraries(sweepskin_runtime PUBLIC glm::glm PRIVATE ZLIB::ZLIB OpenSubdiv::osdCPU)
 sweepskin_target_defaults(sweepskin_runtime)
 
-# sweepskin::gltf — characters and clips from glTF 2.0 files, usable without the baker.
+# sweepskin::gltf — characters and clips from glTF 2.0 files, usable without the baker; Draco and
+# meshoptimizer decode compressed files.
 add_library(sweepskin_gltf STATIC
   gltf/src/accessor.cpp
   gltf/src/animation.cpp
+  gltf/src/compression.cpp
+  gltf/src/glb.cpp
   gltf/src/load.cpp
   gltf/src/save.cpp)
 add_library(sweepskin::gltf ALIAS sweepskin_gltf)
 target_include_directories(sweepskin_gltf PUBLIC gltf/include PRIVATE gltf/src)
-target_link_libraries(sweepskin_gltf PUBLIC sweepskin::runtime PRIVATE TinyGLTF::TinyGLTF)
+target_link_libraries(sweepskin_gltf PUBLIC sweepskin::runtime
+  PRIVATE TinyGLTF::TinyGLTF draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin_gltf)
 
 if(SWEEPSKIN_BUILD_GPU)

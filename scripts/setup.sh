@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
-  libglm-dev libtinygltf-dev libtinyobjloader-dev nlohmann-json3-dev libstb-dev libcli11-dev libeigen3-dev zlib1g-dev
+  libglm-dev libtinygltf-dev libdraco-dev libmeshoptimizer-dev libtinyobjloader-dev nlohmann-json3-dev libstb-dev libcli11-dev libeigen3-dev zlib1g-dev
   libosd-dev libglfw3-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth

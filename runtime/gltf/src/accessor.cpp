@@ -2,6 +2,7 @@
 #include "accessor.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -153,6 +154,17 @@ std::vector<double> read_doubles(const tinygltf::Model& model, int index, const 
 }
 
 }  // namespace
+
+std::string as_clause(const std::string& message) {
+    std::string s = message.substr(0, message.find('\n'));
+    while (!s.empty() && (s.back() == '.' || std::isspace(static_cast<unsigned char>(s.back()))))
+        s.pop_back();
+    for (size_t at = s.find(". "); at != std::string::npos; at = s.find(". ", at))
+        s.replace(at, 2, "; ");
+    for (char& c : s)
+        if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+    return s;
+}
 
 int component_count(const tinygltf::Accessor& accessor) {
     return tinygltf::GetNumComponentsInType(static_cast<uint32_t>(accessor.type));

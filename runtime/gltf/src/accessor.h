@@ -16,6 +16,10 @@ struct LoadError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// A library's first complaint as a clause of the loader's one-sentence message: tinygltf's and
+// Draco's messages end in periods or newlines and may hold several sentences.
+std::string as_clause(const std::string& message);
+
 // Components of the accessor's type (SCALAR 1, VEC3 3, MAT4 16, ...).
 int component_count(const tinygltf::Accessor& accessor);
 

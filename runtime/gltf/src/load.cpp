@@ -2,7 +2,6 @@
 #include "sweepskin/gltf/load.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -11,8 +10,12 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "accessor.h"
 #include "animation.h"
+#include "compression.h"
+#include "glb.h"
 
 namespace sweepskin::gltf {
 namespace {
@@ -23,9 +26,9 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
     return true;
 }
 
-void check_required_extensions(const tinygltf::Model& model) {
+void check_required_extensions(const std::vector<std::string>& required) {
     const auto& supported = supported_required_extensions();
-    for (const std::string& ext : model.extensionsRequired)
+    for (const std::string& ext : required)
         if (std::find(supported.begin(), supported.end(), ext) == supported.end())
             throw LoadError("requires the glTF extension " + ext +
                             ", which sweepskin does not support");
@@ -368,40 +371,26 @@ std::string display_name(const std::string& path) {
     return path.empty() ? "<memory>" : path;
 }
 
-uint32_t little_endian_u32(const uint8_t* p) {
-    return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-}
-
-// tinygltf 2.7 checks the BIN chunk's length against the file without counting the chunk's own
-// 8-byte header, so a chunk claiming up to 8 bytes too many is read past the end of the data.
-void check_glb_chunks(const std::vector<uint8_t>& bytes) {
-    if (bytes.size() < 20) return;  // tinygltf rejects it
-    const uint64_t end = std::min<uint64_t>(little_endian_u32(&bytes[8]), bytes.size());
-    const uint64_t bin_chunk = 20ull + little_endian_u32(&bytes[12]);
-    if (bin_chunk + 8 > end) return;  // no BIN chunk, or one too short for tinygltf to accept
-    if (bin_chunk + 8 + little_endian_u32(&bytes[bin_chunk]) > end)
-        throw LoadError("is a GLB whose binary chunk runs past the end of the file");
-}
-
-// tinygltf's first complaint as a clause of our one-sentence message: its messages end in periods
-// or newlines and may hold several sentences.
-std::string first_complaint(const std::string& err) {
-    std::string s = err.substr(0, err.find('\n'));
-    while (!s.empty() && (s.back() == '.' || std::isspace(static_cast<unsigned char>(s.back()))))
-        s.pop_back();
-    for (size_t at = s.find(". "); at != std::string::npos; at = s.find(". ", at))
-        s.replace(at, 2, "; ");
-    for (char& c : s)
-        if (static_cast<unsigned char>(c) < 0x20) c = ' ';
-    return s;
+// The extensions the file requires, from its JSON alone: a file that requires one sweepskin lacks
+// may be unreadable to tinygltf too, and the extension is then the better reason to give.
+std::vector<std::string> required_extensions_in_json(const std::vector<uint8_t>& bytes) {
+    const std::string_view text = json_text(bytes);
+    const nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
+    std::vector<std::string> required;
+    if (!doc.is_object() || !doc.contains("extensionsRequired")) return required;
+    for (const nlohmann::json& ext : doc["extensionsRequired"])
+        if (ext.is_string()) required.push_back(ext.get<std::string>());
+    return required;
 }
 
 }  // namespace
 
 const std::vector<std::string>& supported_required_extensions() {
     static const std::vector<std::string> list = {
-        "KHR_mesh_quantization",           "KHR_texture_transform", "KHR_materials_unlit",
-        "KHR_materials_emissive_strength", "KHR_texture_basisu",    "EXT_texture_webp"};
+        "KHR_mesh_quantization",   "KHR_draco_mesh_compression",
+        "EXT_meshopt_compression", "KHR_texture_transform",
+        "KHR_materials_unlit",     "KHR_materials_emissive_strength",
+        "KHR_texture_basisu",      "EXT_texture_webp"};
     return list;
 }
 
@@ -429,26 +418,31 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
             (*warnings)[i] = shown + ": " + (*warnings)[i] + ".";
     };
     try {
+        if (bytes.empty()) throw LoadError("the file is empty");
+        if (is_glb(bytes)) check_glb_chunks(bytes);
+        std::vector<uint8_t> prepared;
+        const std::vector<uint8_t>& input =
+            prepare_for_tinygltf(bytes, &prepared) ? prepared : bytes;
+        if (input.size() > 0xffffffffu) throw LoadError("the file is larger than 4 GiB");
         tinygltf::TinyGLTF reader;
         reader.SetImageLoader(skip_image, nullptr);
         tinygltf::Model model;
         std::string err, warn;
-        const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-        if (bytes.empty()) throw LoadError("the file is empty");
-        if (bytes.size() > 0xffffffffu) throw LoadError("the file is larger than 4 GiB");
-        if (binary) check_glb_chunks(bytes);
-        const auto size = static_cast<unsigned int>(bytes.size());
+        const auto size = static_cast<unsigned int>(input.size());
         const bool ok =
-            binary ? reader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, base_dir)
-                   : reader.LoadASCIIFromString(&model, &err, &warn,
-                                                reinterpret_cast<const char*>(bytes.data()), size,
-                                                base_dir);
+            is_glb(input)
+                ? reader.LoadBinaryFromMemory(&model, &err, &warn, input.data(), size, base_dir)
+                : reader.LoadASCIIFromString(&model, &err, &warn,
+                                             reinterpret_cast<const char*>(input.data()), size,
+                                             base_dir);
         if (!ok) {
-            const std::string reason = first_complaint(err);
+            check_required_extensions(required_extensions_in_json(input));
+            const std::string reason = as_clause(err);
             throw LoadError("is not a valid glTF file" +
                             (reason.empty() ? "" : " (" + reason + ")"));
         }
-        check_required_extensions(model);
+        check_required_extensions(model.extensionsRequired);
+        decompress(&model);
         Scene out;
         out.source = name;
         std::vector<int32_t> to_skeleton;
