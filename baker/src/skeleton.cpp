@@ -101,13 +101,17 @@ int32_t main_child(const Skeleton& sk, const std::vector<char>& is_joint, int32_
 }
 
 // The child of `node` farthest from it: the bone's tip (Blender's "_end" leaves included).
+// Children within 1e-4 of the farthest distance tie and the first in node order wins: a file
+// rewritten by another tool (gltfpack folds its quantization into the inverse bind matrices)
+// rounds RobotExpressive's three equally long palms differently, and must keep the same tip.
 int32_t farthest_child(const Skeleton& sk, const BindMesh& mesh, int32_t node) {
+    constexpr float kTie = 1e-4f;
     int32_t best = -1;
     float best_distance = 0.0f;
     for (size_t c = size_t(node) + 1; c < sk.size(); ++c) {
         if (sk.parents[c] != node) continue;
         const float d = glm::distance(position(mesh, int32_t(c)), position(mesh, node));
-        if (d > best_distance) best = int32_t(c), best_distance = d;
+        if (d > best_distance * (1.0f + kTie)) best = int32_t(c), best_distance = d;
     }
     return best;
 }
