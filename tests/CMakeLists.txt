@@ -2,13 +2,31 @@
 include(GoogleTest)
 set(SWEEPSKIN_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# sweepskin_add_test(NAME SOURCE... [FIXTURES_REQUIRED FIXTURE...]): the fixtures are CTest tests
+# that make what the test reads (FIXTURES_SETUP).
 function(sweepskin_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "FIXTURES_REQUIRED")
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${name} PRIVATE SWEEPSKIN_TEST_DATA="${SWEEPSKIN_TEST_DATA}")
+  target_compile_definitions(${name} PRIVATE SWEEPSKIN_TEST_DATA="${SWEEPSKIN_TEST_DATA}"
+    SWEEPSKIN_COMPRESSED_DATA="${SWEEPSKIN_COMPRESSED_DATA}")
   sweepskin_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  if(ARG_FIXTURES_REQUIRED)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+      PROPERTIES FIXTURES_REQUIRED "${ARG_FIXTURES_REQUIRED}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  endif()
 endfunction()
+
+# Compressed copies of the fixtures, as published for the web (tests/reference/
+# compress_fixtures.mjs: gltf-pipeline's Draco, gltfpack's meshopt), made once per ctest run for
+# the tests that require the fixture compressed_fixtures.
+set(SWEEPSKIN_COMPRESSED_DATA "${CMAKE_CURRENT_BINARY_DIR}/compressed")
+add_test(NAME compress_fixtures
+  COMMAND node "${CMAKE_CURRENT_SOURCE_DIR}/reference/compress_fixtures.mjs"
+          "${SWEEPSKIN_TEST_DATA}" "${SWEEPSKIN_COMPRESSED_DATA}")
+set_tests_properties(compress_fixtures PROPERTIES FIXTURES_SETUP compressed_fixtures)
 
 # Characters built in code, shared by the baker and runtime tests.
 add_library(sweepskin_test_support STATIC support/synthetic_character.cpp)

@@ -9,7 +9,16 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 
-import { AnimationMixer, Matrix3, Matrix4, Vector3 } from 'three';
+import draco3d from 'draco3d';
+import {
+    AnimationMixer,
+    BufferAttribute,
+    BufferGeometry,
+    Matrix3,
+    Matrix4,
+    Vector3,
+} from 'three';
+import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 function usage(message) {
@@ -95,14 +104,27 @@ function stripShading(json) {
             delete primitive.material;
             delete primitive.extensions?.KHR_materials_variants;
         }
-    const geometryExtensions = ['KHR_mesh_quantization'];
+    const geometryExtensions = [
+        'KHR_mesh_quantization',
+        'KHR_draco_mesh_compression',
+        'EXT_meshopt_compression',
+    ];
     for (const key of ['extensionsUsed', 'extensionsRequired'])
         if (json[key]) json[key] = json[key].filter((e) => geometryExtensions.includes(e));
 }
 
-// The bytes of a buffer: the GLB binary chunk, a data: URI, or a file beside the input.
-function bufferBytes(buffer, glbBin, baseDir) {
-    if (buffer.uri === undefined) return glbBin ?? new Uint8Array(0);
+// An EXT_meshopt_compression fallback buffer need have no data (its views are decoded from
+// another buffer): one that is marked so, or a buffer without a URI that is not the GLB's own.
+function isFallback(buffer, index, glbBin) {
+    if (buffer.extensions?.EXT_meshopt_compression?.fallback) return true;
+    return buffer.uri === undefined && (index > 0 || glbBin === null);
+}
+
+// The bytes of a buffer: the GLB binary chunk, a data: URI, or a file beside the input; zeros for
+// a fallback buffer.
+function bufferBytes(buffer, index, glbBin, baseDir) {
+    if (isFallback(buffer, index, glbBin)) return new Uint8Array(buffer.byteLength);
+    if (buffer.uri === undefined) return glbBin;
     const data = /^data:[^,]*?(;base64)?,(.*)$/s.exec(buffer.uri);
     if (!data) {
         const file = resolve(baseDir, decodeURIComponent(buffer.uri));
@@ -116,7 +138,7 @@ function bufferBytes(buffer, glbBin, baseDir) {
 // (ProgressEvent) and cannot read relative paths in Node. Packing all buffers into the one GLB
 // binary chunk avoids fetching; 4-byte padding keeps every accessor's alignment.
 function packBuffers(json, glbBin, baseDir) {
-    const parts = (json.buffers ?? []).map((b) => bufferBytes(b, glbBin, baseDir));
+    const parts = (json.buffers ?? []).map((b, i) => bufferBytes(b, i, glbBin, baseDir));
     const offsets = [];
     let total = 0;
     for (const part of parts) {
@@ -126,11 +148,86 @@ function packBuffers(json, glbBin, baseDir) {
     const bin = new Uint8Array(total);
     parts.forEach((part, i) => bin.set(part, offsets[i]));
     for (const view of json.bufferViews ?? []) {
-        view.byteOffset = (view.byteOffset ?? 0) + offsets[view.buffer];
-        view.buffer = 0;
+        for (const at of [view, view.extensions?.EXT_meshopt_compression]) {
+            if (!at) continue;
+            at.byteOffset = (at.byteOffset ?? 0) + offsets[at.buffer];
+            at.buffer = 0;
+        }
     }
     json.buffers = parts.length ? [{ byteLength: total }] : undefined;
     return parts.length ? bin : null;
+}
+
+const DRACO_TYPES = {
+    Float32Array: 'DT_FLOAT32',
+    Int8Array: 'DT_INT8',
+    Int16Array: 'DT_INT16',
+    Int32Array: 'DT_INT32',
+    Uint8Array: 'DT_UINT8',
+    Uint16Array: 'DT_UINT16',
+    Uint32Array: 'DT_UINT32',
+};
+
+// Copies `count` values of a TypedArray type out of the decoder's heap, where `fill` writes them.
+function fromHeap(draco, TypedArray, count, fill) {
+    const bytes = count * TypedArray.BYTES_PER_ELEMENT;
+    const at = draco._malloc(bytes);
+    try {
+        fill(bytes, at);
+        return new TypedArray(draco.HEAPU8.buffer, at, count).slice();
+    } finally {
+        draco._free(at);
+    }
+}
+
+// What GLTFLoader asks of a DRACOLoader, decoded with the draco3d package in this thread: three's
+// DRACOLoader decodes in Web Workers, which Node lacks. `attributeIDs` maps three's attribute
+// names to Draco's unique ids and `attributeTypes` to the accessors' TypedArray names.
+class DracoDecoder {
+    constructor(draco) {
+        this.draco = draco;
+    }
+
+    preload() {
+        return this;
+    }
+
+    decodeDracoFile(buffer, onLoad, attributeIDs, attributeTypes, colorSpace, onError) {
+        const draco = this.draco;
+        const decoder = new draco.Decoder();
+        const mesh = new draco.Mesh();
+        try {
+            const array = new Int8Array(buffer);
+            const status = decoder.DecodeArrayToMesh(array, array.byteLength, mesh);
+            if (!status.ok() || mesh.ptr === 0) throw new Error(`Draco: ${status.error_msg()}`);
+            const geometry = new BufferGeometry();
+            for (const [name, id] of Object.entries(attributeIDs)) {
+                const TypedArray = globalThis[attributeTypes[name]];
+                const attribute = decoder.GetAttributeByUniqueId(mesh, id);
+                const size = attribute.num_components();
+                const values = fromHeap(draco, TypedArray, mesh.num_points() * size, (bytes, at) =>
+                    decoder.GetAttributeDataArrayForAllPoints(
+                        mesh,
+                        attribute,
+                        draco[DRACO_TYPES[TypedArray.name]],
+                        bytes,
+                        at,
+                    ),
+                );
+                geometry.setAttribute(name, new BufferAttribute(values, size));
+            }
+            const index = fromHeap(draco, Uint32Array, mesh.num_faces() * 3, (bytes, at) =>
+                decoder.GetTrianglesUInt32Array(mesh, bytes, at),
+            );
+            geometry.setIndex(new BufferAttribute(index, 1));
+            onLoad(geometry);
+        } catch (error) {
+            onError(error);
+        } finally {
+            draco.destroy(mesh);
+            draco.destroy(decoder);
+        }
+    }
 }
 
 async function loadGltf(path) {
@@ -142,7 +239,10 @@ async function loadGltf(path) {
         : { json: JSON.parse(new TextDecoder().decode(bytes)), bin: null };
     stripShading(json);
     const packed = packBuffers(json, bin, dirname(path));
-    const gltf = await new GLTFLoader().parseAsync(joinGlb(json, packed), '');
+    const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+    if (json.extensionsUsed?.includes('KHR_draco_mesh_compression'))
+        loader.setDRACOLoader(new DracoDecoder(await draco3d.createDecoderModule({})));
+    const gltf = await loader.parseAsync(joinGlb(json, packed), '');
     return { gltf, json };
 }
 

@@ -1,10 +1,16 @@
 # The sweepskin CLI against three.js (tests/reference), run as separate processes.
-sweepskin_add_test(reference_test reference_test.cpp)
+sweepskin_add_test(reference_test reference_test.cpp FIXTURES_REQUIRED compressed_fixtures)
 target_link_libraries(reference_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(reference_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")
 add_dependencies(reference_test sweepskin)
+
+# Compressed copies of the fixtures pose and bake as their originals do.
+sweepskin_add_test(compressed_test compressed_test.cpp FIXTURES_REQUIRED compressed_fixtures)
+target_link_libraries(compressed_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(compressed_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>")
+add_dependencies(compressed_test sweepskin)
 
 # sweepskin export against the Khronos glTF validator (tests/reference/validate_gltf.mjs).
 sweepskin_add_test(export_test export_test.cpp)

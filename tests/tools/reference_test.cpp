@@ -30,11 +30,18 @@ using nlohmann::json;
 
 constexpr double kTolerance = 1e-4;        // of the bounding-box diagonal
 constexpr double kNormalTolerance = 1e-4;  // |difference| of unit normals, about radians
+// gltfpack stores normals in 8 bits through meshopt's octahedral filter, which sweepskin's
+// meshoptimizer (0.18) and the newer one built into three's MeshoptDecoder round differently by
+// up to a step (1/127).
+constexpr double kOctahedralNormalTolerance = 1.0 / 127.0;
 
 struct Case {
-    std::string file;  // in SWEEPSKIN_TEST_DATA, or written by write_interpolation_fixture()
+    // In SWEEPSKIN_TEST_DATA; NAME.draco.glb or NAME.meshopt.glb in SWEEPSKIN_COMPRESSED_DATA; or
+    // written by write_interpolation_fixture().
+    std::string file;
     std::string clip;  // empty: the stored node pose
     std::string time;
+    double normal_tolerance = kNormalTolerance;
 };
 
 std::string describe(const Case& c) {
@@ -226,7 +233,14 @@ class PoseReference : public ::testing::TestWithParam<Case> {
 
 TEST_P(PoseReference, PositionsMatchThreeJs) {
     const Case& c = GetParam();
-    fs::path input = fs::path(SWEEPSKIN_TEST_DATA) / c.file;
+    const bool compressed = c.file.find(".draco.") != std::string::npos ||
+                            c.file.find(".meshopt.") != std::string::npos;
+    fs::path input =
+        fs::path(compressed ? SWEEPSKIN_COMPRESSED_DATA : SWEEPSKIN_TEST_DATA) / c.file;
+    if (compressed) {
+        ASSERT_TRUE(fs::exists(input))
+            << input << " is made by the CTest fixture compress_fixtures";
+    }
     if (c.file == "interpolation.gltf") {
         write_interpolation_fixture(dir_);
         input = dir_ / c.file;
@@ -291,7 +305,7 @@ TEST_P(PoseReference, PositionsMatchThreeJs) {
         describe(c).c_str(), vertices, worst, worst / diagonal, diagonal, worst_at.c_str(),
         worst_normal);
     EXPECT_LE(worst, kTolerance * diagonal) << "worst at " << worst_at;
-    EXPECT_LE(worst_normal, kNormalTolerance);
+    EXPECT_LE(worst_normal, c.normal_tolerance);
 }
 
 // Stored pose, clips at interior times, before the first key and after the last of each file.
@@ -347,10 +361,27 @@ const Case kCases[] = {
     {"interpolation.gltf", "cubic", "3"},
     {"interpolation.gltf", "far_keys", "0.3"},
     {"interpolation.gltf", "far_keys", "0.7"},
+    // Compressed copies (tests/reference/compress_fixtures.mjs): three decodes them with its
+    // MeshoptDecoder and the draco3d package, sweepskin with meshoptimizer and Draco.
+    {"mannequiny.draco.glb", "walk", "0.5"},
+    {"mannequiny.meshopt.glb", "walk", "0.5", kOctahedralNormalTolerance},
+    {"mannequiny.meshopt.glb", "fight_kick", "0.9", kOctahedralNormalTolerance},
+    {"RobotExpressive.draco.glb", "Dance", "1.0"},
+    {"RobotExpressive.meshopt.glb", "Wave", "0.7", kOctahedralNormalTolerance},
+    {"CesiumMan.draco.glb", "0", "0.5"},
+    {"CesiumMan.meshopt.glb", "0", "1.37", kOctahedralNormalTolerance},
+    {"RiggedFigure.draco.glb", "0", "0.4"},
+    {"RiggedFigure.meshopt.glb", "0", "0.9", kOctahedralNormalTolerance},
+    {"kenney_character.draco.glb", "walk", "0.2"},
+    {"kenney_character.meshopt.glb", "jump", "0.45", kOctahedralNormalTolerance},
+    {"quaternius_men_casual.draco.glb", "", ""},
+    {"quaternius_men_casual.meshopt.glb", "", "", kOctahedralNormalTolerance},
+    {"SimpleSkin.draco.glb", "0", "2.2"},
+    {"SimpleSkin.meshopt.gltf", "0", "1.25"},
 };
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-    std::string name = info.param.file.substr(0, info.param.file.find('.'));
+    std::string name = info.param.file.substr(0, info.param.file.rfind('.'));
     name += info.param.clip.empty() ? "_stored" : "_" + info.param.clip + "_t" + info.param.time;
     for (char& ch : name)
         if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
