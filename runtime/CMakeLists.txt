@@ -36,11 +36,16 @@ add_library(sweepskin_gltf STATIC
   gltf/src/compression.cpp
   gltf/src/glb.cpp
   gltf/src/load.cpp
-  gltf/src/save.cpp)
+  gltf/src/save.cpp
+  gltf/src/tiny_gltf.cpp)
 add_library(sweepskin::gltf ALIAS sweepskin_gltf)
-target_include_directories(sweepskin_gltf PUBLIC gltf/include PRIVATE gltf/src)
+# tinygltf's header only (see tiny_gltf.cpp for why not its library); images are neither decoded
+# nor written, so without stb_image.
+target_include_directories(sweepskin_gltf PUBLIC gltf/include PRIVATE gltf/src
+  $<TARGET_PROPERTY:TinyGLTF::TinyGLTF,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(sweepskin_gltf PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 target_link_libraries(sweepskin_gltf PUBLIC sweepskin::runtime
-  PRIVATE TinyGLTF::TinyGLTF draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
+  PRIVATE draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin_gltf)
 
 if(SWEEPSKIN_BUILD_GPU)

@@ -10,5 +10,8 @@ sweepskin_add_test(sweepskin_gltf_tests
   morph_test.cpp
   sparse_test.cpp
   errors_test.cpp
+  compression_test.cpp
   fixtures_test.cpp)
-target_link_libraries(sweepskin_gltf_tests PRIVATE sweepskin::gltf nlohmann_json::nlohmann_json)
+# Draco's and meshoptimizer's encoders make the compressed test files.
+target_link_libraries(sweepskin_gltf_tests PRIVATE sweepskin::gltf nlohmann_json::nlohmann_json
+  draco::draco meshoptimizer::meshoptimizer)

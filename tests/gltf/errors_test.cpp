@@ -51,14 +51,14 @@ TEST(Errors, SmallCharacterIsValid) {
 
 TEST(Errors, UnsupportedRequiredExtensionIsNamed) {
     GltfBuilder b = small_character();
-    b.use_extension("KHR_draco_mesh_compression", true);
-    expect_rejected(b.glb(), "draco.glb", "KHR_draco_mesh_compression");
-    expect_rejected(b.gltf_embedded(), "draco.gltf", "KHR_draco_mesh_compression");
+    b.use_extension("KHR_meshopt_compression", true);
+    expect_rejected(b.glb(), "meshopt.glb", "KHR_meshopt_compression");
+    expect_rejected(b.gltf_embedded(), "meshopt.gltf", "KHR_meshopt_compression");
 }
 
 TEST(Errors, UnsupportedExtensionThatIsOnlyUsedIsFine) {
     GltfBuilder b = small_character();
-    b.use_extension("KHR_draco_mesh_compression", false);
+    b.use_extension("KHR_meshopt_compression", false);
     const LoadResult r = load_bytes(b.glb());
     EXPECT_TRUE(r.ok) << r.error;
 }

@@ -131,7 +131,10 @@ std::string GltfBuilder::json_text(const std::string& buffer_uri) const {
     if (!binary_.empty()) {
         nlohmann::json buffer = {{"byteLength", binary_.size()}};
         if (!buffer_uri.empty()) buffer["uri"] = buffer_uri;
-        doc["buffers"] = nlohmann::json::array({buffer});
+        if (!doc["buffers"].is_array() || doc["buffers"].empty())
+            doc["buffers"] = nlohmann::json::array({buffer});
+        else
+            doc["buffers"][0] = buffer;
     }
     return doc.dump();
 }

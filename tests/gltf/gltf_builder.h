@@ -54,7 +54,8 @@ class GltfBuilder {
   public:
     GltfBuilder();
 
-    // The document, for anything the helpers below do not cover.
+    // The document, for anything the helpers below do not cover. Buffer 0 is the builder's own;
+    // buffers after it in doc()["buffers"] stay as written (placeholders, external data).
     nlohmann::json& doc() { return doc_; }
     const std::vector<uint8_t>& binary() const { return binary_; }
 

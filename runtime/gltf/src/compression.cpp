@@ -34,11 +34,15 @@ const json* member(const json& object, const char* key) {
 }
 
 // Draco primitives leave their indices accessor without a buffer view, which tinygltf 2.7 refuses;
-// it reads the Draco data's view until decompress() decodes the indices.
+// it reads the Draco data's view until decompress() decodes the indices (or view 0 where that
+// view does not exist, for decompress() to name the problem).
 bool point_draco_indices_at_their_data(json& doc) {
     const json* meshes = member(doc, "meshes");
+    const json* views = member(doc, "bufferViews");
     json* accessors = member(doc, "accessors") ? &doc["accessors"] : nullptr;
-    if (!meshes || !meshes->is_array() || !accessors || !accessors->is_array()) return false;
+    if (!meshes || !meshes->is_array() || !accessors || !accessors->is_array() || !views ||
+        !views->is_array() || views->empty())
+        return false;
     bool changed = false;
     for (const json& mesh : *meshes) {
         const json* primitives = member(mesh, "primitives");
@@ -53,7 +57,7 @@ bool point_draco_indices_at_their_data(json& doc) {
                 continue;
             json& accessor = (*accessors)[indices->get<size_t>()];
             if (!accessor.is_object() || accessor.contains("bufferView")) continue;
-            accessor["bufferView"] = *view;
+            accessor["bufferView"] = view->get<size_t>() < views->size() ? *view : json(0);
             changed = true;
         }
     }
