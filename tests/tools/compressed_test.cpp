@@ -226,24 +226,23 @@ std::vector<std::string> baked_limbs(const fs::path& file, const fs::path& dir) 
     return limbs;
 }
 
-TEST_P(Compressed, BakeFindsTheSameLimbs) {
-    const auto& [c, codec] = GetParam();
-    if (c.fixture == "kenney_character.glb" || c.fixture == "SimpleSkin.gltf" ||
-        c.fixture == "RiggedSimple.glb")
-        GTEST_SKIP() << c.fixture << " has no limbs to bake";
+class CompressedBake : public Compressed {};
+
+TEST_P(CompressedBake, FindsTheSameLimbs) {
     const std::vector<std::string> limbs = baked_limbs(original_, dir_);
     ASSERT_FALSE(limbs.empty());
     EXPECT_EQ(baked_limbs(compressed_, dir_), limbs);
 }
 
+// The first five have limbs for the baker to find (RiggedFigure's are found, not modelled).
 const Case kCases[] = {
     {"mannequiny.glb", "--clip walk --time 0.5"},
     {"RobotExpressive.glb", "--clip Dance --time 1.0"},
     {"CesiumMan.glb", "--clip 0 --time 1.37"},
     {"RiggedFigure.glb", "--clip 0 --time 0.4"},
+    {"quaternius_men_casual.glb", "--rotate UpperArm.L=0,0,1,60 --rotate LowerLeg.R=1,0,0,45"},
     {"RiggedSimple.glb", "--clip 0 --time 1.0"},
     {"kenney_character.glb", "--clip walk --time 0.2"},
-    {"quaternius_men_casual.glb", "--rotate UpperArm.L=0,0,1,60 --rotate LowerLeg.R=1,0,0,45"},
     {"SimpleSkin.gltf", "--clip 0 --time 1.25"},
 };
 
@@ -257,6 +256,10 @@ std::string case_name(const ::testing::TestParamInfo<std::tuple<Case, Codec>>& i
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, Compressed,
                          ::testing::Combine(::testing::ValuesIn(kCases),
+                                            ::testing::Values(kDraco, kMeshopt)),
+                         case_name);
+INSTANTIATE_TEST_SUITE_P(Fixtures, CompressedBake,
+                         ::testing::Combine(::testing::ValuesIn(kCases, kCases + 5),
                                             ::testing::Values(kDraco, kMeshopt)),
                          case_name);
 
