@@ -1,14 +1,13 @@
 #include "compression.h"
 
-#include <draco/compression/decode.h>
-#include <meshoptimizer.h>
-
+#include <algorithm>
 #include <cstring>
 #include <limits>
-#include <memory>
 #include <string>
 #include <string_view>
 
+#include <draco/compression/decode.h>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
 #include "accessor.h"
@@ -249,7 +248,8 @@ void decode_draco_primitive(tinygltf::Model* model, tinygltf::Primitive* primiti
     if (view_index >= model->bufferViews.size())
         throw LoadError(where + " in a buffer view that does not exist");
     const tinygltf::BufferView& view = model->bufferViews[view_index];
-    const unsigned char* bytes = buffer_range(*model, size_t(std::max(view.buffer, 0)),
+    // A negative buffer index becomes one past any buffer, which buffer_range() refuses.
+    const unsigned char* bytes = buffer_range(*model, static_cast<size_t>(view.buffer),
                                               view.byteOffset, view.byteLength, where);
     draco::DecoderBuffer input;
     input.Init(reinterpret_cast<const char*>(bytes), view.byteLength);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>

@@ -9,8 +9,9 @@
 
 namespace sweepskin::gltf {
 
-// Extensions a file may require and still load: mesh quantization, and those that only change
-// materials or textures (sweepskin reads geometry, skins and clips, not shading).
+// Extensions a file may require and still load: mesh quantization, Draco and meshopt
+// compression, and those that only change materials or textures (sweepskin reads geometry, skins
+// and clips, not shading).
 const std::vector<std::string>& supported_required_extensions();
 
 // Reads a whole character: nodes, meshes (skinned and rigid), skins, clips, morph targets.
