@@ -28,15 +28,24 @@ target_include_directories(sweepskin_runtime PUBLIC include)
 target_link_libraries(sweepskin_runtime PUBLIC glm::glm PRIVATE ZLIB::ZLIB OpenSubdiv::osdCPU)
 sweepskin_target_defaults(sweepskin_runtime)
 
-# sweepskin::gltf — characters and clips from glTF 2.0 files, usable without the baker.
+# sweepskin::gltf — characters and clips from glTF 2.0 files, usable without the baker; Draco and
+# meshoptimizer decode compressed files.
 add_library(sweepskin_gltf STATIC
   gltf/src/accessor.cpp
   gltf/src/animation.cpp
+  gltf/src/compression.cpp
+  gltf/src/glb.cpp
   gltf/src/load.cpp
-  gltf/src/save.cpp)
+  gltf/src/save.cpp
+  gltf/src/tiny_gltf.cpp)
 add_library(sweepskin::gltf ALIAS sweepskin_gltf)
-target_include_directories(sweepskin_gltf PUBLIC gltf/include PRIVATE gltf/src)
-target_link_libraries(sweepskin_gltf PUBLIC sweepskin::runtime PRIVATE TinyGLTF::TinyGLTF)
+# tinygltf's header only (see tiny_gltf.cpp for why not its library); images are neither decoded
+# nor written, so without stb_image.
+target_include_directories(sweepskin_gltf PUBLIC gltf/include PRIVATE gltf/src
+  $<TARGET_PROPERTY:TinyGLTF::TinyGLTF,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(sweepskin_gltf PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
+target_link_libraries(sweepskin_gltf PUBLIC sweepskin::runtime
+  PRIVATE draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin_gltf)
 
 if(SWEEPSKIN_BUILD_GPU)
