@@ -64,6 +64,9 @@ class SliceGrid {
         return out;
     }
     int blob_at(float x, float z) const { return label_[cell_of({x, 0.0f, z})]; }
+    int columns() const { return nx_; }
+    int column_of(float x) const { return std::clamp(int((x - x0_) / cell_), 0, nx_ - 1); }
+    float column_x(int column) const { return x0_ + (float(column) + 0.5f) * cell_; }
 
   private:
     int cell_of(const glm::vec3& p) const {
@@ -134,6 +137,122 @@ glm::vec3 axis_vector(int axis, float sign) {
     glm::vec3 v(0.0f);
     v[axis] = sign;
     return v;
+}
+
+// The blob of `blobs` that continues `below` (a section one slice down): the one at its center,
+// or where the center is empty (a hollow shell) the nearest one of a real share of its points;
+// -1 for none.
+int follow(const SliceGrid& grid, const std::vector<Blob>& blobs, const Blob& below) {
+    const glm::vec2 c = below.center();
+    int next = grid.blob_at(c.x, c.y);
+    if (next >= 0) return next;
+    float best = INFINITY;
+    for (size_t b = 0; b < blobs.size(); ++b) {
+        const float d = glm::distance(blobs[b].center(), c);
+        if (d < best && blobs[b].count > below.count / 4) best = d, next = int(b);
+    }
+    return next;
+}
+
+// The middle, front to back, of the points of a slice within a cell of x.
+float column_middle(const std::vector<glm::vec3>& slice, float x, float cell) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (const glm::vec3& p : slice)
+        if (std::abs(p.x - x) < cell) lo = std::min(lo, p.z), hi = std::max(hi, p.z);
+    return lo <= hi ? 0.5f * (lo + hi) : 0.0f;
+}
+
+// Where the two legs, followed up from the shins, merge (paper §4.1: the crotch point "based on
+// its geometric definition"): the first of two slices running in which one blob holds both (a
+// stray point between the thighs of a sparse cloud joins them for one slice only).
+struct LegsMeet {
+    size_t slice = 0;  // the first merged slice
+    Blob legs[2];      // the last separate sections, [0] left
+    Blob merged;       // the section holding both
+    glm::vec3 crotch{0.0f};
+};
+
+bool legs_merge(const BodySamples& body, const Slices& slices, SliceGrid& grid, LegsMeet* meet,
+                std::string* error) {
+    size_t k = slices.at(body.min.y + 0.15f * body.height);
+    std::vector<Blob> legs = big_blobs(grid.label(slices.points[k]), slices.points[k].size(), 0.1f);
+    if (legs.size() < 2) {
+        *error = "no two legs found (the body's lower part is not two separate blobs)";
+        return false;
+    }
+    legs.resize(2);
+    if (legs[0].center().x < legs[1].center().x) std::swap(legs[0], legs[1]);
+    int merged_run = 0;
+    for (++k; k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * body.height; ++k) {
+        const std::vector<Blob> blobs = grid.label(slices.points[k]);
+        const int next[2] = {follow(grid, blobs, legs[0]), follow(grid, blobs, legs[1])};
+        if (next[0] < 0 || next[1] < 0) break;
+        if (next[0] != next[1]) {
+            merged_run = 0;
+            legs[0] = blobs[size_t(next[0])], legs[1] = blobs[size_t(next[1])];
+            continue;
+        }
+        if (++merged_run == 1) {
+            const Blob& merged = blobs[size_t(next[0])];
+            *meet = {k,
+                     {legs[0], legs[1]},
+                     merged,
+                     {0.5f * (legs[0].xmin + legs[1].xmax), slices.y_of(k), merged.center().y}};
+        }
+        if (merged_run == 2) return true;
+    }
+    *error = "no crotch found (the two legs never meet below 80 % of the height)";
+    return false;
+}
+
+// Thighs that touch merge into one blob below the crotch (down to the knees when the legs are
+// closed), but their section stays two lobes: front to back, the body is thinner at the seam
+// between them than through either thigh. Up from where the legs merged, the crotch is the first
+// slice (of two running) whose section is one lobe: the pelvis, as deep at the seam as through
+// its sides.
+glm::vec3 pelvis_crotch(const BodySamples& body, const Slices& slices, SliceGrid& grid,
+                        const LegsMeet& meet) {
+    const float seam = meet.crotch.x;
+    const float spacing = meet.legs[0].center().x - meet.legs[1].center().x;
+    const float reach = std::max(body.cell, 0.25f * spacing);  // of the seam, either way
+    std::vector<float> front(size_t(grid.columns())), back(front.size());
+    Blob section = meet.merged;
+    int one_lobe_run = 0;
+    glm::vec3 crotch = meet.crotch;
+    for (size_t k = meet.slice;
+         k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * body.height; ++k) {
+        const std::vector<Blob> blobs = grid.label(slices.points[k]);
+        const int b = follow(grid, blobs, section);
+        if (b < 0) break;
+        section = blobs[size_t(b)];
+        std::fill(front.begin(), front.end(), -INFINITY);
+        std::fill(back.begin(), back.end(), INFINITY);
+        for (const glm::vec3& p : slices.points[k])
+            if (grid.blob_at(p.x, p.z) == b) {
+                const size_t c = size_t(grid.column_of(p.x));
+                front[c] = std::max(front[c], p.z), back[c] = std::min(back[c], p.z);
+            }
+        float at_seam = INFINITY, thigh[2] = {0.0f, 0.0f};
+        for (int c = 0; c < grid.columns(); ++c) {
+            const float off = grid.column_x(c) - seam;
+            const float depth =
+                front[size_t(c)] > back[size_t(c)] ? front[size_t(c)] - back[size_t(c)] : 0.0f;
+            float& side = thigh[off > 0 ? 0 : 1];
+            if (std::abs(off) <= reach)
+                at_seam = std::min(at_seam, depth);
+            else if (std::abs(off) <= spacing)
+                side = std::max(side, depth);
+        }
+        // Thinner at the seam than through the thinner thigh (by 5 %, the noise of a cloud's
+        // extents): still two.
+        if (at_seam < 0.95f * std::min(thigh[0], thigh[1])) {
+            one_lobe_run = 0;
+            continue;
+        }
+        if (++one_lobe_run == 1) crotch = {seam, slices.y_of(k), section.center().y};
+        if (one_lobe_run == 2) return crotch;
+    }
+    return meet.crotch;
 }
 
 }  // namespace
@@ -271,54 +390,18 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
         return p != nullptr;
     };
 
-    // Crotch: follow the two legs up from the shins until one blob holds both.
-    if (!given_point("crotch", &fp->crotch)) {
-        size_t k = slices.at(body.min.y + 0.15f * h);
-        std::vector<Blob> legs =
-            big_blobs(grid.label(slices.points[k]), slices.points[k].size(), 0.1f);
-        if (legs.size() < 2) {
-            *error = "no two legs found (the body's lower part is not two separate blobs)";
-            return false;
-        }
-        legs.resize(2);
-        if (legs[0].center().x < legs[1].center().x) std::swap(legs[0], legs[1]);
-        bool merged = false;
-        int merged_run = 0;
-        for (++k; k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * h; ++k) {
-            const std::vector<Blob> blobs = grid.label(slices.points[k]);
-            int next[2] = {-1, -1};
-            for (int s = 0; s < 2; ++s) {
-                const glm::vec2 c = legs[s].center();
-                next[s] = grid.blob_at(c.x, c.y);
-                if (next[s] < 0) {  // the leg's center is empty (a hollow shell): nearest blob
-                    float best = INFINITY;
-                    for (size_t b = 0; b < blobs.size(); ++b) {
-                        const float d = glm::distance(blobs[b].center(), c);
-                        if (d < best && blobs[b].count > legs[s].count / 4)
-                            best = d, next[s] = int(b);
-                    }
-                }
-            }
-            if (next[0] < 0 || next[1] < 0) break;
-            if (next[0] == next[1]) {
-                // Merged for two slices running: a stray point between the thighs of a sparse
-                // cloud joins them for one slice only.
-                if (++merged_run == 1)
-                    fp->crotch = {0.5f * (legs[0].xmin + legs[1].xmax), slices.y_of(k),
-                                  blobs[size_t(next[0])].center().y};
-                if (merged_run == 2) {
-                    merged = true;
-                    break;
-                }
-                continue;
-            }
-            merged_run = 0;
-            legs[0] = blobs[size_t(next[0])], legs[1] = blobs[size_t(next[1])];
-        }
-        if (!merged) {
-            *error = "no crotch found (the two legs never meet below 80 % of the height)";
-            return false;
-        }
+    LegsMeet meet;
+    const bool crotch_given = given_point("crotch", &fp->crotch);
+    if (!crotch_given) {
+        if (!legs_merge(body, slices, grid, &meet, error)) return false;
+        fp->crotch = pelvis_crotch(body, slices, grid, meet);
+        fp->crotch_rule = fp->crotch.y > meet.crotch.y ? "pelvis_sections" : "legs_merge";
+        if (glm::distance(fp->crotch, meet.crotch) > kDisagreement * h)
+            fp->disagreements.push_back(
+                {"crotch", fp->crotch_rule, "legs_merge", meet.crotch,
+                 glm::distance(fp->crotch, meet.crotch) / h,
+                 "the legs' sections are two thighs side by side up to the pelvis: they touch, or "
+                 "their gap is narrower than the slices' cells"});
     }
 
     // Armpits: the torso's half-width on each side, from the crotch up, jumps where the arm
@@ -363,7 +446,12 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
                          " arm found (the torso never widens suddenly on that side)";
                 return false;
             }
-            fp->armpit[s] = {fp->crotch.x + sign * width[s][jump - 1], slices.y_of(ks[jump]),
+            // The side of the torso is where the widening begins: below the jump, slices wider
+            // by more than a cell than the one under them hold the arm's underside (a surface
+            // more horizontal than 45 degrees), not the torso's side.
+            size_t side = jump - 1;
+            while (side > 0 && width[s][side] - width[s][side - 1] > body.cell) --side;
+            fp->armpit[s] = {fp->crotch.x + sign * width[s][side], slices.y_of(ks[jump]),
                              centers[jump - 1].y};
         }
         armpit_index[s] = 1;  // the slice of the armpit (a given one too)
@@ -374,7 +462,9 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
             // Above the armpit the torso holds the arm until its top: the first slice no wider
             // than the torso below the armpit, or narrower at once by 4 % of the height (a head
             // wider than the torso above a T-posed arm), lies above the shoulder. The shoulder
-            // point is the highest point below it in the column of the armpit.
+            // point is the highest point below it in the column of the armpit, in the middle of
+            // the column front to back a cell lower (the top of a flat shoulder is anywhere
+            // along it).
             const float below = width[s][armpit_index[s] - 1];
             float limit = body.max.y;
             for (size_t i = armpit_index[s]; i < width[s].size(); ++i)
@@ -386,8 +476,34 @@ bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAx
             for (const glm::vec3& p : body.points)
                 if (std::abs(p.x - fp->armpit[s].x) < body.cell && p.y > top.y && p.y < limit)
                     top = p;
-            fp->shoulder[s] = {fp->armpit[s].x, top.y, top.z};
+            fp->shoulder[s] = {fp->armpit[s].x, top.y,
+                               column_middle(slices.points[slices.at(top.y - body.cell)],
+                                             fp->armpit[s].x, body.cell)};
         }
+    }
+
+    // Checked against the armpits: a standing human's crotch lies at about 47 % of the height and
+    // the armpits at 75 %, so at 63 % of the armpits' height (quaternius, mannequiny, CesiumMan:
+    // 0.61-0.65). A big head lowers the first share, not the second: RobotExpressive's crotch lies
+    // at 31 % of its height, below the 40 % no human's is under, but at 0.59 of its armpits'.
+    // Below half the armpits' height the legs cannot have been told apart from the pelvis (thighs
+    // fused into one section down to the knees): the crotch goes where the proportions put it.
+    const float soles = body.min.y, armpits = 0.5f * (fp->armpit[0].y + fp->armpit[1].y) - soles;
+    glm::vec3 proportional(fp->crotch.x, soles + 0.63f * armpits, 0.0f);
+    proportional.z =
+        column_middle(slices.points[slices.at(proportional.y)], proportional.x, body.cell);
+    if (!crotch_given && fp->crotch.y - soles < 0.5f * armpits) {
+        for (RigDisagreement& d : fp->disagreements) d.kept = "armpit_proportions";
+        fp->disagreements.push_back(
+            {"crotch", "armpit_proportions", fp->crotch_rule, fp->crotch,
+             glm::distance(fp->crotch, proportional) / h,
+             "below half the armpits' height, where no standing human's crotch lies"});
+        fp->crotch = proportional;
+        fp->crotch_rule = "armpit_proportions";
+    } else if (glm::distance(fp->crotch, proportional) > kDisagreement * h) {
+        fp->disagreements.push_back({"crotch", fp->crotch_rule, "armpit_proportions", proportional,
+                                     glm::distance(fp->crotch, proportional) / h,
+                                     "kept the geometry: proportions vary between bodies"});
     }
     return true;
 }

@@ -38,11 +38,22 @@ BodySamples to_body(const std::vector<glm::vec3>& samples, const BodyAxes& axes)
 
 struct FeaturePoints {
     glm::vec3 crotch, armpit[2], shoulder[2];  // body coordinates; [0] left, [1] right
+    // The rule that placed the crotch, and the rules that put it elsewhere (their positions in
+    // body coordinates); the armpits and shoulder points have one rule each.
+    std::string crotch_rule = "given";
+    std::vector<RigDisagreement> disagreements;
 };
 
-// Crotch: where the two legs, followed up from the shins, merge. Armpits: where the torso's
-// cross-section suddenly widens on each side (the arm joins it). Shoulders: the top of the body
-// above each armpit. Given points (body coordinates) are kept and steer what follows them.
+// Distance beyond which two rules disagree, as a fraction of the height: the precision the
+// detection aims at.
+constexpr float kDisagreement = 0.03f;
+
+// Crotch: where the two legs, followed up from the shins, merge ("legs_merge"), raised to where
+// the merged sections stop being two thighs side by side ("pelvis_sections"), or at a standing
+// human's share of the armpits' height when both lie implausibly low ("armpit_proportions").
+// Armpits: where the torso's cross-section suddenly widens on each side (the arm joins it).
+// Shoulders: the top of the body above each armpit. Given points (body coordinates) are kept and
+// steer what follows them.
 bool find_feature_points(const BodySamples& body, const Rig& given, const BodyAxes& axes,
                          FeaturePoints* points, std::string* error);
 

@@ -5,6 +5,7 @@
 // a human limb, moved to the narrowest section nearby. detect_rig runs the whole of §4.1.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/geometric.hpp>
 
@@ -56,11 +57,11 @@ std::vector<Section> profile(const std::vector<glm::vec3>& points, const glm::ve
         out[k].a = a1 - a0, out[k].b = b1 - b0;
         out[k].center = origin + mid * dir + 0.5f * (a0 + a1) * e1 + 0.5f * (b0 + b1) * e2;
     }
-    // Empty slabs take their neighbours' sections.
+    // Empty slabs take their neighbours' sections, moved along the axis by a slab.
     for (int k = 1; k < kBins; ++k)
         if (out[k].count < 4 && out[k - 1].count >= 4) {
-            const glm::vec3 c = out[k].center;
-            out[k] = out[k - 1], out[k].center = c, out[k].count = 0;
+            out[k] = out[k - 1], out[k].count = 0;
+            out[k].center += length / kBins * dir;
         }
     return out;
 }
@@ -105,9 +106,16 @@ Chain arm_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp, int 
     return {root, s[ke].center, s[kw].center, tip};
 }
 
-// Leg: straight down from the crotch. The ankle is halfway up the foot (the lowest sections,
-// much deeper front to back than the shin), the hip 5.5 % of the height above the crotch over
-// the upper thigh, the knee 46 % of the way from hip to ankle (human proportions).
+// Leg: straight down from the crotch; where the geometry is silent, statistical criteria (paper
+// §4.1). The ankle is halfway up the foot (the lowest sections, much deeper front to back than the
+// shin). The hip lies over the thigh, 13 % of the way from the crotch up to the armpits: a human's
+// hip joints sit about 3.5 % of the height above the crotch, which lies about 27 % of it below the
+// armpits (quaternius' skeleton: 0.12). Sideways it follows the thigh's tilt (legs turned inwards
+// until the thighs touch, or spread) up to that height; front to back it is the thigh's middle. The
+// knee is 46 % of the way from hip to ankle (human proportions).
+constexpr float kHipPerTorso = 0.13f;
+constexpr float kKneePerLeg = 0.46f;
+
 Chain leg_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp,
                 const BodySamples& body) {
     const glm::vec3 root = fp.crotch;
@@ -123,20 +131,59 @@ Chain leg_chain(const std::vector<glm::vec3>& pts, const FeaturePoints& fp,
             top = k;
             break;
         }
-    glm::vec3 axis(0.0f);  // mean section center of the upper thigh
-    for (int k = int(0.05f * kBins); k < int(0.3f * kBins); ++k) axis += s[k].center;
-    axis /= float(int(0.3f * kBins) - int(0.05f * kBins));
+    // The thigh, below the crotch down to about the knee: its sections' mean center and the
+    // least-squares slope of their x against height, over the slabs holding points.
+    glm::vec3 mean(0.0f);
+    int used = 0;
+    const int k0 = int(0.05f * kBins), k1 = int(0.4f * kBins);
+    for (int k = k0; k < k1; ++k)
+        if (s[k].count >= 4) mean += s[k].center, ++used;
+    mean /= float(std::max(used, 1));
+    float tilt = 0, spread = 0;
+    for (int k = k0; k < k1; ++k)
+        if (s[k].count >= 4) {
+            const glm::vec3 d = s[k].center - mean;
+            tilt += d.y * d.x, spread += d.y * d.y;
+        }
+    tilt /= std::max(spread, 1e-30f);
+    const float armpits = 0.5f * (fp.armpit[0].y + fp.armpit[1].y);
+    const float hip_y = fp.crotch.y + kHipPerTorso * (armpits - fp.crotch.y);
+    const glm::vec3 hip(mean.x + tilt * (hip_y - mean.y), hip_y, mean.z);
     const glm::vec3 shin_center = s[std::max(0, top - 2)].center;
     const float foot_top = s[top].center.y;
     const glm::vec3 ankle(shin_center.x, 0.5f * (body.min.y + foot_top), shin_center.z);
-    const glm::vec3 hip(axis.x, fp.crotch.y + 0.055f * body.height, axis.z);
-    const float knee_y = hip.y + 0.46f * (ankle.y - hip.y);
+    const float knee_y = hip.y + kKneePerLeg * (ankle.y - hip.y);
     const Section& knee_section =
         s[std::min(kBins - 1, int((fp.crotch.y - knee_y) / length * kBins))];
     glm::vec3 toe = ankle;
     for (const glm::vec3& p : pts)
         if (p.y < foot_top && p.z > toe.z) toe.z = p.z;
     return {hip, glm::vec3(knee_section.center.x, knee_y, knee_section.center.z), ankle, toe};
+}
+
+// The rules behind each joint (README "Detection"), by chain position.
+const char* const kArmRules[4] = {"armpit_shoulder_cut", "narrowest_near_halfway",
+                                  "narrowest_forearm_hand", "farthest_arm_point"};
+const char* const kLegRules[4] = {"thigh_axis_torso_proportion", "hip_ankle_proportion",
+                                  "halfway_up_foot", "front_of_foot"};
+
+// Thigh against shin (hip to knee, knee to ankle): a human's are about equal (Drillis and
+// Contini: 0.245 and 0.246 of the height; 46 % puts the knee at 0.85). Outside 0.6-1.6 a joint
+// given in the rig file (or found on a body unlike a human's) is out of place, said as where the
+// knee would keep the proportion.
+void check_leg(const Rig& rig, const std::string& side, float height,
+               std::vector<RigDisagreement>* out) {
+    const RigJoint *hip = rig.joint("hip" + side), *knee = rig.joint("knee" + side),
+                   *ankle = rig.joint("ankle" + side);
+    const float thigh = glm::distance(hip->position, knee->position),
+                shin = glm::distance(knee->position, ankle->position);
+    if (thigh >= 0.6f * shin && thigh <= 1.6f * shin) return;
+    const glm::vec3 expected = hip->position + kKneePerLeg * (ankle->position - hip->position);
+    char why[96];
+    std::snprintf(why, sizeof why, "hip-knee : knee-ankle is %.2f, outside a human's 0.6-1.6",
+                  double(thigh / std::max(shin, 1e-30f)));
+    out->push_back({knee->name, knee->rule, "hip_knee_ankle_ratio", expected,
+                    glm::distance(knee->position, expected) / height, why});
 }
 
 }  // namespace
@@ -159,11 +206,19 @@ bool detect_rig(const ScanGeometry& scan, const Rig& given, Rig* rig,
     Rig out;
     out.units = given.units;
     out.up = axes.up;
-    out.feature_points = {{"crotch", axes.to_scan(fp.crotch)},
-                          {"armpit_left", axes.to_scan(fp.armpit[0])},
-                          {"armpit_right", axes.to_scan(fp.armpit[1])},
-                          {"shoulder_left", axes.to_scan(fp.shoulder[0])},
-                          {"shoulder_right", axes.to_scan(fp.shoulder[1])}};
+    auto add_point = [&](const char* name, const glm::vec3& body_p, const std::string& rule) {
+        out.feature_points.push_back({name, axes.to_scan(body_p)});
+        out.feature_rules.push_back({name, given.feature(name) ? "given" : rule});
+    };
+    add_point("crotch", fp.crotch, fp.crotch_rule);
+    add_point("armpit_left", fp.armpit[0], "torso_widens");
+    add_point("armpit_right", fp.armpit[1], "torso_widens");
+    add_point("shoulder_left", fp.shoulder[0], "top_above_armpit");
+    add_point("shoulder_right", fp.shoulder[1], "top_above_armpit");
+    for (RigDisagreement d : fp.disagreements) {
+        d.other_position = axes.to_scan(d.other_position);
+        out.disagreements.push_back(d);
+    }
     // Joints: detected, then any given joint replaces its detected position.
     const char* names[2][4] = {{"shoulder", "elbow", "wrist", "fingertip"},
                                {"hip", "knee", "ankle", "toe"}};
@@ -179,9 +234,11 @@ bool detect_rig(const ScanGeometry& scan, const Rig& given, Rig* rig,
             }
             chains[limb][side] = limb == 0 ? arm_chain(pts, fp, side) : leg_chain(pts, fp, body);
         }
-    auto add = [&](const std::string& name, const std::string& parent, const glm::vec3& body_p) {
+    auto add = [&](const std::string& name, const std::string& parent, const glm::vec3& body_p,
+                   const char* rule) {
         const RigJoint* g = given.joint(name);
-        out.joints.push_back({name, parent, g ? g->position : axes.to_scan(body_p)});
+        out.joints.push_back(
+            {name, parent, g ? g->position : axes.to_scan(body_p), g ? "given" : rule});
     };
     // Trunk: pelvis between the hips, chest between the shoulders, neck at the shoulder points'
     // height, head top the highest sample above the pelvis.
@@ -191,23 +248,31 @@ bool detect_rig(const ScanGeometry& scan, const Rig& given, Rig* rig,
     for (const glm::vec3& p : body.points)
         if (std::abs(p.x - hips.x) < 0.05f * body.height && p.y > top.y) top = p;
     const float neck_y = 0.5f * (fp.shoulder[0].y + fp.shoulder[1].y);
-    add("pelvis", "", hips);
-    add("chest", "pelvis", glm::vec3(shoulders.x, 0.5f * (shoulders.y + hips.y), shoulders.z));
-    add("neck", "chest", glm::vec3(shoulders.x, neck_y, shoulders.z));
-    add("head", "neck", glm::vec3(shoulders.x, neck_y + 0.4f * (top.y - neck_y), shoulders.z));
-    add("head_top", "head", glm::vec3(shoulders.x, top.y, shoulders.z));
+    add("pelvis", "", hips, "between_hips");
+    add("chest", "pelvis", glm::vec3(shoulders.x, 0.5f * (shoulders.y + hips.y), shoulders.z),
+        "between_hips_and_shoulders");
+    add("neck", "chest", glm::vec3(shoulders.x, neck_y, shoulders.z), "shoulder_points_height");
+    add("head", "neck", glm::vec3(shoulders.x, neck_y + 0.4f * (top.y - neck_y), shoulders.z),
+        "neck_to_top_proportion");
+    add("head_top", "head", glm::vec3(shoulders.x, top.y, shoulders.z), "highest_point");
     for (int limb = 0; limb < 2; ++limb)
         for (int side = 0; side < 2; ++side) {
             const std::string suffix = side == 0 ? "_left" : "_right";
             const Chain& c = chains[limb][side];
-            add(names[limb][0] + suffix, limb == 0 ? "chest" : "pelvis", c.root);
-            add(names[limb][1] + suffix, names[limb][0] + suffix, c.middle);
-            add(names[limb][2] + suffix, names[limb][1] + suffix, c.end);
-            add(names[limb][3] + suffix, names[limb][2] + suffix, c.tip);
+            const char* const* rules = limb == 0 ? kArmRules : kLegRules;
+            add(names[limb][0] + suffix, limb == 0 ? "chest" : "pelvis", c.root, rules[0]);
+            add(names[limb][1] + suffix, names[limb][0] + suffix, c.middle, rules[1]);
+            add(names[limb][2] + suffix, names[limb][1] + suffix, c.end, rules[2]);
+            add(names[limb][3] + suffix, names[limb][2] + suffix, c.tip, rules[3]);
         }
     // Joints the rig file adds beyond these keep their place.
     for (const RigJoint& j : given.joints)
-        if (!out.joint(j.name)) out.joints.push_back(j);
+        if (!out.joint(j.name)) {
+            out.joints.push_back(j);
+            out.joints.back().rule = "given";
+        }
+    for (const char* side : {"_left", "_right"})
+        check_leg(out, side, body.height, &out.disagreements);
     *rig = std::move(out);
     return true;
 }

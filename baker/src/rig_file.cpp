@@ -49,12 +49,31 @@ std::string rig_json(const Rig& rig) {
     for (const auto& [name, p] : rig.feature_points) points[name] = vec_json(p);
     j["feature_points"] = points;
     nlohmann::ordered_json joints = nlohmann::ordered_json::array();
-    for (const RigJoint& joint : rig.joints)
-        joints.push_back({{"name", joint.name},
-                          {"parent", joint.parent.empty() ? nlohmann::ordered_json()
-                                                          : nlohmann::ordered_json(joint.parent)},
-                          {"position", vec_json(joint.position)}});
+    for (const RigJoint& joint : rig.joints) {
+        nlohmann::ordered_json o = {
+            {"name", joint.name},
+            {"parent", joint.parent.empty() ? nlohmann::ordered_json()
+                                            : nlohmann::ordered_json(joint.parent)},
+            {"position", vec_json(joint.position)}};
+        if (!joint.rule.empty()) o["rule"] = joint.rule;
+        joints.push_back(o);
+    }
     j["joints"] = joints;
+    // What detection wrote: how it placed each point, where its rules disagree.
+    if (!rig.feature_rules.empty()) {
+        nlohmann::ordered_json rules = nlohmann::ordered_json::object();
+        for (const auto& [name, rule] : rig.feature_rules) rules[name] = rule;
+        j["feature_point_rules"] = rules;
+        nlohmann::ordered_json disagreements = nlohmann::ordered_json::array();
+        for (const RigDisagreement& d : rig.disagreements)
+            disagreements.push_back({{"name", d.name},
+                                     {"kept", d.kept},
+                                     {"other", d.other},
+                                     {"other_position", vec_json(d.other_position)},
+                                     {"apart", d.apart},
+                                     {"why", d.why}});
+        j["disagreements"] = disagreements;
+    }
     return j.dump(2) + "\n";
 }
 

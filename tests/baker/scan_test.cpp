@@ -1,6 +1,8 @@
 // Scans (paper §3, §4.1): the readers, the rig file, the detected feature points and joints
-// against quaternius_men_casual's own skeleton (mesh and point cloud), synthetic bodies at any
-// scale and up axis, bad input, and the bake of a scan through its built skeleton and skin.
+// against quaternius_men_casual's own skeleton (mesh and point cloud, as modelled and posed with
+// its legs together), synthetic bodies whose thighs are apart, touch or are fused at any scale
+// and up axis, the joints checked against each other, the fixtures against their own skeletons,
+// bad input, and the bake of a scan through its built skeleton and skin.
 #include "sweepskin/baker/scan.h"
 
 #include <cmath>
@@ -14,7 +16,9 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "bind_mesh.h"
 #include "scan_samples.h"
+#include "skeleton.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/baker/retarget.h"
 #include "sweepskin/gltf/load.h"
@@ -145,7 +149,7 @@ TEST(RigFile, RoundTripsAndRejectsMalformedFiles) {
     baker::Rig rig;
     rig.up = glm::vec3(0, 0, 1);
     rig.feature_points = {{"crotch", {0, 0, 1}}, {"armpit_left", {1, 0, 2}}};
-    rig.joints = {{"pelvis", "", {0, 0, 1}}, {"hip_left", "pelvis", {0.5f, 0, 1}}};
+    rig.joints = {{"pelvis", "", {0, 0, 1}, ""}, {"hip_left", "pelvis", {0.5f, 0, 1}, ""}};
     baker::Rig back;
     std::string error;
     ASSERT_TRUE(baker::parse_rig(baker::rig_json(rig), "r.json", &back, &error)) << error;
@@ -165,14 +169,9 @@ TEST(RigFile, RoundTripsAndRejectsMalformedFiles) {
     }
 }
 
-// quaternius' own skeleton at its bind pose: the joints its skin gives.
-std::vector<std::pair<std::string, glm::vec3>> quaternius_joints(float* height) {
-    Scene scene;
-    std::string error;
-    EXPECT_TRUE(gltf::load(kQuaternius, &scene, &error)) << error;
-    ScenePose pose = make_pose(scene);
-    set_bind_pose(scene, pose);
-    update_matrices(scene, pose);
+// quaternius' own limb joints in `pose` (after update_matrices), under the rig's names.
+std::vector<std::pair<std::string, glm::vec3>> quaternius_joints(const Scene& scene,
+                                                                 const ScenePose& pose) {
     const std::pair<const char*, const char*> names[] = {
         {"shoulder", "UpperArm"}, {"elbow", "LowerArm"}, {"wrist", "Hand"},
         {"hip", "UpperLeg"},      {"knee", "LowerLeg"},  {"ankle", "Foot"}};
@@ -183,38 +182,56 @@ std::vector<std::pair<std::string, glm::vec3>> quaternius_joints(float* height) 
             EXPECT_GE(j, 0);
             out.push_back({ours + std::string(side), glm::vec3(pose.models[j][3])});
         }
-    baker::ScanGeometry scan;
-    EXPECT_TRUE(baker::load_scan(kQuaternius, &scan, &error));
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    for (const glm::vec3& p : scan.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    *height = hi.z - lo.z;  // the file is Z-up
     return out;
 }
 
-void expect_quaternius_rig(const baker::ScanGeometry& scan) {
-    float height = 0;
-    const auto truth = quaternius_joints(&height);
-    baker::Rig rig;
+float z_extent(const baker::ScanGeometry& scan) {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const glm::vec3& p : scan.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    return hi.z - lo.z;
+}
+
+// Every detected limb joint within 3 % of `height` of the skeleton's; returns the worst.
+double expect_quaternius_rig(const baker::ScanGeometry& scan,
+                             const std::vector<std::pair<std::string, glm::vec3>>& truth,
+                             float height, baker::Rig* rig) {
     std::vector<std::string> notes;
     std::string error;
-    ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
-    ASSERT_TRUE(rig.up);
-    EXPECT_GT(rig.up->z, 0.99f);
+    EXPECT_TRUE(baker::detect_rig(scan, baker::Rig(), rig, &notes, &error)) << error;
+    if (!rig->up) return INFINITY;
+    EXPECT_GT(rig->up->z, 0.99f);  // the file is Z-up
     for (const char* f :
          {"crotch", "armpit_left", "armpit_right", "shoulder_left", "shoulder_right"})
-        EXPECT_NE(rig.feature(f), nullptr) << f;
+        EXPECT_NE(rig->feature(f), nullptr) << f;
     // The character's left is +X (its Hand.L).
-    EXPECT_GT(rig.feature("armpit_left")->x, 0.0f);
+    EXPECT_GT(rig->feature("armpit_left")->x, 0.0f);
     double worst = 0;
     for (const auto& [name, position] : truth) {
-        const baker::RigJoint* j = rig.joint(name);
-        ASSERT_NE(j, nullptr) << name;
+        const baker::RigJoint* j = rig->joint(name);
+        if (!j) {
+            ADD_FAILURE() << name;
+            continue;
+        }
         const double e = glm::distance(j->position, position) / height;
         EXPECT_LT(e, 0.03) << name;
         worst = std::max(worst, e);
     }
     std::printf("%s: %zu points, worst joint %.2f %% of the height off the skeleton\n",
                 scan.source.c_str(), scan.positions.size(), 100 * worst);
+    return worst;
+}
+
+void expect_quaternius_rig(const baker::ScanGeometry& scan) {
+    Scene scene;
+    std::string error;
+    ASSERT_TRUE(gltf::load(kQuaternius, &scene, &error)) << error;
+    ScenePose pose = make_pose(scene);
+    set_bind_pose(scene, pose);
+    update_matrices(scene, pose);
+    baker::ScanGeometry mesh;
+    ASSERT_TRUE(baker::load_scan(kQuaternius, &mesh, &error)) << error;
+    baker::Rig rig;
+    expect_quaternius_rig(scan, quaternius_joints(scene, pose), z_extent(mesh), &rig);
 }
 
 TEST(ScanRig, QuaterniusMeshJointsAreWithin3PercentOfItsSkeleton) {
@@ -228,13 +245,55 @@ TEST(ScanRig, QuaterniusPointCloudJointsAreWithin3PercentOfItsSkeleton) {
     baker::ScanGeometry mesh;
     std::string error;
     ASSERT_TRUE(baker::load_scan(kQuaternius, &mesh, &error)) << error;
-    // Scans of 10^5 points and more (denser than the gap between quaternius' thighs).
-    for (size_t count : {100000u, 300000u}) expect_quaternius_rig(point_cloud(mesh, count));
+    // Sparse enough for the slices' cells to bridge the gap between quaternius' thighs (3 10^4
+    // points), and dense.
+    for (size_t count : {30000u, 100000u, 300000u, 1000000u})
+        expect_quaternius_rig(point_cloud(mesh, count));
 }
 
+// quaternius posed by the runtime with its legs together (hips turned 9 degrees inwards, knees
+// back out: the thighs touch from 24 % of the height up, the knees at 28 %), written out as a
+// mesh and 10^5- and 10^6-point clouds in PLY files and read back as scans: every joint within
+// 3 % of the posed skeleton, the crotch at the pelvis where the legs, followed up, merge at the
+// knees.
+TEST_F(ScanFiles, QuaterniusWithItsLegsTogetherIsWithin3PercentOfItsPosedSkeleton) {
+    Scene scene;
+    std::string error;
+    ASSERT_TRUE(gltf::load(kQuaternius, &scene, &error)) << error;
+    ScenePose pose;
+    const baker::ScanGeometry posed = testing::quaternius_with_legs_together(scene, 9.0f, &pose);
+    const auto truth = quaternius_joints(scene, pose);
+    const float height = z_extent(posed);
+    for (const auto& [name, scan] :
+         {std::pair{"legs_together.ply", posed},
+          std::pair{"legs_together_cloud.ply", point_cloud(posed, 100000)},
+          std::pair{"legs_together_dense_cloud.ply", point_cloud(posed, 1000000)}}) {
+        baker::ScanGeometry back;
+        ASSERT_TRUE(testing::write_ply((dir_ / name).string(), scan));
+        ASSERT_TRUE(baker::load_scan((dir_ / name).string(), &back, &error)) << error;
+        EXPECT_EQ(back.positions.size(), scan.positions.size());
+        EXPECT_EQ(back.faces.size(), scan.faces.size());
+        baker::Rig rig;
+        expect_quaternius_rig(back, truth, height, &rig);
+        ASSERT_EQ(rig.feature_rules[0].first, "crotch");
+        EXPECT_EQ(rig.feature_rules[0].second, "pelvis_sections");
+        ASSERT_FALSE(rig.disagreements.empty());
+        EXPECT_EQ(rig.disagreements[0].name, "crotch");
+        EXPECT_EQ(rig.disagreements[0].other, "legs_merge");
+        EXPECT_GT(rig.disagreements[0].apart, 0.2f);  // the legs merge at the knees
+    }
+}
+
+// How the synthetic body's thighs meet below the torso: apart (their tops nearly touch), touching
+// each other down to the knees (turned inwards, the shins back out), or fused into one round
+// section down to the knees with no seam between them (a long skirt).
+enum class Thighs { apart, touching, fused };
+
 // A T-posed body of open cylinders and boxes, y up, the character's left at +x, facing +z,
-// height about 1.75; `place` maps it into the scan's coordinates.
-baker::ScanGeometry synthetic_body(const std::function<glm::vec3(glm::vec3)>& place) {
+// height about 1.75, the crotch where the torso ends (y 0.85); `place` maps it into the scan's
+// coordinates.
+baker::ScanGeometry synthetic_body(const std::function<glm::vec3(glm::vec3)>& place,
+                                   Thighs thighs = Thighs::apart) {
     baker::ScanGeometry s;
     s.source = "synthetic";
     auto tube = [&](glm::vec3 a, glm::vec3 b, float r0, float r1) {
@@ -261,8 +320,15 @@ baker::ScanGeometry synthetic_body(const std::function<glm::vec3(glm::vec3)>& pl
     };
     tube({0, 0.85f, 0}, {0, 1.5f, 0}, 0.16f, 0.17f);  // torso
     tube({0, 1.5f, 0}, {0, 1.75f, 0}, 0.1f, 0.1f);    // head
+    if (thighs == Thighs::fused) tube({0, 0.9f, 0}, {0, 0.5f, 0}, 0.17f, 0.13f);
     for (float side : {1.0f, -1.0f}) {
-        tube({side * 0.09f, 0.9f, 0}, {side * 0.09f, 0.06f, 0}, 0.08f, 0.05f);           // leg
+        if (thighs == Thighs::apart) {
+            tube({side * 0.09f, 0.9f, 0}, {side * 0.09f, 0.06f, 0}, 0.08f, 0.05f);  // leg
+        } else {
+            if (thighs == Thighs::touching)  // overlapping the other by 1 cm
+                tube({side * 0.085f, 0.9f, 0}, {side * 0.065f, 0.5f, 0}, 0.09f, 0.07f);
+            tube({side * 0.065f, 0.55f, 0}, {side * 0.09f, 0.06f, 0}, 0.06f, 0.045f);  // shin
+        }
         tube({side * 0.09f, 0.03f, -0.05f}, {side * 0.09f, 0.03f, 0.2f}, 0.04f, 0.04f);  // foot
         tube({side * 0.12f, 1.4f, 0}, {side * 0.72f, 1.4f, 0}, 0.055f, 0.035f);          // arm
         tube({side * 0.72f, 1.4f, 0}, {side * 0.9f, 1.4f, 0}, 0.05f, 0.05f);             // hand
@@ -270,41 +336,71 @@ baker::ScanGeometry synthetic_body(const std::function<glm::vec3(glm::vec3)>& pl
     return s;
 }
 
-TEST(ScanRig, SyntheticBodyAtAnyScaleAndUpAxis) {
-    const std::function<glm::vec3(glm::vec3)> placements[] = {
-        [](glm::vec3 p) { return p; },
-        [](glm::vec3 p) { return 1000.0f * glm::vec3(p.x, -p.z, p.y); },  // Z-up, millimetres
-        [](glm::vec3 p) { return glm::vec3(-p.z, p.x, -p.y) * 0.01f; },   // -Z up, tiny
-        [](glm::vec3 p) {  // turned 30 degrees about its up axis, off the coordinate axes
-            return glm::angleAxis(0.5236f, glm::vec3(0, 1, 0)) * p + glm::vec3(3, -1, 2);
-        },
-    };
-    for (const auto& place : placements) {
-        const baker::ScanGeometry scan = synthetic_body(place);
-        baker::Rig rig;
-        std::vector<std::string> notes;
-        std::string error;
-        ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
-        const float scale = glm::length(place(glm::vec3(1, 0, 0)) - place(glm::vec3(0)));
-        EXPECT_LT(glm::distance(*rig.up, glm::normalize(place(glm::vec3(0, 1, 0)) - place({}))),
-                  1e-5f);
-        const std::pair<const char*, glm::vec3> expected[] = {{"shoulder_left", {0.16f, 1.4f, 0}},
-                                                              {"wrist_right", {-0.72f, 1.4f, 0}},
-                                                              {"hip_left", {0.09f, 0.94f, 0}},
-                                                              {"ankle_right", {-0.09f, 0.04f, 0}},
-                                                              {"knee_left", {0.09f, 0.5f, 0}}};
-        for (const auto& [name, body] : expected) {
-            ASSERT_NE(rig.joint(name), nullptr) << name;
-            EXPECT_LT(glm::distance(rig.joint(name)->position, place(body)), 0.06f * 1.75f * scale)
-                << name;
+const std::function<glm::vec3(glm::vec3)> kPlacements[] = {
+    [](glm::vec3 p) { return p; },
+    [](glm::vec3 p) { return 1000.0f * glm::vec3(p.x, -p.z, p.y); },  // Z-up, millimetres
+    [](glm::vec3 p) { return glm::vec3(-p.z, p.x, -p.y) * 0.01f; },   // -Z up, tiny
+    [](glm::vec3 p) {  // turned 30 degrees about its up axis, off the coordinate axes
+        return glm::angleAxis(0.5236f, glm::vec3(0, 1, 0)) * p + glm::vec3(3, -1, 2);
+    },
+};
+
+// The synthetic body's joints detected within 3 % of its height at every placement, as a mesh
+// and as a 10^5-point cloud, the crotch placed by `crotch_rule`; prints the worst joint.
+void expect_synthetic_rig(Thighs thighs, const char* crotch_rule) {
+    const float knee_x = thighs == Thighs::apart ? 0.09f : 0.065f;
+    const std::pair<const char*, glm::vec3> expected[] = {
+        {"shoulder_left", {0.16f, 1.4f, 0}}, {"wrist_right", {-0.72f, 1.4f, 0}},
+        {"hip_left", {0.09f, 0.94f, 0}},     {"hip_right", {-0.09f, 0.94f, 0}},
+        {"knee_left", {knee_x, 0.5f, 0}},    {"ankle_right", {-0.09f, 0.04f, 0}}};
+    double worst = 0;
+    for (const auto& place : kPlacements)
+        for (bool cloud : {false, true}) {
+            const baker::ScanGeometry mesh = synthetic_body(place, thighs);
+            const baker::ScanGeometry scan = cloud ? point_cloud(mesh, 100000) : mesh;
+            baker::Rig rig;
+            std::vector<std::string> notes;
+            std::string error;
+            ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+            const float scale = glm::length(place(glm::vec3(1, 0, 0)) - place(glm::vec3(0)));
+            EXPECT_LT(glm::distance(*rig.up, glm::normalize(place(glm::vec3(0, 1, 0)) - place({}))),
+                      1e-5f);
+            EXPECT_EQ(rig.feature_rules[0].second, crotch_rule) << (cloud ? "cloud" : "mesh");
+            for (const auto& [name, body] : expected) {
+                ASSERT_NE(rig.joint(name), nullptr) << name;
+                const double e =
+                    glm::distance(rig.joint(name)->position, place(body)) / (1.75f * scale);
+                EXPECT_LT(e, 0.03) << name << (cloud ? " (cloud)" : " (mesh)");
+                worst = std::max(worst, e);
+            }
         }
-    }
+    std::printf("synthetic body, %s thighs: worst joint %.2f %% of the height off\n",
+                thighs == Thighs::apart      ? "apart"
+                : thighs == Thighs::touching ? "touching"
+                                             : "fused",
+                100 * worst);
+}
+
+TEST(ScanRig, SyntheticBodyAtAnyScaleAndUpAxis) {
+    // The legs merge a little below the torso (the gap between the thighs' tops is narrower than
+    // a slice's cells); the crotch is where the pelvis' section begins.
+    expect_synthetic_rig(Thighs::apart, "pelvis_sections");
+}
+
+TEST(ScanRig, SyntheticBodyWithTouchingThighsAtAnyScaleAndUpAxis) {
+    expect_synthetic_rig(Thighs::touching, "pelvis_sections");
+}
+
+TEST(ScanRig, SyntheticBodyWithFusedThighsTakesTheCrotchFromTheArmpits) {
+    // No seam tells the thighs from the pelvis: the legs merge at the knees, below half the
+    // armpits' height, and a standing human's proportions place the crotch.
+    expect_synthetic_rig(Thighs::fused, "armpit_proportions");
 }
 
 TEST(ScanRig, GivenPointsAndJointsWinOverDetection) {
     const baker::ScanGeometry scan = synthetic_body([](glm::vec3 p) { return p; });
     baker::Rig given;
-    given.joints = {{"elbow_left", "", {0.4f, 1.41f, 0.01f}}};
+    given.joints = {{"elbow_left", "", {0.4f, 1.41f, 0.01f}, ""}};
     given.feature_points = {{"crotch", {0, 0.8f, 0}}};
     baker::Rig rig;
     std::vector<std::string> notes;
@@ -312,7 +408,37 @@ TEST(ScanRig, GivenPointsAndJointsWinOverDetection) {
     ASSERT_TRUE(baker::detect_rig(scan, given, &rig, &notes, &error)) << error;
     EXPECT_EQ(rig.joint("elbow_left")->position, glm::vec3(0.4f, 1.41f, 0.01f));
     EXPECT_EQ(rig.joint("elbow_left")->parent, "shoulder_left");
+    EXPECT_EQ(rig.joint("elbow_left")->rule, "given");
+    EXPECT_EQ(rig.joint("elbow_right")->rule, "narrowest_near_halfway");
     EXPECT_EQ(*rig.feature("crotch"), glm::vec3(0, 0.8f, 0));
+    EXPECT_EQ(rig.feature_rules[0], (std::pair<std::string, std::string>{"crotch", "given"}));
+    EXPECT_EQ(rig.feature_rules[1].second, "torso_widens");
+}
+
+// The rig is checked against itself: a crotch or knee given where a human's proportions put
+// neither is kept, and the disagreement says where the proportions would.
+TEST(ScanRig, JointsAreCheckedAgainstEachOther) {
+    const baker::ScanGeometry scan = synthetic_body([](glm::vec3 p) { return p; });
+    baker::Rig given;
+    given.feature_points = {{"crotch", {0, 0.6f, 0}}};
+    given.joints = {{"knee_left", "", {0.09f, 0.15f, 0}, ""}};
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    std::string error;
+    ASSERT_TRUE(baker::detect_rig(scan, given, &rig, &notes, &error)) << error;
+    ASSERT_EQ(rig.disagreements.size(), 2u);
+    const baker::RigDisagreement& crotch = rig.disagreements[0];
+    EXPECT_EQ(crotch.name, "crotch");
+    EXPECT_EQ(crotch.kept, "given");
+    EXPECT_EQ(crotch.other, "armpit_proportions");
+    EXPECT_NEAR(crotch.other_position.y, 0.85f, 0.03f * 1.75f);  // where the torso ends
+    EXPECT_NEAR(crotch.apart, 0.25f / 1.75f, 0.03f);
+    const baker::RigDisagreement& knee = rig.disagreements[1];
+    EXPECT_EQ(knee.name, "knee_left");
+    EXPECT_EQ(knee.kept, "given");
+    EXPECT_EQ(knee.other, "hip_knee_ankle_ratio");
+    EXPECT_NE(knee.why.find("hip-knee : knee-ankle is"), std::string::npos) << knee.why;
+    EXPECT_EQ(rig.joint("knee_left")->position, glm::vec3(0.09f, 0.15f, 0));
 }
 
 TEST(ScanRig, ShapesWithoutLimbsAreOneSentence) {
@@ -477,6 +603,43 @@ TEST_P(UnseenScan, BakesFourLimbs) {
     SweepAsset asset;
     Scene scene;
     bake_scan(scan, &asset, &scene);
+}
+
+// Against the file's own skeleton, its joints as the bake picks them for each limb: their
+// conventions differ (CesiumMan's hips sit at the crotch, mannequiny's ankles high in the foot,
+// RobotExpressive's forearms are twice its upper arms), so 10 % of the height bounds them all.
+TEST_P(UnseenScan, DetectedJointsAreWithin10PercentOfItsSkeleton) {
+    const std::string path = std::string(SWEEPSKIN_TEST_DATA) + "/" + GetParam();
+    Scene scene;
+    baker::ScanGeometry scan;
+    std::string error;
+    ASSERT_TRUE(gltf::load(path, &scene, &error)) << error;
+    ASSERT_TRUE(baker::load_scan(path, &scan, &error)) << error;
+    const baker::BindMesh mesh = baker::make_bind_mesh(scene, baker::BindSkeleton::each_skin);
+    std::vector<char> is_joint(scene.skeleton.names.size(), 0);
+    for (const Skin& skin : scene.skins)
+        for (int32_t j : skin.joints) is_joint[size_t(j)] = 1;
+    const baker::LimbSearch search = baker::find_limbs(scene.skeleton, mesh, is_joint);
+    ASSERT_EQ(search.limbs.size(), 4u);
+    baker::Rig rig;
+    std::vector<std::string> notes;
+    ASSERT_TRUE(baker::detect_rig(scan, baker::Rig(), &rig, &notes, &error)) << error;
+    float lo = INFINITY, hi = -INFINITY;
+    for (const glm::vec3& p : scan.positions)
+        lo = std::min(lo, glm::dot(p, *rig.up)), hi = std::max(hi, glm::dot(p, *rig.up));
+    const char* names[2][3] = {{"shoulder", "elbow", "wrist"}, {"hip", "knee", "ankle"}};
+    double worst = 0;
+    for (const baker::LimbChain& limb : search.limbs)
+        for (int k = 0; k < 3; ++k) {
+            const std::string name = names[limb.kind == LimbKind::arm ? 0 : 1][k] +
+                                     std::string(limb.side == Side::left ? "_left" : "_right");
+            const glm::vec3 truth(mesh.bind_models[size_t(limb.joints[k])][3]);
+            worst = std::max(
+                worst, double(glm::distance(rig.joint(name)->position, truth)) / double(hi - lo));
+        }
+    EXPECT_LT(worst, 0.1);
+    std::printf("%s: worst joint %.2f %% of the height off the skeleton\n", GetParam(),
+                100 * worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, UnseenScan,

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 namespace sweepskin::testing {
 
@@ -38,12 +39,62 @@ baker::ScanGeometry point_cloud(const baker::ScanGeometry& mesh, size_t count) {
     return cloud;
 }
 
-bool write_ply(const std::string& path, const baker::ScanGeometry& cloud) {
+baker::ScanGeometry posed_scan(const Scene& scene, const ScenePose& pose) {
+    baker::ScanGeometry scan;
+    scan.source = scene.source + " (posed)";
+    std::vector<glm::vec3> scratch_positions, scratch_normals;
+    for (size_t i = 0; i < scene.instances.size(); ++i)
+        for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
+            const Primitive& prim = scene.meshes[scene.instances[i].mesh].primitives[p];
+            const size_t first = scan.positions.size(), n = prim.positions.size();
+            scan.positions.resize(first + n), scan.normals.resize(first + n);
+            scratch_positions.resize(n), scratch_normals.resize(n);
+            deform_primitive(scene, pose, i, p, scratch_positions, scratch_normals,
+                             {&scan.positions[first].x}, {&scan.normals[first].x});
+            for (size_t t = 0; t + 2 < prim.indices.size(); t += 3)
+                scan.faces.push_back({uint32_t(first + prim.indices[t]),
+                                      uint32_t(first + prim.indices[t + 1]),
+                                      uint32_t(first + prim.indices[t + 2])});
+        }
+    return scan;
+}
+
+baker::ScanGeometry quaternius_with_legs_together(const Scene& quaternius, float hip_degrees,
+                                                  ScenePose* pose) {
+    *pose = make_pose(quaternius);
+    set_bind_pose_per_skin(quaternius, *pose);
+    update_matrices(quaternius, *pose);
+    // A turn about the model's axis (quaternius faces -Y, its left is +X, so +Y turns the left leg
+    // inwards) put into the joint's local frame.
+    auto turn = [&](const std::string& joint, float sign, float degrees) {
+        const int32_t j = quaternius.skeleton.find(joint);
+        const glm::quat model = glm::normalize(glm::quat_cast(glm::mat3(pose->models[j])));
+        const glm::quat about = glm::angleAxis(glm::radians(degrees), glm::vec3(0, sign, 0));
+        Transform& local = pose->locals[j];
+        local.rotation = glm::normalize(local.rotation * glm::inverse(model) * about * model);
+        update_matrices(quaternius, *pose);
+    };
+    for (const auto& [side, sign] : {std::pair{".L", 1.0f}, std::pair{".R", -1.0f}}) {
+        turn(std::string("UpperLeg") + side, sign, hip_degrees);
+        turn(std::string("LowerLeg") + side, sign, -2.0f * hip_degrees);
+    }
+    return posed_scan(quaternius, *pose);
+}
+
+bool write_ply(const std::string& path, const baker::ScanGeometry& scan) {
     std::ofstream out(path, std::ios::binary);
-    out << "ply\nformat binary_little_endian 1.0\nelement vertex " << cloud.positions.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-    out.write(reinterpret_cast<const char*>(cloud.positions.data()),
-              std::streamsize(cloud.positions.size() * sizeof(glm::vec3)));
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex " << scan.positions.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (!scan.faces.empty())
+        out << "element face " << scan.faces.size()
+            << "\nproperty list uchar uint vertex_indices\n";
+    out << "end_header\n";
+    out.write(reinterpret_cast<const char*>(scan.positions.data()),
+              std::streamsize(scan.positions.size() * sizeof(glm::vec3)));
+    for (const auto& f : scan.faces) {
+        out.put(char(3));
+        out.write(reinterpret_cast<const char*>(f.data()), std::streamsize(sizeof(f)));
+    }
     return bool(out);
 }
 

@@ -41,7 +41,8 @@ add_dependencies(render_test sweepskin)
 
 # sweepskin rig and bake on scans (meshes, point clouds, rig files).
 sweepskin_add_test(scan_command_test scan_command_test.cpp)
-target_link_libraries(scan_command_test PRIVATE sweepskin_scan_support nlohmann_json::nlohmann_json)
+target_link_libraries(scan_command_test PRIVATE sweepskin_scan_support sweepskin::gltf
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(scan_command_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")

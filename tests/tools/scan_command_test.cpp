@@ -9,6 +9,7 @@
 
 #include "process.h"
 #include "scan_samples.h"
+#include "sweepskin/gltf/load.h"
 
 namespace {
 
@@ -61,11 +62,72 @@ TEST_F(ScanCommand, RigFileHasTheDocumentedSchema) {
         names.push_back(j["name"]);
         EXPECT_EQ(j["position"].size(), 3u);
         EXPECT_TRUE(j["parent"].is_null() || j["parent"].is_string());
+        EXPECT_TRUE(j["rule"].is_string()) << j["name"];
     }
     for (const char* side : {"_left", "_right"})
         for (const char* joint : {"shoulder", "elbow", "wrist", "hip", "knee", "ankle"})
             EXPECT_NE(std::find(names.begin(), names.end(), std::string(joint) + side), names.end())
                 << joint << side;
+    for (const auto& [name, point] : rig["feature_points"].items())
+        EXPECT_TRUE(rig["feature_point_rules"][name].is_string()) << name;
+    ASSERT_TRUE(rig["disagreements"].is_array());
+    for (const auto& d : rig["disagreements"]) {
+        for (const char* key : {"name", "kept", "other", "why"}) EXPECT_TRUE(d[key].is_string());
+        EXPECT_EQ(d["other_position"].size(), 3u);
+        EXPECT_GT(d["apart"].get<double>(), 0.0);
+    }
+}
+
+// Thighs that touch down to the knees (quaternius posed by the runtime with its legs together,
+// written as a PLY mesh): `rig` says which rule placed each point and joint, in the file and on
+// the terminal, and that the legs, followed up, merge far below the crotch the pelvis gives.
+TEST_F(ScanCommand, RigSaysWhichRulePlacedEachJointAndWhereRulesDisagree) {
+    sweepskin::Scene scene;
+    std::string error;
+    ASSERT_TRUE(sweepskin::gltf::load(kQuaternius, &scene, &error)) << error;
+    sweepskin::ScenePose pose;
+    ASSERT_TRUE(sweepskin::testing::write_ply(
+        path("together.ply"),
+        sweepskin::testing::quaternius_with_legs_together(scene, 9.0f, &pose)));
+    std::string log;
+    ASSERT_EQ(
+        sweepskin("rig " + shell_word(path("together.ply")) + " -o " + shell_word(path("rig.json")),
+                  &log),
+        0)
+        << log;
+    const nlohmann::json rig = read_json(path("rig.json"));
+    EXPECT_EQ(rig["feature_point_rules"]["crotch"], "pelvis_sections");
+    EXPECT_EQ(rig["feature_point_rules"]["armpit_left"], "torso_widens");
+    for (const auto& j : rig["joints"])
+        if (j["name"] == "hip_left" || j["name"] == "knee_right") {
+            EXPECT_EQ(j["rule"], j["name"] == "hip_left" ? "thigh_axis_torso_proportion"
+                                                         : "hip_ankle_proportion");
+        }
+    ASSERT_EQ(rig["disagreements"].size(), 1u);
+    const nlohmann::json& d = rig["disagreements"][0];
+    EXPECT_EQ(d["name"], "crotch");
+    EXPECT_EQ(d["kept"], "pelvis_sections");
+    EXPECT_EQ(d["other"], "legs_merge");
+    EXPECT_GT(d["apart"].get<double>(), 0.2);
+    EXPECT_NE(log.find("feature points by rule: pelvis_sections: crotch; torso_widens: "
+                       "armpit_left, armpit_right"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(log.find("hip_ankle_proportion: knee_left, knee_right"), std::string::npos) << log;
+    EXPECT_NE(log.find("disagreement on crotch: kept pelvis_sections; legs_merge puts it "),
+              std::string::npos)
+        << log;
+    // The legs bake from the crotch down: thighs and all, not the shins alone.
+    ok("bake " + shell_word(path("together.ply")) + " -o " + shell_word(path("t.sweep")) +
+       " --report " + shell_word(path("report.json")));
+    const nlohmann::json report = read_json(path("report.json"));
+    for (const auto& l : report["limbs"]) {
+        EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
+        EXPECT_LT(l["error_lattice_only"]["max_relative"].get<double>(), 0.005) << l["name"];
+        if (l["name"].get<std::string>().rfind("leg", 0) == 0) {
+            EXPECT_GT(l["length"].get<double>(), 0.4 * report["height"].get<double>());
+        }
+    }
 }
 
 TEST_F(ScanCommand, CorrectedRigBakesAndPoses) {

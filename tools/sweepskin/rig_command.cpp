@@ -1,6 +1,11 @@
 // `sweepskin rig`: the feature points and joints detected on a scan (paper §4.1) as a rig file
-// to correct by hand and give back to `sweepskin bake --rig`.
+// to correct by hand and give back to `sweepskin bake --rig`; the file and the terminal say which
+// rule placed each and where rules disagree.
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "output_file.h"
@@ -13,6 +18,22 @@ struct RigArgs {
     std::string input, rig, output;
 };
 
+// "rule: name, name; rule: name" for (name, rule) pairs, rules in their first appearance's order.
+std::string by_rule(const std::vector<std::pair<std::string, std::string>>& placed) {
+    std::vector<std::pair<std::string, std::string>> groups;  // rule, names
+    for (const auto& [name, rule] : placed) {
+        auto g = std::find_if(groups.begin(), groups.end(),
+                              [&, &rule = rule](const auto& x) { return x.first == rule; });
+        if (g == groups.end())
+            groups.push_back({rule, name});
+        else
+            g->second += ", " + name;
+    }
+    std::string out;
+    for (const auto& [rule, names] : groups) out += (out.empty() ? "" : "; ") + rule + ": " + names;
+    return out;
+}
+
 void run_rig(const RigArgs& args) {
     const ScanRig scan = load_scan_rig(args.input, args.rig);
     std::string error;
@@ -22,6 +43,14 @@ void run_rig(const RigArgs& args) {
                 scan.rig.feature_points.size(), scan.rig.joints.size(),
                 scan.geometry.positions.size(),
                 scan.geometry.faces.empty() ? "points" : "vertices");
+    std::vector<std::pair<std::string, std::string>> joints;
+    for (const baker::RigJoint& j : scan.rig.joints) joints.push_back({j.name, j.rule});
+    std::printf("feature points by rule: %s\njoints by rule: %s\n",
+                by_rule(scan.rig.feature_rules).c_str(), by_rule(joints).c_str());
+    for (const baker::RigDisagreement& d : scan.rig.disagreements)
+        std::printf("disagreement on %s: kept %s; %s puts it %.1f %% of the height away (%s)\n",
+                    d.name.c_str(), d.kept.c_str(), d.other.c_str(), 100.0 * d.apart,
+                    d.why.c_str());
 }
 
 }  // namespace

@@ -34,23 +34,39 @@ bool load_scan(const std::string& path, ScanGeometry* scan, std::string* error);
 struct RigJoint {
     std::string name, parent;  // parent empty for the root
     glm::vec3 position{0.0f};
+    std::string rule;  // what placed it (detect_rig; README "Detection"), "given", or empty
+};
+// A detection rule, or a check of the joints against each other, that puts a feature point or
+// joint elsewhere than the rule kept: more than 3 % of the height away, or where the joints
+// would break a human's proportions.
+struct RigDisagreement {
+    std::string name;         // the feature point of that name, else the joint
+    std::string kept, other;  // rule names (README: "Detection")
+    glm::vec3 other_position{0.0f};
+    float apart = 0.0f;  // distance between the two, as a fraction of the body's height
+    std::string why;     // why `kept` won, or what the check found
 };
 struct Rig {
     std::string units = "file";
     std::optional<glm::vec3> up;                                    // unit
     std::vector<std::pair<std::string, glm::vec3>> feature_points;  // crotch, armpit_left, ...
     std::vector<RigJoint> joints;                                   // parents first
-    const glm::vec3* feature(const std::string& name) const;        // null when absent
-    const RigJoint* joint(const std::string& name) const;           // null when absent
+    // Written by detect_rig, never read back: the rule that placed each feature point ("given"
+    // for what the rig file held) and where rules disagree.
+    std::vector<std::pair<std::string, std::string>> feature_rules;
+    std::vector<RigDisagreement> disagreements;
+    const glm::vec3* feature(const std::string& name) const;  // null when absent
+    const RigJoint* joint(const std::string& name) const;     // null when absent
 };
 
 std::string rig_json(const Rig& rig);
 // Any key may be left out (the detection fills it in). False with one sentence naming `name`.
 bool parse_rig(const std::string& text, const std::string& name, Rig* rig, std::string* error);
 
-// Detects the up axis (unless given), the §4.1 feature points and the limb joints. Whatever
-// `given` holds wins over detection and steers it (a given up axis or crotch changes what is
-// found after it). False with one sentence when no two legs and two arms are found.
+// Detects the up axis (unless given), the §4.1 feature points and the limb joints, saying which
+// rule placed each and where rules disagree. Whatever `given` holds wins over detection and
+// steers it (a given up axis or crotch changes what is found after it). False with one sentence
+// when no two legs and two arms are found.
 bool detect_rig(const ScanGeometry& scan, const Rig& given, Rig* rig,
                 std::vector<std::string>* notes, std::string* error);
 
