@@ -207,9 +207,9 @@ bool legs_merge(const BodySamples& body, const Slices& slices, SliceGrid& grid, 
 
 // Thighs that touch merge into one blob below the crotch (down to the knees when the legs are
 // closed), but their section stays two lobes: front to back, the body is thinner at the seam
-// between them than through either thigh. Up from where the legs merged, the crotch is the first
-// slice (of two running) whose section is one lobe: the pelvis, as deep at the seam as through
-// its sides.
+// between them than through either thigh. Up from where the legs merged, the first slice (of two
+// running) whose section is one lobe is the pelvis, as deep at the seam as through its sides; the
+// crotch lies in the saddle below it, halfway down to the last slice that is clearly two.
 glm::vec3 pelvis_crotch(const BodySamples& body, const Slices& slices, SliceGrid& grid,
                         const LegsMeet& meet) {
     const float seam = meet.crotch.x;
@@ -219,6 +219,7 @@ glm::vec3 pelvis_crotch(const BodySamples& body, const Slices& slices, SliceGrid
     Blob section = meet.merged;
     int one_lobe_run = 0;
     glm::vec3 crotch = meet.crotch;
+    float two_lobes_y = meet.crotch.y - body.cell;  // the last slice clearly two lobes
     for (size_t k = meet.slice;
          k < slices.points.size() && slices.y_of(k) < body.min.y + 0.8f * body.height; ++k) {
         const std::vector<Blob> blobs = grid.label(slices.points[k]);
@@ -244,12 +245,20 @@ glm::vec3 pelvis_crotch(const BodySamples& body, const Slices& slices, SliceGrid
                 side = std::max(side, depth);
         }
         // Thinner at the seam than through the thinner thigh (by 5 %, the noise of a cloud's
-        // extents): still two.
-        if (at_seam < 0.95f * std::min(thigh[0], thigh[1])) {
+        // extents): still two; by a quarter, clearly two.
+        const float thinner = std::min(thigh[0], thigh[1]);
+        if (at_seam < 0.75f * thinner) two_lobes_y = slices.y_of(k);
+        if (at_seam < 0.95f * thinner) {
             one_lobe_run = 0;
             continue;
         }
-        if (++one_lobe_run == 1) crotch = {seam, slices.y_of(k), section.center().y};
+        // The seam fills where the thighs' surfaces join, a saddle up to 2 % of the height tall
+        // (thighs pressed together stay a little under one lobe far below it): the crotch is its
+        // middle.
+        const float y = slices.y_of(k);
+        if (++one_lobe_run == 1)
+            crotch = {seam, 0.5f * (std::max(two_lobes_y, y - 0.02f * body.height) + y),
+                      section.center().y};
         if (one_lobe_run == 2) return crotch;
     }
     return meet.crotch;
