@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Reproduces the README's scan results: the detected joints against quaternius_men_casual's own
-# skeleton (mesh and point clouds), bakes of scans never tuned on, the time of 10^5- and
-# 10^6-point clouds, and the pictures in docs/images (scan_*.png): the built skeletons, and the
+# Reproduces the README's scan results: the detected joints against the files' own skeletons
+# (quaternius_men_casual's mesh and point clouds, as modelled and posed with its legs together;
+# synthetic bodies), bakes of scans never tuned on and of quaternius with its legs together, the
+# time of 10^5- and 10^6-point clouds, and the pictures in docs/images (scan_*.png): the built skeletons, and the
 # scans in many poses, playing mannequiny's walk and run retargeted, drawn by `sweepskin render`.
 # Needs a build (scripts/setup.sh) with an OpenGL 4.3 context (Mesa's llvmpipe will do).
 set -euo pipefail
@@ -11,13 +12,27 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 walk=tests/data/mannequiny.glb
 
-echo "== detected joints against quaternius' skeleton"
-build/tests/baker/baker_tests --gtest_filter='ScanRig.Quaternius*' | grep 'worst joint'
+echo "== detected joints against the files' own skeletons (quaternius as modelled and with its legs together), synthetic bodies"
+build/tests/baker/baker_tests --gtest_filter='ScanRig.*:ScanFiles.Quaternius*:*UnseenScan.*' |
+  grep 'worst joint'
 
 echo "== scans (skins ignored): quaternius, and characters the detection was not tuned on"
 for f in quaternius_men_casual RobotExpressive mannequiny CesiumMan; do
   echo "-- $f.glb --scan"
   "$tool" bake --scan "tests/data/$f.glb" --clips-from "$walk" -o "$out/$f.sweep" 2>/dev/null
+done
+
+echo "== quaternius with its legs together: hips turned 9 degrees inwards about the forward axis"
+echo "   (the local axes below), knees back out by 18, as the scan tests pose it"
+"$tool" pose tests/data/quaternius_men_casual.glb --bind \
+  --rotate UpperLeg.L=0.9952,-0.0978,0,9 --rotate UpperLeg.R=0.9952,0.0978,0,9 \
+  --rotate LowerLeg.L=0,0.0495,0.9988,-18 --rotate LowerLeg.R=0,0.0495,0.9988,18 \
+  -o "$out/together.glb"
+"$tool" rig "$out/together.glb" -o "$out/together.json" | grep -v '^joints by rule'
+build/tests/sample_cloud "$out/together.glb" 1000000 "$out/together1000000.ply"
+for f in together.glb together1000000.ply; do
+  echo "-- $f"
+  "$tool" bake --scan "$out/$f" -o "$out/together.sweep" 2>/dev/null
 done
 
 echo "== point clouds sampled from quaternius"
