@@ -2,22 +2,33 @@
 include(GoogleTest)
 set(SWEEPSKIN_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# sweepskin_add_test(NAME SOURCE... [FIXTURES_REQUIRED FIXTURE...]): the fixtures are CTest tests
+# sweepskin_add_test(NAME SOURCE... [FIXTURES_REQUIRED FIXTURE...] [ENVIRONMENT VAR=VALUE...]): the fixtures are CTest tests
 # that make what the test reads (FIXTURES_SETUP).
 function(sweepskin_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "FIXTURES_REQUIRED")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "FIXTURES_REQUIRED;ENVIRONMENT")
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE SWEEPSKIN_TEST_DATA="${SWEEPSKIN_TEST_DATA}"
     SWEEPSKIN_COMPRESSED_DATA="${SWEEPSKIN_COMPRESSED_DATA}")
   sweepskin_target_defaults(${name})
+  set(properties TIMEOUT 600)
   if(ARG_FIXTURES_REQUIRED)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-      PROPERTIES FIXTURES_REQUIRED "${ARG_FIXTURES_REQUIRED}")
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+    list(APPEND properties FIXTURES_REQUIRED "${ARG_FIXTURES_REQUIRED}")
   endif()
+  if(ARG_ENVIRONMENT)
+    list(APPEND properties ENVIRONMENT "${ARG_ENVIRONMENT}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES ${properties})
 endfunction()
+
+# Mesa's software driver, which EGL and Xvfb's GLX load. Tests that draw preload it: Mesa unloads
+# it at exit, and LeakSanitizer's tracer then crashed walking its threads (ASan builds).
+find_file(SWEEPSKIN_MESA_DRIVER swrast_dri.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib64/dri /usr/lib/dri
+          NO_DEFAULT_PATH)
+if(NOT SWEEPSKIN_MESA_DRIVER)
+  set(SWEEPSKIN_MESA_DRIVER "")
+endif()
 
 # Compressed copies of the fixtures, as published for the web (tests/reference/
 # compress_fixtures.mjs: gltf-pipeline's Draco, gltfpack's meshopt), made once per ctest run for

@@ -832,8 +832,8 @@ void update_skin_tables(const SweepAsset& asset, const ScenePose& pose, SweepSta
     const size_t table = asset.limbs.size() * kSectionsPerLimb, nodes = scene.skeleton.size();
     const bool per_skin = pose.skin_models.size() == scene.skins.size() * nodes;
     for (size_t s = 0; s + 1 < section_tables(scene); ++s) {
-        SectionTransform* own = &state.sections[(s + 1) * table];
-        std::copy(state.sections.begin(), state.sections.begin() + long(table), own);
+        SectionTransform* own = state.sections.data() + (s + 1) * table;  // no limbs: empty
+        std::copy(state.sections.data(), state.sections.data() + table, own);
         if (!per_skin) continue;
         for (size_t l = 0; l < asset.limbs.size(); ++l) {
             const size_t root = size_t(asset.limbs[l].joints[0]);

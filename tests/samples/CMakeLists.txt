@@ -1,12 +1,6 @@
 # The GLFW viewer under Xvfb: it opens a character, draws frames and saves a screenshot.
 sweepskin_add_test(viewer_test viewer_test.cpp)
-# Mesa's software driver, which Xvfb's GLX loads (viewer_test.cpp preloads it for the leak check).
-find_file(SWEEPSKIN_MESA_DRIVER swrast_dri.so
-          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib64/dri /usr/lib/dri
-          NO_DEFAULT_PATH)
-if(NOT SWEEPSKIN_MESA_DRIVER)
-  set(SWEEPSKIN_MESA_DRIVER "")
-endif()
+# viewer_test.cpp preloads Mesa's driver (tests/CMakeLists.txt) into the viewer for the leak check.
 target_compile_definitions(viewer_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_VIEWER="$<TARGET_FILE:sweepskin-viewer>"

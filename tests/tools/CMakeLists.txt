@@ -35,13 +35,8 @@ add_dependencies(pose_test sweepskin)
 # sweepskin render: picture sizes and contents, backends, frames, contact sheets, errors.
 sweepskin_add_test(render_test render_test.cpp)
 target_link_libraries(render_test PRIVATE sweepskin_scan_support)
-find_file(SWEEPSKIN_RENDER_MESA_DRIVER swrast_dri.so
-  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib64/dri /usr/lib/dri NO_DEFAULT_PATH)
-if(NOT SWEEPSKIN_RENDER_MESA_DRIVER)
-  set(SWEEPSKIN_RENDER_MESA_DRIVER "")
-endif()
 target_compile_definitions(render_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
-  SWEEPSKIN_MESA_DRIVER="${SWEEPSKIN_RENDER_MESA_DRIVER}")
+  SWEEPSKIN_MESA_DRIVER="${SWEEPSKIN_MESA_DRIVER}")
 target_include_directories(render_test PRIVATE ${STB_INCLUDE_DIR})
 add_dependencies(render_test sweepskin)
 
