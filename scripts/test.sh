@@ -23,5 +23,6 @@ jobs=$(nproc)
 echo "== release build"
 ctest --test-dir build --output-on-failure -j"$jobs"
 echo "== address + undefined-behavior sanitizers"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# Tests that draw preload Mesa's driver (tests/CMakeLists.txt), so ASan's runtime is not first.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:verify_asan_link_order=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
