@@ -7,7 +7,9 @@
 namespace sweepskin::baker {
 namespace {
 
-constexpr size_t kMinPoints = 4;  // two rings of a box-section limb
+// Points a key's cross-section needs: a few rings' worth, or, for the only key of a sparsely meshed
+// bone, two rings of a box-section limb.
+constexpr size_t kMinPoints = 8, kMinPointsAlone = 4;
 
 float percentile(std::vector<float> values, float q) {
     const size_t k = std::min(values.size() - 1, size_t(q * float(values.size() - 1) + 0.5f));
@@ -17,8 +19,8 @@ float percentile(std::vector<float> values, float q) {
 
 // The axis-aligned ellipse inscribed in a cross-section: centered in the section's robust
 // bounding box, with the box's aspect, scaled until all but the closest few points lie outside.
-bool fit_ellipse(const std::vector<glm::vec2>& points, KeyEllipsoid* key) {
-    if (points.size() < kMinPoints) return false;
+bool fit_ellipse(const std::vector<glm::vec2>& points, size_t min_points, KeyEllipsoid* key) {
+    if (points.size() < min_points) return false;
     std::vector<float> xs, ys;
     for (const glm::vec2& p : points) xs.push_back(p.x), ys.push_back(p.y);
     const float x0 = percentile(xs, 0.02f), x1 = percentile(xs, 0.98f);
@@ -40,15 +42,15 @@ std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
     Limb& limb = rest.limb;
     const float joint = limb.rest_length[0];
     std::vector<glm::vec2> points;
-    // The key at s fitted to the vertices within `half` of it; false if too few lie there.
-    const auto fit_at = [&](float s, float half, KeyEllipsoid* key) {
+    // The key at s fitted to the vertices within `half` of it; false if fewer than min_points.
+    const auto fit_at = [&](float s, float half, size_t min_points, KeyEllipsoid* key) {
         points.clear();
         for (size_t i = 0; i < segment.vertices.size(); ++i)
             if (std::abs(segment.s[i] - s) <= half)
                 points.push_back(
                     plane_coordinates(rest, segment.s[i], mesh.positions[segment.vertices[i]]));
         *key = KeyEllipsoid{s, 0, 0, 0, 0, half};
-        return half > 0.0f && fit_ellipse(points, key);
+        return half > 0.0f && fit_ellipse(points, min_points, key);
     };
     // Each bone's keys spread evenly over it: keys_per_bone where every one of them finds enough
     // vertices, else as many as do (a short or coarsely meshed bone gets fewer, wider keys).
@@ -62,17 +64,18 @@ std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
             std::vector<KeyEllipsoid> keys(count);
             bool all = true;
             for (uint32_t i = 0; i < count && all; ++i)
-                all = fit_at(from + step * (float(i) + 0.5f), 0.5f * step, &keys[i]);
+                all = fit_at(from + step * (float(i) + 0.5f), 0.5f * step,
+                             count > 1 ? kMinPoints : kMinPointsAlone, &keys[i]);
             if (all) bones[b] = std::move(keys), steps[b] = step;
         }
         if (bones[b].empty())
             return std::string("too few vertices along its ") + (b == 0 ? "upper" : "lower") +
-                   " bone to fit a key ellipsoid (" + std::to_string(kMinPoints) +
+                   " bone to fit a key ellipsoid (" + std::to_string(kMinPointsAlone) +
                    " in a cross-section are needed)";
     }
     limb.keys = bones[0];
     KeyEllipsoid at_joint;  // the joint ellipsoid, where the vertices about the joint allow it
-    if (fit_at(joint, 0.5f * std::min(steps[0], steps[1]), &at_joint))
+    if (fit_at(joint, 0.5f * std::min(steps[0], steps[1]), kMinPoints, &at_joint))
         limb.keys.push_back(at_joint);
     limb.keys.insert(limb.keys.end(), bones[1].begin(), bones[1].end());
 

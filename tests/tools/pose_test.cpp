@@ -367,7 +367,10 @@ TEST_P(LatticeOnly, BindPoseShowsTheReportedError) {
                 as_drawn["max"].get<double>(), fit["rms"].get<double>(), fit["max"].get<double>());
             EXPECT_NEAR(rms, as_drawn["rms"].get<double>(), 0.01 * rms) << limb.name;
             EXPECT_NEAR(worst, as_drawn["max"].get<double>(), 0.01 * worst) << limb.name;
-            EXPECT_GT(rms, 0.5 * fit["rms"].get<double>()) << limb.name;
+            // Not the source drawn again (which would be ~0): the seam band, blended into the
+            // skinning, is drawn closer than the fit, so the drawn RMS may be below it (CesiumMan's
+            // arm at 3 levels: 0.46 of it).
+            EXPECT_GT(rms, 0.3 * fit["rms"].get<double>()) << limb.name;
             EXPECT_LE(worst, 1.01 * fit["max"].get<double>()) << limb.name;
             rms_by_levels[levels == 3][limb.name] = rms;
         }
