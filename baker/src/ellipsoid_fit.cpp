@@ -52,8 +52,8 @@ std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
         *key = KeyEllipsoid{s, 0, 0, 0, 0, half};
         return half > 0.0f && fit_ellipse(points, min_points, key);
     };
-    // Each bone's keys spread evenly over it: keys_per_bone where every one of them finds enough
-    // vertices, else as many as do (a short or coarsely meshed bone gets fewer, wider keys).
+    // Each bone's keys spread evenly over it: those of keys_per_bone stations that find enough
+    // vertices, and where none does, fewer, wider ones (a short or coarsely meshed bone).
     const float bounds[2][2] = {{segment.s_begin, joint}, {joint, segment.s_end}};
     std::vector<KeyEllipsoid> bones[2];
     float steps[2] = {0.0f, 0.0f};
@@ -61,12 +61,13 @@ std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
         const auto [from, to] = bounds[b];
         for (uint32_t count = std::max(keys_per_bone, 1u); count > 0 && bones[b].empty(); --count) {
             const float step = (to - from) / float(count);
-            std::vector<KeyEllipsoid> keys(count);
-            bool all = true;
-            for (uint32_t i = 0; i < count && all; ++i)
-                all = fit_at(from + step * (float(i) + 0.5f), 0.5f * step,
-                             count > 1 ? kMinPoints : kMinPointsAlone, &keys[i]);
-            if (all) bones[b] = std::move(keys), steps[b] = step;
+            for (uint32_t i = 0; i < count; ++i) {
+                KeyEllipsoid key;
+                if (fit_at(from + step * (float(i) + 0.5f), 0.5f * step,
+                           count > 1 ? kMinPoints : kMinPointsAlone, &key))
+                    bones[b].push_back(key);
+            }
+            steps[b] = step;
         }
         if (bones[b].empty())
             return std::string("too few vertices along its ") + (b == 0 ? "upper" : "lower") +

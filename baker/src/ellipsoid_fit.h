@@ -14,9 +14,9 @@
 
 namespace sweepskin::baker {
 
-// Fits keys_per_bone keys on each bone (fewer on a bone whose vertices cannot fill that many
-// cross-sections) plus the joint key, and sets limb.keys and limb.profile. Returns why not where
-// a bone cannot hold one key; empty on success.
+// Fits up to keys_per_bone keys on each bone (fewer, wider ones on a bone whose vertices fill none
+// of that many cross-sections) plus the joint key, and sets limb.keys and limb.profile. Returns why
+// not where a bone cannot hold one key; empty on success.
 std::string fit_key_ellipsoids(const BindMesh& mesh, const LimbSegment& segment,
                                uint32_t keys_per_bone, RestSections& rest);
 
