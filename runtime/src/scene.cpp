@@ -104,6 +104,7 @@ glm::mat4 to_principal_bind(const Skin& skin, const Skin& principal,
 struct SharedBind {
     std::vector<std::optional<glm::mat4>> models;  // per node
     std::vector<int32_t> skins;                    // per node: the skin placing it, or -1
+    std::vector<std::vector<double>> weights;      // joint_weights
     std::vector<glm::mat4> to_principal;           // per skin: to_principal_bind
 };
 
@@ -115,6 +116,7 @@ SharedBind shared_bind(const Scene& scene) {
     const size_t principal =
         size_t(std::max_element(totals.begin(), totals.end()) - totals.begin());
     SharedBind out;
+    out.weights = weights;
     out.models.resize(scene.skeleton.size());
     out.skins.assign(scene.skeleton.size(), -1);
     std::vector<double> best(scene.skeleton.size(), -1.0);
@@ -137,12 +139,11 @@ SharedBind shared_bind(const Scene& scene) {
     return out;
 }
 
-}  // namespace
-
-void set_bind_pose(const Scene& scene, ScenePose& pose) {
+// set_bind_pose's locals from `shared`, before update_matrices.
+void set_shared_bind_locals(const Scene& scene, const SharedBind& shared, ScenePose& pose) {
     set_rest_pose(scene, pose);
     const Skeleton& skeleton = scene.skeleton;
-    const std::vector<std::optional<glm::mat4>> placed = shared_bind(scene).models;
+    const std::vector<std::optional<glm::mat4>>& placed = shared.models;
     // Bind-time model matrices first (pose.models is the scratch space); nodes that are not
     // joints keep their rest local relative to their (bind-placed) parent.
     for (size_t i = 0; i < skeleton.size(); ++i) {
@@ -155,17 +156,27 @@ void set_bind_pose(const Scene& scene, ScenePose& pose) {
         pose.models[i] = *placed[i];
         decompose(glm::inverse(parent) * pose.models[i], &pose.locals[i]);
     }
+}
+
+}  // namespace
+
+void set_bind_pose(const Scene& scene, ScenePose& pose) {
+    set_shared_bind_locals(scene, shared_bind(scene), pose);
     update_matrices(scene, pose);
 }
 
 void set_bind_pose_per_skin(const Scene& scene, ScenePose& pose) {
-    set_bind_pose(scene, pose);
+    const SharedBind shared = shared_bind(scene);
+    set_shared_bind_locals(scene, shared, pose);
     const size_t nodes = scene.skeleton.size(), skins = scene.skins.size();
-    if (skins < 2) return;  // one skin: set_bind_pose is its own bind
+    if (skins < 2) {  // one skin: the shared bind is its own
+        update_matrices(scene, pose);
+        return;
+    }
     pose.skin_bind_corrections.resize(skins * nodes);
     pose.skin_models.resize(skins * nodes);
-    const std::vector<std::vector<double>> weights = joint_weights(scene);
-    const std::vector<glm::mat4> to_principal = shared_bind(scene).to_principal;
+    const std::vector<std::vector<double>>& weights = shared.weights;
+    const std::vector<glm::mat4>& to_principal = shared.to_principal;
     for (size_t s = 0; s < skins; ++s) {
         const Skin& skin = scene.skins[s];
         const std::vector<int32_t> joint = joint_of_node(scene, skin);
