@@ -27,7 +27,13 @@ using Asset = sweepskin::bench::BakedCharacter;
 using sweepskin::bench::FramePool;
 using sweepskin::bench::mannequiny;
 
-enum class Mode { linear, dual_quaternion, sweep };
+// The sweep as a character gets it by default (keeping its limbs' volume), and without its volume
+// pass, which shows what the pass costs.
+enum class Mode { linear, dual_quaternion, sweep, sweep_without_volume };
+
+bool sweeps(Mode mode) {
+    return mode == Mode::sweep || mode == Mode::sweep_without_volume;
+}
 
 #if defined(SWEEPSKIN_BENCH_SYNTHETIC)
 // The tests' synthetic humanoid, bending its elbows and knees.
@@ -67,6 +73,7 @@ std::vector<Character> make_crowd(const Asset& a, size_t count, Mode mode) {
         // Only dual quaternion skinning pays for converting the joints.
         c.pose.dual_quaternions = mode == Mode::dual_quaternion;
         c.shape = sweepskin::make_sweep_shape(a.asset);
+        c.shape.keep_volume = mode != Mode::sweep_without_volume;
         c.scratch_p.resize(largest), c.scratch_n.resize(largest);
         c.positions.resize(a.vertices), c.normals.resize(a.vertices);
         c.time = a.walk ? a.walk->start + a.walk->duration * float(i) / float(count)  // out of step
@@ -87,13 +94,13 @@ void frame(const Asset& a, Character& c, Mode mode, sweepskin::SweepState& sweep
                 glm::angleAxis(glm::radians(degrees), glm::vec3(0.0f, 0.0f, 1.0f));
     }
     sweepskin::update_matrices(scene, c.pose);
-    if (mode == Mode::sweep) sweepskin::update_sweep(a.asset, a.rig, c.pose, c.shape, sweep);
+    if (sweeps(mode)) sweepskin::update_sweep(a.asset, a.rig, c.pose, c.shape, sweep);
     size_t first = 0;
     for (size_t i = 0; i < scene.instances.size(); ++i)
         for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
             const size_t n = scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
             const sweepskin::VertexOutput op{&c.positions[first].x}, on{&c.normals[first].x};
-            if (mode == Mode::sweep)
+            if (sweeps(mode))
                 sweepskin::deform_primitive_sweep(a.asset, a.rig, c.pose, sweep, i, p, op, on);
             else
                 sweepskin::deform_primitive(
@@ -188,7 +195,8 @@ const bool registered = [] {
     };
     const std::pair<const char*, Mode> modes[] = {{"LinearBlend", Mode::linear},
                                                   {"DualQuaternion", Mode::dual_quaternion},
-                                                  {"Sweep", Mode::sweep}};
+                                                  {"Sweep", Mode::sweep},
+                                                  {"SweepNoVolume", Mode::sweep_without_volume}};
     for (const Crowds& c : characters)
         for (const auto& [mode_name, mode] : modes)
             for (const bool all_threads : {false, true}) {

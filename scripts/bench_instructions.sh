@@ -33,6 +33,7 @@ parts=(
   "seam bands|blend_seam"
   "section table|fill_table"
   "limb poses|pose_limb|plane_basis|delta_rotation|update_sweep|update_skin_matrices|table_limb"
+  "volume pass|surface_points|enclosed_volume|solve_gain|interpolate_section|point_on"
 )
 count() {  # mode repetitions -> "total part1 part2 ..." instructions
   valgrind --tool=callgrind --callgrind-out-file="$work/$1.$2" build/bench/sweepskin_bench \
@@ -51,17 +52,21 @@ count() {  # mode repetitions -> "total part1 part2 ..." instructions
     }
     END { for (i = 1; i <= n; i++) printf " %d", sum[i]; print "" }'
 }
-echo "| per $character frame | LBS | sweep (× LBS) |"
-echo "|---|---|---|"
+echo "| per $character frame | LBS | sweep (× LBS) | sweep without volume (× LBS) |"
+echo "|---|---|---|---|"
 read -r -a lbs_1 <<<"$(count LinearBlend 1)"
 read -r -a lbs_11 <<<"$(count LinearBlend 11)"
 read -r -a sweep_1 <<<"$(count Sweep 1)"
 read -r -a sweep_11 <<<"$(count Sweep 11)"
+read -r -a plain_1 <<<"$(count SweepNoVolume 1)"
+read -r -a plain_11 <<<"$(count SweepNoVolume 11)"
 names=("the frame")
 for part in "${parts[@]}"; do names+=("${part%%|*}"); done
+ratio() { [ "$2" -gt 0 ] && awk -v a="$1" -v b="$2" 'BEGIN { printf " (%.3f)", a / b }' || true; }
 for i in "${!names[@]}"; do
   lbs=$(((lbs_11[i] - lbs_1[i]) / 10))
   sweep=$(((sweep_11[i] - sweep_1[i]) / 10))
-  ratio=$([ "$lbs" -gt 0 ] && awk -v a="$sweep" -v b="$lbs" 'BEGIN { printf " (%.3f)", a / b }' || true)
-  printf '| %s | %d | %d%s |\n' "${names[$i]}" "$lbs" "$sweep" "$ratio"
+  plain=$(((plain_11[i] - plain_1[i]) / 10))
+  printf '| %s | %d | %d%s | %d%s |\n' "${names[$i]}" "$lbs" "$sweep" "$(ratio "$sweep" "$lbs")" \
+    "$plain" "$(ratio "$plain" "$lbs")"
 done

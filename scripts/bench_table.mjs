@@ -1,6 +1,7 @@
 // Reads Google Benchmark JSON (with repetitions) on stdin and prints the medians of the crowd
 // benchmarks as Markdown tables: per character, crowd size and threading, each deformer's frame
-// time and its ratio to linear blend skinning measured in the same run; then, when the GPU
+// time and its ratio to linear blend skinning measured in the same run (the sweep as characters
+// get it, keeping volume, and without its volume pass, with that pass's share of the frame); then, when the GPU
 // benchmarks ran, the same for the GPU backend (GPU time) with the CPU's time in the uploads.
 import { readFileSync } from 'node:fs';
 
@@ -34,8 +35,12 @@ for (const b of medians) {
   if (!cpu.has(key)) cpu.set(key, { character, count, vertices: b.vertices, threads: b.threads });
   cpu.get(key)[deformer] = allThreads ? b.real_time : b.cpu_time;
 }
-console.log('| character | characters (vertices) | threads | LBS | sweep (× LBS) | DQS (× LBS) |');
-console.log('|---|---|---|---|---|---|');
+console.log('| character | characters (vertices) | threads | LBS | sweep (× LBS) | ' +
+            'sweep without volume (× LBS) | volume pass | DQS (× LBS) |');
+console.log('|---|---|---|---|---|---|---|---|');
+const volumeShare = (r) =>
+  r.Sweep !== undefined && r.SweepNoVolume !== undefined
+    ? `${(100 * (r.Sweep - r.SweepNoVolume) / r.Sweep).toFixed(1)} %` : '–';
 // Repetitions run interleaved, so the medians arrive in no set order: by character, then one
 // thread before all, then crowd size.
 const order = (r) => [r.character, r.threads, Number(r.count)];
@@ -46,7 +51,8 @@ const before = (a, b) => {
 };
 for (const r of [...cpu.values()].sort(before))
   console.log(`| ${r.character} | ${size(r.count, r)} | ${r.threads} | ${format(r.LinearBlend)} | ` +
-              `${ratioTo(r, 'Sweep')} | ${ratioTo(r, 'DualQuaternion')} |`);
+              `${ratioTo(r, 'Sweep')} | ${ratioTo(r, 'SweepNoVolume')} | ${volumeShare(r)} | ` +
+              `${ratioTo(r, 'DualQuaternion')} |`);
 
 // The GPU benchmarks report GPU time as their (manual) real time; update_cpu_us is the CPU's side.
 const gpu = collect(/^BM_GpuCrowd()_(\w+)\/(\d+)/, (m) => m[3], (m, b) => b.real_time);

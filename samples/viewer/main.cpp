@@ -36,7 +36,8 @@ constexpr float kGlyphWidth = 6.0f;  // stb_easy_font's advance at scale 1, abou
 const char* const kHelp[] = {
     "space play  left/right scrub  [ ] speed  C clip  1 2 3 sweep/lbs/dqs  G cpu/gpu  "
     "drag orbit  wheel zoom",
-    "K bones  E ellipsoids  B base  H heat  Tab limb  F/T fat/thin  U/J muscle  W/S twist",
+    "K bones  E ellipsoids  B base  H heat  V volume  Tab limb  F/T fat/thin  U/J muscle  "
+    "W/S twist",
     "L detail level  -/= its weight  X lattice-only/exact  R reset  Esc quit",
 };
 constexpr size_t kHelpLines = sizeof(kHelp) / sizeof(kHelp[0]);
@@ -198,7 +199,8 @@ class Viewer {
                                           ? std::string("residual")
                                           : "level " + std::to_string(level_);
             n += std::snprintf(status_ + n, sizeof status_ - size_t(n),
-                               "   %s: scale %.1f muscle %.1f twist %.0f %s detail %.2f",
+                               "   %s   %s: scale %.1f muscle %.1f twist %.0f %s detail %.2f",
+                               posed_->shape().keep_volume ? "volume kept" : "volume free",
                                character_.asset.limbs[limb_].name.c_str(), double(c.scale),
                                double(c.muscle), double(twist_degrees_[limb_]), level.c_str(),
                                double(detail[level_]));
@@ -215,11 +217,13 @@ class Viewer {
         options.mode = mode_name(posed_->mode());
         options.clip.clear();
         const std::vector<LimbControls> controls = posed_->shape().controls;
+        const bool keep_volume = posed_->shape().keep_volume;
         const int32_t clip = posed_->clip();
         const auto motions = posed_->extra_motions;
         make_posed(options);
         for (size_t l = 0; l < detail_.size(); ++l) apply_detail(l);
         posed_->shape().controls = controls;
+        posed_->shape().keep_volume = keep_volume;
         posed_->set_clip(clip);
         posed_->extra_motions = motions;
     }
@@ -302,6 +306,10 @@ class Viewer {
                 break;
             case GLFW_KEY_H:
                 toggle_overlay(&overlays_.heat, true);
+                break;
+            case GLFW_KEY_V:  // the sweep's volume keeping off, or back on
+                need_limbs();
+                posed_->shape().keep_volume = !posed_->shape().keep_volume;
                 break;
             case GLFW_KEY_TAB:
                 need_limbs();

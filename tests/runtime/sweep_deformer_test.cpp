@@ -324,6 +324,7 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
         rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), degrees);
         update_matrices(scene, p.pose);
+        p.shape.keep_volume = false;  // tessellate_surface has no volume bulge
         update_sweep(asset, rig, p.pose, p.shape, p.state);
         TriangleMesh posed, sweep;
         tessellate_posed_base(asset, rig, p.state, 0, 48, 16, posed);
@@ -526,13 +527,16 @@ TEST(SweepDeformer, ScaledSkeletonScalesTheSections) {
         ASSERT_LT(glm::distance(swept.positions[v], skinned.positions[v]), 3e-5f) << v;
 }
 
+// The sweep keeps volume by default; keep_volume false draws the plain sweep.
 TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
+    EXPECT_TRUE(p.shape.keep_volume);
     rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), 120.0f);
     update_matrices(scene, p.pose);
+    p.shape.keep_volume = false;
     update_sweep(asset, rig, p.pose, p.shape, p.state);
     EXPECT_EQ(p.state.bulge[0], 0.0f);
     p.shape.keep_volume = true;
@@ -1057,7 +1061,7 @@ TEST_P(ClipPlayback, NeverPops) {
     std::printf(
         "%s %s%s: largest second difference %.3g at 30 fps (%.3f x skinning's), %.3g at 120 fps "
         "(ratio %.1f); per-frame displacement up to %.3f x skinning's\n",
-        GetParam().file, GetParam().clip, GetParam().keep_volume ? " (volume kept)" : "",
+        GetParam().file, GetParam().clip, GetParam().keep_volume ? "" : " (volume free)",
         at30.second, at30.second / at30.second_skinning, at120.second, at30.second / at120.second,
         at30.step_vs_skinning);
     EXPECT_LT(at120.second, 0.5 * at30.second);
@@ -1079,7 +1083,7 @@ INSTANTIATE_TEST_SUITE_P(Clips, ClipPlayback,
                              return file.substr(0, file.find('.')) + "_" +
                                     (std::string(param.param.clip) == "0" ? "clip0"
                                                                           : param.param.clip) +
-                                    (param.param.keep_volume ? "_volume" : "");
+                                    (param.param.keep_volume ? "" : "_no_volume");
                          });
 
 }  // namespace

@@ -147,10 +147,15 @@ TEST_F(Pose, ScaleChangesOnlyItsLimbAndVolumeOnlyBentLimbs) {
         moved += after[v] != before[v];
     }
     EXPECT_GT(moved, 300u);
-    EXPECT_LT(difference(rest, pose("--bind --mode sweep --volume")).first, 1e-9);
+    EXPECT_LT(difference(rest, pose("--bind --mode sweep --no-volume")).first, 1e-9);
+    // Volume keeping is the default, and --volume says so.
     const nlohmann::json bent = pose("--bind --mode sweep --rotate LowerArm.L=0,0,1,100");
-    EXPECT_GT(
+    EXPECT_EQ(
         difference(bent, pose("--bind --mode sweep --volume --rotate LowerArm.L=0,0,1,100")).first,
+        0.0);
+    EXPECT_GT(
+        difference(bent, pose("--bind --mode sweep --no-volume --rotate LowerArm.L=0,0,1,100"))
+            .first,
         0.0);
 }
 
@@ -198,10 +203,10 @@ nlohmann::json Pose::left_arm_quality(const std::string& options) {
     return nullptr;
 }
 
-// At 90 degrees the volume option keeps the arm's volume where skinning loses some, and neither
-// the mesh nor the base surface under it crosses itself.
+// At 90 degrees the sweep (keeping volume by default) keeps the arm's volume where skinning loses
+// some, and neither the mesh nor the base surface under it crosses itself.
 TEST_F(Pose, QualityOfABentElbow) {
-    const nlohmann::json limb = left_arm_quality("--volume --bend arm_left=90");
+    const nlohmann::json limb = left_arm_quality("--bend arm_left=90");
     ASSERT_FALSE(limb.is_null());
     const nlohmann::json& modes = limb["modes"];
     EXPECT_NEAR(modes["sweep"]["volume_ratio"].get<double>(), 1.0, 0.005);
@@ -216,7 +221,7 @@ TEST_F(Pose, QualityOfABentElbow) {
 // not cross itself, the volume option keeps the volume, the mesh crosses itself no more than
 // skinning's does, and the seams' normals jump no more than skinning's.
 TEST_F(Pose, QualityOfAnAcuteElbow) {
-    const nlohmann::json limb = left_arm_quality("--volume --flex arm_left=150");
+    const nlohmann::json limb = left_arm_quality("--flex arm_left=150");
     ASSERT_FALSE(limb.is_null());
     EXPECT_NEAR(limb["bend_deg"]["posed"].get<double>(), 150.0, 0.5);
     const nlohmann::json& modes = limb["modes"];

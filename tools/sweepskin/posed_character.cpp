@@ -42,8 +42,9 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
                      "`all` for every limb, all=0,residual=0 for the base sweep")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    command->add_flag("--volume", o.keep_volume,
-                      "sweep: bulge bent elbows and knees so each limb keeps its volume");
+    command->add_flag("--volume,!--no-volume", o.volume,
+                      "sweep: bulge bent elbows and knees so each limb keeps its volume (the "
+                      "default), or not");
     command->add_option("--pose-file", o.pose_file,
                         "POSE.json: {\"rotations\": [{\"joint\": NAME, \"axis\": [x, y, z], "
                         "\"degrees\": D}, ...]}, each applied as one --rotate, before --rotate");
@@ -148,9 +149,9 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
     backend_ = options.backend == "gpu" ? Backend::gpu : Backend::cpu;
     check_mode(mode_);
     if (mode_ != DeformMode::sweep &&
-        (!options.scales.empty() || !options.details.empty() || options.keep_volume))
+        (!options.scales.empty() || !options.details.empty() || options.volume != 0))
         throw CommandError(
-            "--scale, --detail and --volume control the sweep deformer: use them with --mode "
+            "--scale, --detail and --[no-]volume control the sweep deformer: use them with --mode "
             "sweep.");
     if (!options.clip.empty()) {
         clip_ = scene.find_clip(options.clip);
@@ -166,7 +167,7 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
             throw CommandError(input + ": cannot draw its sweep: " + error + ".");
         shape_ = make_sweep_shape(asset);
         state_ = make_sweep_state(asset);
-        shape_.keep_volume = options.keep_volume;
+        shape_.keep_volume = options.volume >= 0;
         for (const std::string& spec : options.scales) apply_scale(asset, spec, shape_);
         for (const std::string& spec : options.details) apply_detail(asset, spec, rig_);
     }

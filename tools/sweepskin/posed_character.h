@@ -1,5 +1,5 @@
 // Posing and deforming a character the way `pose`, `render` and the viewer share: the options
-// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --detail, --volume),
+// (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --detail, --[no-]volume),
 // their checks against the character, and every vertex deformed on the CPU or by gpu::Deformer in
 // the Deformer's layout.
 #pragma once
@@ -32,7 +32,7 @@ struct PoseOptions {
     std::vector<std::string> bends, flexes, twists;  // LIMB=DEG
     std::vector<std::string> scales;                 // LIMB=FACTOR[,muscle=AMOUNT]
     std::vector<std::string> details;                // LIMB=W0,W1,...[,residual=R]
-    bool keep_volume = false;
+    int volume = 0;  // --volume 1, --no-volume -1, neither 0: the sweep keeps volume unless -1
 };
 
 // Registers the options above on `command`, with the values already in `options` as defaults.

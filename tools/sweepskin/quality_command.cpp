@@ -36,7 +36,7 @@ constexpr float kJointRegion = 1.5f;
 struct QualityOptions {
     std::string input;
     std::vector<std::string> rotations, bends, flexes, twists;
-    bool keep_volume = false;
+    int volume = 0;  // --volume 1, --no-volume -1: the sweep keeps volume unless -1
     bool json = false;
 };
 
@@ -318,7 +318,7 @@ void run_quality(const QualityOptions& o) {
     for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
     update_matrices(scene, pose);
     SweepState state = make_sweep_state(asset);
-    shape.keep_volume = o.keep_volume;
+    shape.keep_volume = o.volume >= 0;
     update_sweep(asset, rig, pose, shape, state);
     std::vector<Mesh3> posed;
     for (const Deformer& d : kDeformers)
@@ -329,7 +329,7 @@ void run_quality(const QualityOptions& o) {
                                    {"bends", o.bends},
                                    {"flexes", o.flexes},
                                    {"twists", o.twists},
-                                   {"keep_volume", o.keep_volume},
+                                   {"keep_volume", shape.keep_volume},
                                    {"sections_per_limb", kSections},
                                    {"limbs", nlohmann::ordered_json::array()}};
     if (!o.json)
@@ -398,7 +398,8 @@ void add_quality_command(CLI::App& app) {
                     "LIMB=DEG: turn a limb's wrist or ankle about the forearm or shin")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cmd->add_flag("--volume", o->keep_volume, "turn on the sweep deformer's volume keeping");
+    cmd->add_flag("--volume,!--no-volume", o->volume,
+                  "the sweep deformer keeps each limb's volume (the default), or not");
     cmd->add_flag("--json", o->json,
                   "write the measures as JSON on standard output instead of a table");
     cmd->callback([o] { run_quality(*o); });

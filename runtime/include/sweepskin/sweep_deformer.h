@@ -260,8 +260,10 @@ struct SweepShape {
     // around the joint lengthens: a fan of planes about an inner hinge line shortens it) with
     // the gain g that gives each limb's closed surface the volume it has
     // at the bind pose with the same controls: the surface's volume is a cubic in g, solved per
-    // frame (one extra pass over the limb's vertices while a limb is bent).
-    bool keep_volume = false;
+    // frame (one extra pass over the limb's vertices while a limb is bent). On by default: without
+    // it a bent sweep loses more volume than the skinning it replaces; false draws the plain
+    // sweep.
+    bool keep_volume = true;
     std::vector<double> target_volume;
     std::vector<LimbControls> target_controls;
     std::vector<uint32_t> target_edits;  // SweepRig::detail_edits the targets were computed at
