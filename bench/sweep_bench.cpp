@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <thread>
+#include <tuple>
 
 #include "baked_character.h"
 #include "frame_pool.h"
@@ -118,7 +119,15 @@ void crowd_frames(benchmark::State& state, const Asset* a, Mode mode, bool all_t
         state.SkipWithError("cannot load or bake the character");
         return;
     }
-    std::vector<Character> crowd = make_crowd(*a, size_t(state.range(0)), mode);
+    // The crowd outlives a repetition, as characters outlive frames: made again (and warmed up
+    // below) only when another benchmark ran in between, so that a repetition measures frames
+    // and not a character's first frame, which works out its limbs' rest volumes once.
+    static std::tuple<const Asset*, size_t, Mode> made;
+    static std::vector<Character> crowd;
+    const bool fresh = made != std::make_tuple(a, size_t(state.range(0)), mode);
+    if (fresh)
+        crowd = make_crowd(*a, size_t(state.range(0)), mode),
+        made = std::make_tuple(a, size_t(state.range(0)), mode);
     const unsigned threads =
         all_threads
             ? std::max(1u, std::min(std::thread::hardware_concurrency(), unsigned(crowd.size())))
@@ -128,6 +137,7 @@ void crowd_frames(benchmark::State& state, const Asset* a, Mode mode, bool all_t
     const std::function<void(unsigned)> task = [&](unsigned t) {
         for (size_t i = t; i < crowd.size(); i += threads) frame(*a, crowd[i], mode, sweeps[t]);
     };
+    if (fresh) pool.run(task);
     for (auto _ : state) {
         pool.run(task);
         benchmark::ClobberMemory();

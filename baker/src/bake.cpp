@@ -183,7 +183,7 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
               [](const LimbVertex& a, const LimbVertex& b) { return a.vertex < b.vertex; });
     report->lattice_fit = error_stats(lattice_err);
     clock.lap("mba");
-    TwistProfile twist = fit_twist_profile(rest.limb, mesh);
+    TwistProfile twist = fit_twist_profile(rest.limb, mesh, skeleton);
     rest.limb.twist_profile = std::move(twist.shares);
     report->largest_edge_twist = twist.largest_edge_share;
     clock.lap("twist_profile");

@@ -61,18 +61,29 @@ void cap_and_normalize(std::vector<double>& d) {
 
 }  // namespace
 
-TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh) {
+TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton) {
     // Each limb vertex's position along the lower bone, in intervals (clamped to the bone).
     std::vector<double> at(mesh.positions.size(), -1.0);
     for (const LimbVertex& v : limb.vertices)
         at[v.vertex] =
             kIntervals *
             std::clamp((double(v.s) - limb.rest_length[0]) / limb.rest_length[1], 0.0, 1.0);
+    // The blended ring: vertices off the limb that turn with the end joint, at the whole twist.
+    std::vector<char> past_end(skeleton.size(), 0);
+    for (size_t n = 0; n < skeleton.size(); ++n)
+        past_end[n] = int32_t(n) == limb.joints[2] ||
+                      (skeleton.parents[n] >= 0 && past_end[size_t(skeleton.parents[n])]);
+    const auto turns_with_end = [&](uint32_t v) {
+        return at[v] < 0.0 && mesh.weight_on(v, past_end) > 0.0f;
+    };
     std::vector<Edge> edges;
     for (const auto& t : mesh.triangles)
         for (int k = 0; k < 3; ++k) {
-            const double a = at[t[k]], b = at[t[(k + 1) % 3]];
+            const uint32_t u = t[k], w = t[(k + 1) % 3];
+            const double a = at[u], b = at[w];
             if (a >= 0.0 && b >= 0.0 && a != b) edges.push_back({std::min(a, b), std::max(a, b)});
+            if (a > 0.0 && a < kIntervals && turns_with_end(w)) edges.push_back({a, kIntervals});
+            if (b > 0.0 && b < kIntervals && turns_with_end(u)) edges.push_back({b, kIntervals});
         }
     if (edges.empty()) return {};
     // Each edge inside the surface borders two triangles.

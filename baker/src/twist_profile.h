@@ -16,7 +16,10 @@ struct TwistProfile {
 };
 
 // The twist profile of `limb` (its rest lengths and vertices set) over the edges of `mesh`'s
-// triangles between its vertices; no shares where no edge crosses the lower bone (a point cloud).
-TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh);
+// triangles between its vertices, and from its lower bone's vertices to the blended ring past its
+// end: the vertices weighted to the end joint or a node below it in `skeleton`, which the runtime
+// turns with the end joint (all of the twist); no shares where no edge crosses the lower bone (a
+// point cloud).
+TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton);
 
 }  // namespace sweepskin::baker

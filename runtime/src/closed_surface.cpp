@@ -116,8 +116,18 @@ std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
     const auto at = [&](uint32_t v) { return D3(positions[v]) - r; };
     const auto motion = [&](uint32_t v) { return moving ? D3(motions[v]) : D3(0.0); };
     std::array<double, 4> c = {0, 0, 0, 0};
-    for (const Triangle& t : surface.triangles)
-        add_determinant(at(t[0]), motion(t[0]), at(t[1]), motion(t[1]), at(t[2]), motion(t[2]), c);
+    // Where the motion is local (the volume option's bulge moves only the bend region) most
+    // triangles stand still: their volume is one determinant, not eight.
+    const auto still = [&](uint32_t v) {
+        return !moving || (motions[v].x == 0.0f && motions[v].y == 0.0f && motions[v].z == 0.0f);
+    };
+    for (const Triangle& t : surface.triangles) {
+        if (still(t[0]) && still(t[1]) && still(t[2]))
+            c[0] += glm::dot(at(t[0]), glm::cross(at(t[1]), at(t[2])));
+        else
+            add_determinant(at(t[0]), motion(t[0]), at(t[1]), motion(t[1]), at(t[2]), motion(t[2]),
+                            c);
+    }
     for (const std::vector<uint32_t>& loop : surface.caps) {
         D3 centroid(0.0), centroid_motion(0.0);
         for (uint32_t v : loop) centroid += at(v), centroid_motion += motion(v);

@@ -328,6 +328,18 @@ void set_swept_vertex(SweepRig::Binding& b, uint32_t i, const SweepRig::BoundVer
     set_lanes(b.swept[i / 4], i % 4, i + 1 == b.swept_count ? 3 : i % 4, v, local);
 }
 
+// SweepRig::LimbSurface::blocks from its vertices.
+void set_surface_blocks(SweepRig::LimbSurface& s) {
+    const uint32_t count = uint32_t(s.vertices.size());
+    s.blocks.assign((count + 3) / 4, SweepRig::BoundBlock());
+    for (uint32_t i = 0; i < count; ++i) {
+        SweepRig::BoundVertex v = s.vertices[i];
+        v.section = (v.section & SweepRig::kLowerBone) |
+                    (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
+        set_lanes(s.blocks[i / 4], i % 4, i + 1 == count ? 3 : i % 4, v, i);
+    }
+}
+
 void set_seam_vertex(SweepRig::Binding& b, uint32_t i, const SweepRig::SeamVertex& v) {
     SweepRig::SeamBlock& block = b.seams[i / 4];
     const uint32_t last = i + 1 == b.seam_count ? 3 : i % 4;
@@ -585,6 +597,7 @@ bool make_sweep_rig(const SweepAsset& asset, SweepRig* out, std::string* error) 
                 own.push_back(
                     {uint32_t(on_limb[t[0]]), uint32_t(on_limb[t[1]]), uint32_t(on_limb[t[2]])});
         surface.surface = close_surface(std::move(own));
+        set_surface_blocks(surface);
         rig.surfaces.push_back(std::move(surface));
     }
 
@@ -688,6 +701,7 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
     SweepRig::LimbSurface& surface = rig.surfaces[limb_index];
     for (size_t k = 0; k < surface.vertices.size(); ++k)
         bind_detail(detail[surface.limb_vertices[k]], surface.vertices[k]);
+    set_surface_blocks(surface);
     rig.detail_weights[limb_index] = weights;
     ++rig.detail_edits[limb_index];
     return true;
@@ -756,14 +770,6 @@ bool same_controls(const LimbControls& a, const LimbControls& b) {
            a.muscle == b.muscle;
 }
 
-// s.vertices[i] with its section entry relative to the limb's own table.
-SweepRig::BoundVertex limb_local(const SweepRig::LimbSurface& s, size_t i) {
-    SweepRig::BoundVertex v = s.vertices[i];
-    v.section =
-        (v.section & SweepRig::kLowerBone) | (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
-    return v;
-}
-
 // The limb's surface under `table` (this limb's entries) into `positions`, and with `bulged`
 // (the same pose with gain 1) the motion per unit of gain into `motions`: linear, since the
 // bulge stretches each section linearly in the gain (nearly so in the seam band, which blends
@@ -772,11 +778,16 @@ void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* tabl
                     const SectionTransform* bulged, const glm::mat4* skin_matrices,
                     const std::vector<uint32_t>& skin_offsets, glm::vec3* positions,
                     glm::vec3* motions) {
-    for (size_t i = 0; i < s.vertices.size(); ++i) {
-        const SweepRig::BoundVertex v = limb_local(s, i);
-        positions[i] = detail::point_on(detail::interpolate_section(table, v), v);
-        if (motions)
-            motions[i] = detail::point_on(detail::interpolate_section(bulged, v), v) - positions[i];
+    // The sweep's own kernels: a vertex gets the same bits from both tables where its entries
+    // are the same, as outside the bend fan (fill_table selects their bits unchanged), so that its
+    // motion is exactly zero there and enclosed_volume skips it.
+    const uint32_t count = uint32_t(s.vertices.size());
+    detail::blend_sections(table, s.blocks.data(), s.blocks.size(), 0, count, {&positions[0].x},
+                           {});
+    if (motions) {
+        detail::blend_sections(bulged, s.blocks.data(), s.blocks.size(), 0, count, {&motions[0].x},
+                               {});
+        for (uint32_t i = 0; i < count; ++i) motions[i] -= positions[i];
     }
     for (const SweepRig::LimbSurface::SeamPoint& point : s.seams) {
         const glm::mat4* joints = skin_matrices + skin_offsets[point.skin];
@@ -785,14 +796,15 @@ void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* tabl
             const SweepRig::LimbSurface::Influence& in = s.influences[point.first_influence + k];
             skinned += in.weight * glm::vec3(joints[in.joint] * glm::vec4(point.bind, 1.0f));
         }
-        const SweepRig::BoundVertex v = limb_local(s, point.vertex);
+        const SweepRig::BoundVertex v = s.blocks[point.vertex / 4].vertex(point.vertex % 4);
         const auto blended = [&](const SectionTransform* t, const glm::vec3& swept) {
             return detail::seam_point(detail::interpolate_section(t, v), point.center_x,
                                       point.center_y, point.seam, skinned, swept);
         };
         glm::vec3& p = positions[point.vertex];
         const glm::vec3 at_zero = blended(table, p);
-        if (motions) {
+        // Still on the sweep (its entries unchanged by the bulge), still in the blend.
+        if (motions && motions[point.vertex] != glm::vec3(0.0f)) {
             glm::vec3& m = motions[point.vertex];
             m = blended(bulged, p + m) - at_zero;
         }

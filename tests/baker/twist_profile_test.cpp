@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace sweepskin::baker {
@@ -12,25 +13,41 @@ namespace {
 
 constexpr uint32_t kAround = 8;
 
-// A tube over a limb whose bones are 1 long, with rings of kAround vertices at `rings` (positions
-// along the lower bone, 0 at the middle joint, 1 at the end joint), quads split in two.
+// A tube over a limb whose bones are 1 long (skeleton nodes 0, 1, 2, then a finger below the end
+// joint), with rings of kAround vertices at `rings` (positions along the lower bone, 0 at the
+// middle joint, 1 at the end joint) on the limb, then `blended` rings off it, weighted half to the
+// lower bone and half to the finger as a wrist's are; quads split in two.
 struct Tube {
     Limb limb;
     BindMesh mesh;
+    Skeleton skeleton;
 };
 
-Tube make_tube(const std::vector<float>& rings) {
+Tube make_tube(const std::vector<float>& rings, const std::vector<float>& blended = {}) {
     Tube t;
+    t.skeleton.parents = {-1, 0, 1, 2};
+    t.skeleton.names = {"upper", "lower", "end", "finger"};
+    t.skeleton.rest.resize(4);
+    t.limb.joints[0] = 0, t.limb.joints[1] = 1, t.limb.joints[2] = 2;
     t.limb.rest_length[0] = t.limb.rest_length[1] = 1.0f;
-    for (size_t r = 0; r < rings.size(); ++r)
+    std::vector<float> all = rings;
+    all.insert(all.end(), blended.begin(), blended.end());
+    for (size_t r = 0; r < all.size(); ++r)
         for (uint32_t k = 0; k < kAround; ++k) {
             const float phi = 6.2831853f * float(k) / float(kAround);
             const uint32_t v = uint32_t(t.mesh.positions.size());
-            t.mesh.positions.push_back(
-                {1.0f + rings[r], 0.1f * std::cos(phi), 0.1f * std::sin(phi)});
-            t.limb.vertices.push_back({v, 0, 1.0f + rings[r], 0, 0, 0});
+            t.mesh.positions.push_back({1.0f + all[r], 0.1f * std::cos(phi), 0.1f * std::sin(phi)});
+            std::array<int32_t, kMaxInfluences> nodes;
+            std::array<float, kMaxInfluences> weights{};
+            nodes.fill(-1);
+            nodes[0] = 1, weights[0] = 1.0f;
+            if (r < rings.size())
+                t.limb.vertices.push_back({v, 0, 1.0f + all[r], 0, 0, 0});
+            else
+                nodes[1] = 3, weights[0] = weights[1] = 0.5f;
+            t.mesh.nodes.push_back(nodes), t.mesh.weights.push_back(weights);
         }
-    for (uint32_t r = 0; r + 1 < rings.size(); ++r)
+    for (uint32_t r = 0; r + 1 < all.size(); ++r)
         for (uint32_t k = 0; k < kAround; ++k) {
             const uint32_t a = r * kAround + k, b = r * kAround + (k + 1) % kAround;
             t.mesh.triangles.push_back({a, b, b + kAround});
@@ -52,7 +69,7 @@ TEST(TwistProfile, EveryRingSpanTurnsAlike) {
     // twist; fitted, each takes a fifth.
     const std::vector<float> rings = {0.0f, 0.1f, 0.2f, 0.3f, 0.6f, 1.0f};
     const Tube t = make_tube(rings);
-    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh);
+    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh, t.skeleton);
     const std::vector<float>& profile = fitted.shares;
     ASSERT_EQ(profile.size(), 65u);
     EXPECT_EQ(profile.front(), 0.0f);
@@ -70,17 +87,29 @@ TEST(TwistProfile, ShortSpansTakeAtMostThreeTimesTheEvenRate) {
     // 0.43 of the twist instead of 0.8.
     const std::vector<float> rings = {0.0f, 0.05f, 0.1f, 0.15f, 0.2f, 1.0f};
     const Tube t = make_tube(rings);
-    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh);
+    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh, t.skeleton);
     const std::vector<float>& profile = fitted.shares;
     for (size_t r = 0; r + 2 < rings.size(); ++r)
         EXPECT_LE(share_at(profile, rings[r + 1]) - share_at(profile, rings[r]), 0.15f + 1e-5f);
     EXPECT_LT(share_at(profile, 1.0f) - share_at(profile, 0.2f), 0.45f);
 }
 
+// The ring past the limb's end that blends the lower bone with the hand turns with the end joint,
+// by all of the twist: its span takes a third like the limb's own two, where without it the
+// limb's last ring would turn by only 0.6 of the twist and that span by the remaining 0.4.
+TEST(TwistProfile, TheBlendedRingPastTheEndTakesItsShare) {
+    const Tube t = make_tube({0.0f, 0.3f, 0.6f}, {1.0f});
+    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh, t.skeleton);
+    const std::vector<float>& profile = fitted.shares;
+    EXPECT_NEAR(share_at(profile, 0.3f), 1.0f / 3.0f, 0.02f);
+    EXPECT_NEAR(share_at(profile, 0.6f), 2.0f / 3.0f, 0.02f);
+    EXPECT_NEAR(fitted.largest_edge_share, 1.0 / 3.0, 0.02);
+}
+
 TEST(TwistProfile, NoEdgesGiveNoProfile) {
     Tube t = make_tube({0.0f, 0.5f, 1.0f});
     t.mesh.triangles.clear();  // a point cloud
-    EXPECT_TRUE(fit_twist_profile(t.limb, t.mesh).shares.empty());
+    EXPECT_TRUE(fit_twist_profile(t.limb, t.mesh, t.skeleton).shares.empty());
 }
 
 }  // namespace

@@ -192,6 +192,14 @@ Scene make_chibi_character() {
     return s;
 }
 
+Scene make_ringed_character(int rings_per_bone) {
+    Proportions ringed;
+    ringed.rings = 2 * rings_per_bone, ringed.ring_vertices = 12;
+    Scene s = make_humanoid(blender_names(), ringed);
+    s.source = "ringed" + std::to_string(rings_per_bone) + ".glb";
+    return s;
+}
+
 Scene make_robot_character() {
     Proportions robot;
     robot.plated_arms = true;

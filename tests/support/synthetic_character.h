@@ -24,6 +24,10 @@ Scene make_character(const CharacterNames& names = blender_names());
 // characters of games).
 Scene make_chibi_character();
 
+// make_character with every limb meshed `rings_per_bone` spans of faces per bone (rings of twelve
+// vertices), from the dense to the low-poly and armoured characters whose forearm has three.
+Scene make_ringed_character(int rings_per_bone);
+
 // make_character with hard-surface arms: a rigid plate on each bone, wholly weighted to it and
 // clear of the elbow, over a soft boot that blends the two bones at the elbow (robots, mechs,
 // armour). The legs are soft.

@@ -25,13 +25,20 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegrees = 57.295779513082321;
-// Cross-section planes per limb, evenly spaced strictly inside [s_begin, s_end].
-constexpr int kSections = 64;
+// Cross-section planes per limb, evenly spaced strictly inside the limb (section_s); then the
+// middle joint's bisector plane and the end joint's plane.
+constexpr int kSections = 64, kJointPlane = kSections, kEndPlane = kSections + 1,
+              kPlanes = kSections + 2;
 // A section counts when its segments close up to this fraction of its perimeter, so planes that
 // leave the limb through a slanted cut (near the armpit or crotch) do not.
 constexpr double kClosedGap = 1e-4;
 // Edges near the middle joint: both ends within this many hinge offsets of it.
 constexpr float kJointRegion = 1.5f;
+// The lower bone's sections are cut from every triangle near it, not only the limb's own: a vertex
+// counts when it is nearer this bone than any other limb bone, at most this many times the limb's
+// largest distance from the bone, and along it from the middle joint to this far past the end
+// joint (in bone lengths), so that the plane at the end joint cuts a closed ring.
+constexpr float kLowerReach = 1.5f, kPastEnd = 0.3f;
 
 struct QualityOptions {
     std::string input;
@@ -128,18 +135,61 @@ Mesh3 deform_all(const Frame& frame, const Deformer& deformer, size_t vertices) 
 // One limb's share of the mesh, fixed by the bind pose.
 struct LimbGeometry {
     std::vector<quality::Triangle> triangles;            // all three vertices on the limb, welded
+    std::vector<quality::Triangle> lower_triangles;      // all three near the lower bone, welded
     std::vector<quality::Edge> joint_edges, seam_edges;  // unwelded, as the normals are
 };
 
-LimbGeometry limb_geometry(const Limb& limb, const Layout& layout,
-                           const std::vector<uint32_t>& weld) {
+// Distance from p to the segment from a to b, and p's position along it (0 at a, 1 at b).
+std::pair<float, float> from_segment(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
+    const glm::vec3 d = b - a;
+    const float t = glm::dot(p - a, d) / std::max(glm::dot(d, d), 1e-12f);
+    return {glm::distance(p, a + std::clamp(t, 0.0f, 1.0f) * d), t};
+}
+
+// Whether each vertex (at `rest`) is near limb l's lower bone (kLowerReach, kPastEnd): whatever
+// moves it there, the section through it belongs to the forearm or shin.
+std::vector<bool> near_lower_bone(const SweepAsset& asset, size_t l, const Mesh3& rest,
+                                  const std::vector<LimbPose>& rest_limbs) {
+    const Limb& limb = asset.limbs[l];
+    const LimbPose& pose = rest_limbs[l];
+    const glm::vec3 end = pose.joint[1] + (1.0f + kPastEnd) * (pose.joint[2] - pose.joint[1]);
+    float radius = 0.0f;
+    for (const LimbVertex& v : limb.vertices)
+        if (v.s > limb.rest_length[0])
+            radius = std::max(
+                radius, from_segment(rest.positions[v.vertex], pose.joint[1], pose.joint[2]).first);
+    std::vector<bool> near(rest.positions.size(), false);
+    for (size_t i = 0; i < near.size(); ++i) {
+        const glm::vec3& p = rest.positions[i];
+        const auto [distance, along] = from_segment(p, pose.joint[1], end);
+        if (along < 0.0f || along > 1.0f || distance > kLowerReach * radius) continue;
+        bool nearest = true;
+        for (size_t o = 0; o < rest_limbs.size() && nearest; ++o)
+            for (int bone = 0; bone < 2 && nearest; ++bone)
+                if (o != l || bone == 0)
+                    nearest =
+                        from_segment(p, rest_limbs[o].joint[bone], rest_limbs[o].joint[bone + 1])
+                            .first >= distance;
+        near[i] = nearest;
+    }
+    return near;
+}
+
+LimbGeometry limb_geometry(const SweepAsset& asset, size_t l, const Layout& layout,
+                           const std::vector<uint32_t>& weld, const Mesh3& rest,
+                           const std::vector<LimbPose>& rest_limbs) {
+    const Limb& limb = asset.limbs[l];
     std::vector<float> s(layout.vertices, std::nanf(""));
     for (const LimbVertex& v : limb.vertices) s[v.vertex] = v.s;
     const auto on_limb = [&](uint32_t v) { return !std::isnan(s[v]); };
+    std::vector<bool> lower = near_lower_bone(asset, l, rest, rest_limbs);
+    for (const LimbVertex& v : limb.vertices)
+        if (v.s > limb.rest_length[0]) lower[v.vertex] = true;
     LimbGeometry g;
     for (const quality::Triangle& t : layout.triangles) {
-        if (!on_limb(t[0]) || !on_limb(t[1]) || !on_limb(t[2])) continue;
-        g.triangles.push_back({weld[t[0]], weld[t[1]], weld[t[2]]});
+        const quality::Triangle welded = {weld[t[0]], weld[t[1]], weld[t[2]]};
+        if (lower[t[0]] && lower[t[1]] && lower[t[2]]) g.lower_triangles.push_back(welded);
+        if (on_limb(t[0]) && on_limb(t[1]) && on_limb(t[2])) g.triangles.push_back(welded);
     }
     const float joint = limb.rest_length[0], reach = kJointRegion * limb.hinge_offset;
     for (const quality::Edge& e : quality::unique_edges(layout.triangles)) {
@@ -153,22 +203,25 @@ LimbGeometry limb_geometry(const Limb& limb, const Layout& layout,
     return g;
 }
 
+// The planes' rest arc lengths: from the limb's cut at the torso to its end or the end joint,
+// whichever is further.
 float section_s(const Limb& limb, int k) {
-    return limb.s_begin + (limb.s_end - limb.s_begin) * (float(k) + 0.5f) / float(kSections);
+    const float far = std::max(limb.s_end, limb.rest_length[0] + limb.rest_length[1]);
+    return limb.s_begin + (far - limb.s_begin) * (float(k) + 0.5f) / float(kSections);
 }
 
 // The cutting planes of a limb under a pose: kSections planes perpendicular to the posed bones
-// at the rest arc lengths section_s(k), and last the bisector plane of the middle joint. These
+// at the rest arc lengths section_s(k), the bisector plane of the middle joint, and the plane
+// through the end joint perpendicular to the lower bone. These
 // rather than the sweep's own planes (section_at), because the sweep's bend fan spreads over
 // much of the limb at acute bends, and its tilted planes would cut a skinned arm obliquely. A
 // bone's plane is bounded by the bisector so that a plane reaching into the other bone's half
 // of the limb (near a bent joint, or where an acute bend folds the other bone back across it)
 // can be recognized and left out: there the section of one bone is not defined.
-std::array<quality::SlicePlane, kSections + 1> section_planes(const Limb& limb,
-                                                              const LimbPose& pose) {
+std::array<quality::SlicePlane, kPlanes> section_planes(const Limb& limb, const LimbPose& pose) {
     const glm::vec3 sum = pose.dir[0] + pose.dir[1];
     const glm::vec3 bisector = glm::length(sum) > 1e-6f ? glm::normalize(sum) : pose.dir[0];
-    std::array<quality::SlicePlane, kSections + 1> planes;
+    std::array<quality::SlicePlane, kPlanes> planes;
     for (int k = 0; k < kSections; ++k) {
         const float s = section_s(limb, k);
         const bool upper = s <= limb.rest_length[0];
@@ -180,8 +233,9 @@ std::array<quality::SlicePlane, kSections + 1> section_planes(const Limb& limb,
         p.keep_from = pose.joint[1];
         p.keep_direction = upper ? -bisector : bisector;
     }
-    planes[kSections].origin = pose.joint[1];
-    planes[kSections].normal = bisector;
+    planes[kJointPlane].origin = pose.joint[1];
+    planes[kJointPlane].normal = bisector;
+    planes[kEndPlane] = {pose.joint[2], pose.dir[1], pose.joint[1], bisector};
     return planes;
 }
 
@@ -212,8 +266,8 @@ bool usable(const quality::Section& s) {
 struct Measures {
     double volume = kNaN;
     size_t self_intersections = 0;
-    double joint_jump = 0, seam_jump = 0;                  // radians
-    std::array<quality::Section, kSections + 1> sections;  // at section_planes(limb, pose)
+    double joint_jump = 0, seam_jump = 0;            // radians
+    std::array<quality::Section, kPlanes> sections;  // at section_planes(limb, pose)
 };
 
 Measures measure(const Limb& limb, const LimbGeometry& g, const LimbPose& limb_pose,
@@ -226,9 +280,13 @@ Measures measure(const Limb& limb, const LimbGeometry& g, const LimbPose& limb_p
     m.self_intersections = quality::count_self_intersections(welded, g.triangles);
     m.joint_jump = quality::largest_normal_angle(mesh.normals, g.joint_edges);
     m.seam_jump = quality::largest_normal_angle(mesh.normals, g.seam_edges);
-    const std::array<quality::SlicePlane, kSections + 1> planes = section_planes(limb, limb_pose);
-    for (size_t k = 0; k < planes.size(); ++k)
-        m.sections[k] = quality::cross_section(welded, g.triangles, planes[k]);
+    const std::array<quality::SlicePlane, kPlanes> planes = section_planes(limb, limb_pose);
+    for (int k = 0; k < kPlanes; ++k) {
+        const bool lower =
+            k == kEndPlane || (k < kSections && section_s(limb, k) > limb.rest_length[0]);
+        m.sections[k] =
+            quality::cross_section(welded, lower ? g.lower_triangles : g.triangles, planes[k]);
+    }
     return m;
 }
 
@@ -244,15 +302,16 @@ struct SectionRatios {
 SectionRatios section_ratios(const Limb& limb, const Measures& posed, const Measures& rest) {
     SectionRatios out;
     const float length = limb.rest_length[0] + limb.rest_length[1];
-    for (int k = 0; k <= kSections; ++k) {
+    for (int k = 0; k < kPlanes; ++k) {
         const quality::Section &r = rest.sections[k], &p = posed.sections[k];
         if (!usable(r) || !usable(p)) continue;
         const double ratio = p.area / r.area;
         ++out.planes;
-        if (k == kSections) out.joint = ratio;
-        if (!(ratio >= out.smallest))
-            out.smallest = ratio,
-            out.at = (k == kSections ? limb.rest_length[0] : section_s(limb, k)) / length;
+        if (k == kJointPlane) out.joint = ratio;
+        const float s = k == kJointPlane ? limb.rest_length[0]
+                        : k == kEndPlane ? length
+                                         : section_s(limb, k);
+        if (!(ratio >= out.smallest)) out.smallest = ratio, out.at = s / length;
     }
     return out;
 }
@@ -337,7 +396,7 @@ void run_quality(const QualityOptions& o) {
                     "min sect", "at s", "joint sct", "self-isct", "joint deg", "seam deg");
     for (size_t l = 0; l < asset.limbs.size(); ++l) {
         const Limb& limb = asset.limbs[l];
-        const LimbGeometry g = limb_geometry(limb, layout, weld);
+        const LimbGeometry g = limb_geometry(asset, l, layout, weld, rest_mesh, bind_state.limbs);
         const Measures rest = measure(limb, g, bind_state.limbs[l], rest_mesh, weld);
         nlohmann::ordered_json limb_json = {{"name", limb.name},
                                             {"triangles", g.triangles.size()},

@@ -171,6 +171,9 @@ struct SweepRig {
     // and the volume it encloses at the bind pose.
     struct LimbSurface {
         std::vector<BoundVertex> vertices;
+        // The same in blocks for the sweep's kernels, their sections counted from the limb's
+        // first table entry and their locals their indices in `vertices`.
+        std::vector<BoundBlock> blocks;
         std::vector<uint32_t> limb_vertices;  // per vertex: its index in Limb::vertices
         ClosedSurface surface;
         double rest_volume = 0;
