@@ -157,8 +157,6 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
     b.middle = pose.length[0];
     b.fan_start = pose.length[0] - t, b.fan_end = pose.length[0] + t;
     b.fan_rate = t > 0.0f ? 0.5f / t : 0.0f;
-    b.share_from = twist_share(limb, limb.rest_length[0] + t / b.lower_along);
-    b.share_rate = 1.0f / std::max(1.0f - b.share_from, 1e-6f);
     b.bend = pose.bend_angle, b.twist = pose.twist;
     for (int i = 0; i < 2; ++i) b.joint[i] = pose.joint[i], b.dir[i] = pose.dir[i];
     b.upper_x = pose.frame_x[0];
@@ -168,8 +166,8 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
     b.fan_normal = turning(pose.dir[0], pose.bend_axis);
     b.fan_x = turning(b.upper_x, pose.bend_axis);
     b.fan_y = turning(b.upper_y, pose.bend_axis);
-    b.twist_x = turning(pose.frame_x[1], pose.dir[1]);
-    b.twist_y = turning(glm::cross(pose.dir[1], pose.frame_x[1]), pose.dir[1]);
+    b.lower_x = pose.frame_x[1];
+    b.lower_y = glm::cross(pose.dir[1], pose.frame_x[1]);
     return b;
 }
 

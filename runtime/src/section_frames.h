@@ -29,14 +29,11 @@ struct PlaneBasis {
     float middle;                    // the middle joint
     float fan_start, fan_end;
     float fan_rate;  // 1 / the fan's length: its position per unit
-    // The twist's share (twist_share) at the fan's end, and 1 / what remains of it to the end
-    // joint: past the fan a plane turns by twist * (share - share_from) * share_rate.
-    float share_from, share_rate;
     float bend, twist;
     glm::vec3 joint[2], dir[2];
     glm::vec3 upper_x, upper_y, hinge;
     Turning fan_offset, fan_normal, fan_x, fan_y;  // about the bend axis, from the fan's start
-    Turning twist_x, twist_y;                      // about the lower bone
+    glm::vec3 lower_x, lower_y;                    // the lower bone's untwisted plane axes
 };
 
 PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose);
@@ -62,12 +59,12 @@ struct LaneTurning {
 // PlaneBasis in every lane.
 template <class W>
 struct SectionBasis {
-    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate, share_from,
-        share_rate;
+    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate;
     Lane<W> bend, twist;
+    bool twisted;
     Vec3<W> joint[2], dir[2];
-    Vec3<W> upper_x, upper_y, hinge;
-    LaneTurning<W> fan_offset, fan_normal, fan_x, fan_y, twist_x, twist_y;
+    Vec3<W> upper_x, upper_y, hinge, lower_x, lower_y;
+    LaneTurning<W> fan_offset, fan_normal, fan_x, fan_y;
 
     explicit SectionBasis(const PlaneBasis& b)
         : rest_upper(W::set1(b.rest_upper)),
@@ -77,21 +74,20 @@ struct SectionBasis {
           fan_start(W::set1(b.fan_start)),
           fan_end(W::set1(b.fan_end)),
           fan_rate(W::set1(b.fan_rate)),
-          share_from(W::set1(b.share_from)),
-          share_rate(W::set1(b.share_rate)),
           bend(W::set1(b.bend)),
           twist(W::set1(b.twist)),
+          twisted(b.twist != 0.0f),
           joint{splat<W>(b.joint[0]), splat<W>(b.joint[1])},
           dir{splat<W>(b.dir[0]), splat<W>(b.dir[1])},
           upper_x(splat<W>(b.upper_x)),
           upper_y(splat<W>(b.upper_y)),
           hinge(splat<W>(b.hinge)),
+          lower_x(splat<W>(b.lower_x)),
+          lower_y(splat<W>(b.lower_y)),
           fan_offset(b.fan_offset),
           fan_normal(b.fan_normal),
           fan_x(b.fan_x),
-          fan_y(b.fan_y),
-          twist_x(b.twist_x),
-          twist_y(b.twist_y) {}
+          fan_y(b.fan_y) {}
 };
 
 // SectionFrame across W's lanes, and where each plane lies in the bend fan: 0 at its start, 1
@@ -155,19 +151,13 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
     *cos_x = W::select(W::less(W::mul(centered, centered), W::set1(1.0f)), W::sub(W::zero(), c), c);
 }
 
-// How much of the twist a plane of twist_share `share` turns by: none of it up to the fan's end,
-// all of it at the end joint.
-template <class W>
-Lane<W> turned_share(const SectionBasis<W>& b, Lane<W> share) {
-    return W::min(W::set1(1.0f),
-                  W::max(W::zero(), W::mul(W::sub(share, b.share_from), b.share_rate)));
-}
-
 // The planes at rest arc lengths s, one per lane, `share` their twist_share (limb.h). Up to the
 // fan the upper bone's; in the fan turned about the hinge line in proportion to the arc length;
-// past it the lower bone's, twisted about it by the share of the twist that is past the fan,
-// rescaled to reach all of it at the end joint. A part no lane can be in is skipped (the table's
-// lanes are consecutive planes).
+// past it the lower bone's. Each is then twisted in its plane, about its origin, by its share of
+// the twist, so that every ring of the lower bone takes part, those in the bend fan too (twisted
+// about the fan's arc, which the lower bone continues): a bend squeezes no twist into fewer rings.
+// The share is zero up to the middle joint, so the fan's upper half and the crease at the joint
+// stay. A part no lane can be in is skipped (the table's lanes are consecutive planes).
 template <class W>
 Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
     const auto on_lower = W::greater(s, b.rest_upper);
@@ -190,24 +180,32 @@ Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
     if (!W::any(past_upper)) return f;
 
     const Lane<W> fan = W::mul(W::sub(posed, b.fan_start), b.fan_rate);
-    const Lane<W> twisted = turned_share<W>(b, share);
-    Lane<W> c, sn;
-    sin_cos<W>(pick(W::zero(), W::mul(fan, b.bend), W::mul(twisted, b.twist)), &sn, &c);
-    Vec3<W> lower_origin = f.origin, lower_x = f.x, lower_y = f.y;
-    if (!W::all(before_lower)) {
+    Vec3<W> lower_origin = f.origin;
+    if (!W::all(before_lower))
         lower_origin = madd3<W>(W::sub(posed, b.middle), b.dir[1], b.joint[1]);
-        lower_x = turned<W>(b.twist_x, c, sn), lower_y = turned<W>(b.twist_y, c, sn);
-    }
     Vec3<W> fan_origin = f.origin, fan_normal = f.normal, fan_x = f.x, fan_y = f.y;
     if (W::any(before_lower)) {
+        Lane<W> c, sn;
+        sin_cos<W>(W::select(past_upper, W::mul(fan, b.bend), W::zero()), &sn, &c);
         fan_origin = plus<W>(b.hinge, turned<W>(b.fan_offset, c, sn));
         fan_normal = turned<W>(b.fan_normal, c, sn);
         fan_x = turned<W>(b.fan_x, c, sn), fan_y = turned<W>(b.fan_y, c, sn);
     }
     f.origin = pick3(f.origin, fan_origin, lower_origin);
     f.normal = pick3(f.normal, fan_normal, b.dir[1]);
-    f.x = pick3(f.x, fan_x, lower_x);
-    f.y = pick3(f.y, fan_y, lower_y);
+    f.x = pick3(f.x, fan_x, b.lower_x);
+    f.y = pick3(f.y, fan_y, b.lower_y);
+    const Lane<W> twisted = W::min(W::set1(1.0f), W::max(W::zero(), share));
+    const auto turns = W::greater(twisted, W::zero());
+    if (b.twisted && W::any(turns)) {
+        // x' = cos a x + sin a y, y' = cos a y - sin a x: a turn about the plane's normal. Selected
+        // where the share is zero, whose bits then stay those of the untwisted plane.
+        Lane<W> c, sn;
+        sin_cos<W>(W::mul(twisted, b.twist), &sn, &c);
+        const Vec3<W> x = f.x, y = f.y;
+        f.x = select<W>(turns, plus<W>(scaled<W>(x, c), scaled<W>(y, sn)), x);
+        f.y = select<W>(turns, minus<W>(scaled<W>(y, c), scaled<W>(x, sn)), y);
+    }
     f.along = pick(f.along, W::set1(1.0f), b.lower_along);
     f.turn_rate = pick(W::zero(), W::mul(W::mul(b.bend, b.fan_rate), bone_along), W::zero());
     f.fan = pick(f.fan, fan, f.fan);

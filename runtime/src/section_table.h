@@ -14,11 +14,17 @@
 
 namespace sweepskin::detail {
 
+// How the twist widening counts a twisted span's loss (fill_table_lanes): with the diagonals of its
+// split quads, as the sweep draws by default; with the rings' own edges only; not at all. The
+// volume option eases the first toward the others where it overshoots the limb's volume.
+enum class Widening : uint8_t { diagonals, rings, none };
+
 // What one limb's table is made from, besides its rest sections: plain numbers (see PlaneBasis).
 struct TableLimb {
     PlaneBasis basis;
     LimbControls controls;
-    float bulge = 0.0f;                // the volume option's gain
+    float bulge = 0.0f;  // the volume option's gain
+    Widening widening = Widening::diagonals;
     float scale[2] = {1, 1};           // LimbPose::scale
     float axis[3] = {0, 0, 0};         // LimbPose::bend_axis
     float contact[4] = {0, 0, 0, 0};   // SectionTransform::contact
@@ -26,6 +32,7 @@ struct TableLimb {
     float arc[kSectionsPerLimb] = {};  // each entry's rest arc length
     const float* share = nullptr;      // kSectionsPerLimb: SweepRig::twist_shares
     const SweepRig::TwistChords* twist_chords = nullptr;  // kSectionsPerLimb
+    const float* twist_diagonals = nullptr;  // kSectionsPerLimb: those the twist's way turns
 };
 
 // The whole table of one limb: `rest` and `out` hold kSectionsPerLimb entries. Eight lanes where
@@ -107,22 +114,39 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
         std::clamp((t.basis.bend - kLiftBends[0]) / (kLiftBends[1] - kLiftBends[0]), 0.0f, 1.0f);
     const V bend_lift = W::set1(bend_edge * bend_edge * (3.0f - 2.0f * bend_edge));
     // The twist widening (SweepRig::twist_chords): between two rings of edges that turn by phi,
-    // the section a fraction f along them has 1 - 2 f (1 - f) (1 - cos phi) of the rings' area,
-    // (1 + cos phi) / 2 half way and (2 + cos phi) / 3 on average, which widening both rings by
-    // sqrt(3 / (2 + cos phi)) gives back. An entry's chords turn as the planes at their ends do
-    // (section_frames: none of it before the fan's end), the edge's and the blend's turns adding
-    // as squares (the area each loses grows as the square of its turn). Past a quarter turn no
-    // widening can hold a span (half a turn pinches it to a line), so it stops growing there.
-    // Exactly 1 where no chord turns, so that lanes skipped there get the same bits.
+    // a point a fraction f along an edge is 1 - 2 f (1 - f) (1 - cos phi) as far from the axis,
+    // squared, as the rings, cos^2(phi / 2) half way. A quad split in two has a diagonal that
+    // spans beta around the limb already (SweepRig::twist_diagonals), beta + phi twisted, so its
+    // middle comes cos((beta + phi) / 2) / cos(beta / 2) as far as at rest; a section through
+    // both kinds of points keeps about the product, r = cos(phi / 2) cos((beta + phi) / 2) /
+    // cos(beta / 2) of its area half way (0.973 for twelve vertices a ring twisted 10 degrees a
+    // span, where the rings' edges alone keep 0.992), and by Simpson's rule (2 + 4 r) / 6 on
+    // average, which widening both rings by sqrt(6 / (2 + 4 r)) gives back (with beta = 0 the
+    // rings' own (2 + cos phi) / 3), up to the rings' own at a quarter turn, sqrt(3 / 2): past it
+    // the rings would bulge out more than the spans between them fall in (six-vertex rings a
+    // quarter turn apart ask for 1.41). An
+    // entry's chords turn as the planes at their ends do (section_frames: by their twist shares),
+    // the edge's and the blend's turns adding as squares (the area each loses grows as the square
+    // of its turn). Past a quarter turn no widening can hold a span (half a turn pinches it to a
+    // line), so it stops growing there. Exactly 1 where no chord turns, so that lanes skipped there
+    // get the same bits.
     const bool twisted = t.basis.twist != 0.0f;
-    const auto twist_widening = [&](const V(&chord)[4]) {
-        const V edge = W::sub(turned_share<W>(basis, chord[1]), turned_share<W>(basis, chord[0])),
-                blend = W::sub(turned_share<W>(basis, chord[3]), turned_share<W>(basis, chord[2]));
-        const V phi = W::mul(W::sqrt(madd<W>(edge, edge, W::mul(blend, blend))),
-                             W::set1(std::abs(t.basis.twist)));
-        V sine, cosine;
-        sin_cos<W>(W::min(phi, W::set1(0.5f * kPi)), &sine, &cosine);
-        return W::sqrt(W::div(W::set1(3.0f), W::add(W::set1(2.0f), cosine)));
+    constexpr float kMostWidening = 1.22474487f;  // sqrt(3 / 2)
+    const auto twist_widening = [&](const V(&chord)[4], V diagonal) {
+        const V edge = W::sub(chord[1], chord[0]), blend = W::sub(chord[3], chord[2]);
+        const V half = W::set1(0.5f);
+        const V phi = W::min(W::mul(W::sqrt(madd<W>(edge, edge, W::mul(blend, blend))),
+                                    W::set1(std::abs(t.basis.twist))),
+                             W::set1(0.5f * kPi));
+        // Short of a half turn, where nothing can be kept.
+        const V limit = W::set1(0.8f * kPi), beta = W::min(diagonal, limit);
+        V sine, rings, turned, rest;
+        sin_cos<W>(W::mul(phi, half), &sine, &rings);
+        sin_cos<W>(W::mul(W::min(W::add(beta, phi), limit), half), &sine, &turned);
+        sin_cos<W>(W::mul(beta, half), &sine, &rest);
+        const V r = W::div(W::mul(rings, turned), rest);
+        return W::min(W::sqrt(W::div(W::set1(6.0f), madd<W>(W::set1(4.0f), r, W::set1(2.0f)))),
+                      W::set1(kMostWidening));
     };
     for (uint32_t k = 0; k < kSectionsPerLimb; k += W::kLanes) {
         V s;
@@ -143,11 +167,15 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
             };
             detail[0] = kept(controls.scale_x), detail[1] = kept(controls.scale_y);
         }
-        if (twisted) {
+        if (twisted && t.widening != Widening::none) {
             V chord[4];  // edge_from, edge_to, blend_from, blend_to
             Records<W>::load(&t.twist_chords[k].edge_from, chord);
-            if (W::any(W::greater(chord[1], chord[0])) || W::any(W::greater(chord[3], chord[2])))
-                scale = W::mul(scale, twist_widening(chord));
+            if (W::any(W::greater(chord[1], chord[0])) || W::any(W::greater(chord[3], chord[2]))) {
+                V diagonal = W::zero();
+                if (t.widening == Widening::diagonals)
+                    std::memcpy(&diagonal, &t.twist_diagonals[k], sizeof(diagonal));
+                scale = W::mul(scale, twist_widening(chord, diagonal));
+            }
         }
         const V kx = W::mul(scale, W::set1(controls.scale_x)),
                 ky = W::mul(scale, W::set1(controls.scale_y));

@@ -137,6 +137,9 @@ detail::TableLimb table_limb(const Limb& limb, const LimbPose& pose, const LimbC
     detail::TableLimb t{detail::plane_basis(limb, pose), controls};
     t.share = &rig.twist_shares[l * kSectionsPerLimb];
     t.twist_chords = &rig.twist_chords[l * kSectionsPerLimb];
+    // The diagonals a twist this way turns further (SweepRig::twist_diagonals).
+    t.twist_diagonals =
+        &rig.twist_diagonals[(2 * l + (pose.twist < 0.0f ? 1 : 0)) * kSectionsPerLimb];
     t.scale[0] = pose.scale[0], t.scale[1] = pose.scale[1];
     std::memcpy(t.axis, &pose.bend_axis.x, sizeof(t.axis));
     // The bisector plane of a bent joint (the middle plane of the fan, through the hinge line),
@@ -233,6 +236,37 @@ std::vector<SweepRig::TwistChords> twist_chords(const Limb& limb,
         out[k].blend_from = ahead ? shares[k] : shares[before];
         out[k].blend_to = ahead ? shares[after] : shares[k];
     }
+    return out;
+}
+
+// SweepRig::twist_diagonals of `limb` (its twist_chords in `chords`): per entry, the largest
+// turn around the limb at rest (from the vertices' polar angles), each way, of the edges across
+// its plane that twist at least half as far as its most twisted edge.
+std::vector<float> twist_diagonals(const Limb& limb, const std::vector<Triangle>& triangles,
+                                   size_t vertex_count,
+                                   const std::vector<SweepRig::TwistChords>& chords) {
+    constexpr float kTurn = 6.28318531f;
+    std::vector<float> s(vertex_count, std::nanf("")), u(vertex_count, 0.0f);
+    for (const LimbVertex& v : limb.vertices) s[v.vertex] = v.s, u[v.vertex] = v.u;
+    std::vector<float> out(2 * kSectionsPerLimb, 0.0f);
+    for (const Triangle& t : triangles)
+        for (int e = 0; e < 3; ++e) {
+            uint32_t from = t[e], to = t[(e + 1) % 3];
+            if (s[from] > s[to]) std::swap(from, to);
+            const float a = s[from], b = s[to];
+            if (!(a < b)) continue;
+            const float span = twist_share(limb, b) - twist_share(limb, a);
+            const float around = u[to] - u[from];
+            const float beta = kTurn * (around - std::round(around));  // in (-pi, pi]
+            for (uint32_t k = table_position(limb, a).first; k < kSectionsPerLimb; ++k) {
+                const float at = section_s(limb, k);
+                if (at > b) break;
+                const SweepRig::TwistChords& c = chords[k];
+                if (at < a || !(span >= 0.5f * (c.edge_to - c.edge_from)) || span <= 0.0f) continue;
+                out[k] = std::max(out[k], beta);
+                out[kSectionsPerLimb + k] = std::max(out[kSectionsPerLimb + k], -beta);
+            }
+        }
     return out;
 }
 
@@ -515,6 +549,9 @@ bool make_sweep_rig(const SweepAsset& asset, SweepRig* out, std::string* error) 
             twist_chords(limb, triangles, rest_positions.size(),
                          &rig.twist_shares[rig.twist_shares.size() - kSectionsPerLimb]);
         rig.twist_chords.insert(rig.twist_chords.end(), chords.begin(), chords.end());
+        const std::vector<float> diagonals =
+            twist_diagonals(limb, triangles, rest_positions.size(), chords);
+        rig.twist_diagonals.insert(rig.twist_diagonals.end(), diagonals.begin(), diagonals.end());
     }
     const std::vector<SectionTransform> rest = rest_table(asset, rig);
     // Each limb's lattices located at its vertices, and their values there.
@@ -812,20 +849,18 @@ void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* tabl
     }
 }
 
-// The gain g >= 0 with which the volume cubic c reaches `target` (0 where bulging cannot help).
-float solve_gain(const std::array<double, 4>& c, double target) {
-    const auto value = [&](double g) { return c[0] + g * (c[1] + g * (c[2] + g * c[3])); };
-    const auto slope = [&](double g) { return c[1] + g * (2.0 * c[2] + g * 3.0 * c[3]); };
-    if (c[1] <= 0.0 || value(0.0) >= target) return 0.0f;
-    double g = (target - c[0]) / c[1];
-    for (int i = 0; i < 16; ++i) {
-        const double d = slope(g);
-        if (d <= 0.0) break;
-        const double step = (value(g) - target) / d;
-        g = std::max(g - step, 0.0);
-        if (std::abs(step) < 1e-7 * (1.0 + g)) break;
+// The x in [0, most] at which the volume cubic c reaches `target`, by bisection where the ends
+// bracket it, else the end nearer to it (0 where no gain helps).
+float gain_for(const std::array<double, 4>& c, double target, float most) {
+    const auto miss = [&](double x) { return c[0] + x * (c[1] + x * (c[2] + x * c[3])) - target; };
+    double lo = 0.0, hi = most;
+    const double at_lo = miss(lo), at_hi = miss(hi);
+    if (!((at_lo < 0.0) != (at_hi < 0.0))) return std::abs(at_hi) < std::abs(at_lo) ? most : 0.0f;
+    for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        ((miss(mid) < 0.0) == (at_lo < 0.0) ? lo : hi) = mid;
     }
-    return float(g);
+    return float(0.5 * (lo + hi));
 }
 
 // SweepState::skin_matrices, after its limbs are posed.
@@ -917,7 +952,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         detail::fill_table(inputs, rest, table);
         state.bulge[l] = 0.0f;
         const SweepRig::LimbSurface& surface = rig.surfaces[l];
-        if (!shape.keep_volume || lp.fan_half_length <= 0.0f || surface.vertices.empty() ||
+        const bool bent = lp.fan_half_length > 0.0f, twisted = lp.twist != 0.0f;
+        if (!shape.keep_volume || !(bent || twisted) || surface.vertices.empty() ||
             state.volume_positions.size() < surface.vertices.size())
             continue;
         // The bind pose with these controls and this detail.
@@ -932,36 +968,55 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             shape.target_controls[l] = controls;
             shape.target_edits[l] = rig.detail_edits[l];
         }
-        SectionTransform bulged[kSectionsPerLimb];
-        inputs.bulge = 1.0f;
-        detail::fill_table(inputs, rest, bulged);
-        surface_points(surface, table, bulged, pose.skin_matrices.data(), pose.skin_offsets,
-                       state.volume_positions.data(), state.volume_motions.data());
-        const Span<const glm::vec3> positions(state.volume_positions.data(),
-                                              surface.vertices.size()),
-            motions(state.volume_motions.data(), surface.vertices.size());
-        // A limb bent a little less than at its bind pose may need a huge gain over its short
-        // fan (CesiumMan's knee: 50 at 6 degrees, none a frame before), so the gain is capped by
-        // what eases in from none at a straight limb to kMaxBulge at kFullBulgeBend: smooth in
-        // the bend, as the fan appears, so that clips do not pop.
-        const float cap = kMaxBulge * smoothstep01(lp.bend_angle / kFullBulgeBend);
-        state.bulge[l] =
-            std::min(solve_gain(enclosed_volume(positions, motions, surface.surface, lp.joint[1]),
-                                shape.target_volume[l]),
-                     cap);
-        // A section is linear in the gain (its axes, origin and stretch), so the gain-g table
-        // lies on the line through the gain-0 and gain-1 tables: no third fill.
-        const float g = state.bulge[l];
-        if (g > 0.0f)
-            for (uint32_t k = 0; k < kSectionsPerLimb; ++k) {
+        // The volume is a cubic in the gain of a table on the line from this one to `toward`
+        // (positions move linearly with it, and a section's axes, origin, stretch and lift
+        // rows): the bulge's (gain 1) where it is short; where the twist widening overshoots it,
+        // the table widened by the rings' edges only, then the one without widening.
+        SectionTransform toward[kSectionsPerLimb];
+        const auto solve = [&](bool bulge, detail::Widening widening) {
+            inputs.bulge = bulge ? 1.0f : 0.0f, inputs.widening = widening;
+            detail::fill_table(inputs, rest, toward);
+            surface_points(surface, table, toward, pose.skin_matrices.data(), pose.skin_offsets,
+                           state.volume_positions.data(), state.volume_motions.data());
+            return enclosed_volume(
+                Span<const glm::vec3>(state.volume_positions.data(), surface.vertices.size()),
+                Span<const glm::vec3>(state.volume_motions.data(), surface.vertices.size()),
+                surface.surface, lp.joint[1]);
+        };
+        const auto move = [&](float g) {
+            for (uint32_t k = 0; k < kSectionsPerLimb && g > 0.0f; ++k) {
                 SectionTransform& t = table[k];
-                const SectionTransform& b = bulged[k];
+                const SectionTransform& b = toward[k];
                 t.x += g * (b.x - t.x), t.y += g * (b.y - t.y),
                     t.origin += g * (b.origin - t.origin);
                 t.stretch0 += g * (b.stretch0 - t.stretch0);
                 t.stretch_x += g * (b.stretch_x - t.stretch_x);
                 t.stretch_y += g * (b.stretch_y - t.stretch_y);
+                for (int r = 0; r < 3; ++r) t.lift[r] += g * (b.lift[r] - t.lift[r]);
             }
+        };
+        const double target = shape.target_volume[l];
+        if (bent) {
+            const std::array<double, 4> c = solve(true, detail::Widening::diagonals);
+            if (c[0] <= target) {
+                // A limb bent a little less than at its bind pose may need a huge gain over its
+                // short fan (CesiumMan's knee: 50 at 6 degrees, none a frame before), so the
+                // gain is capped by what eases in from none at a straight limb to kMaxBulge at
+                // kFullBulgeBend: smooth in the bend, as the fan appears, so that clips do not
+                // pop.
+                state.bulge[l] =
+                    gain_for(c, target, kMaxBulge * smoothstep01(lp.bend_angle / kFullBulgeBend));
+                move(state.bulge[l]);
+                continue;
+            }
+        }
+        for (const detail::Widening easing : {detail::Widening::rings, detail::Widening::none}) {
+            const std::array<double, 4> c = solve(false, easing);
+            if (!twisted || c[0] <= target) break;
+            const float g = gain_for(c, target, 1.0f);
+            move(g);
+            if (g < 1.0f) break;
+        }
     }
     update_skin_tables(asset, pose, state);
     update_skin_matrices(asset, rig, pose, state);

@@ -314,15 +314,18 @@ TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
 
 // The base surface posed through the section table is the sweep's own base surface
 // (tessellate_surface under the posed limb): exactly at the bind pose, and within the chords of
-// the table's 64 sections in a bend.
+// the table's 64 sections in a bend, twisted or not. Its normals are the grid's within 8 degrees,
+// and within 14 where the bend fan twists: the table's normals take the stretch across the planes
+// but not the twist's shear around the limb, which the compressed flesh inside the fan feels most.
 TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
-    for (float degrees : {0.0f, 90.0f}) {
+    for (const auto [degrees, twist] :
+         {std::pair(0.0f, 0.0f), std::pair(90.0f, 0.0f), std::pair(90.0f, 90.0f)}) {
         Posed p = bind_pose(asset, rig);
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
-        rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), degrees);
+        rotate_joint(scene, p, "hand.l", glm::vec3(1, 0, 0), twist);
         update_matrices(scene, p.pose);
         p.shape.keep_volume = false;  // tessellate_surface has no volume bulge
         update_sweep(asset, rig, p.pose, p.shape, p.state);
@@ -336,16 +339,20 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
             ASSERT_LT(glm::distance(posed.positions[i], sweep.positions[i]), tolerance)
                 << degrees << " degrees, grid point " << i;
             ASSERT_NEAR(glm::length(posed.normals[i]), 1.0f, 1e-4f);
-            EXPECT_GT(glm::dot(posed.normals[i], sweep.normals[i]), 0.99f) << i;
+            EXPECT_GT(glm::dot(posed.normals[i], sweep.normals[i]), twist == 0.0f ? 0.99f : 0.97f)
+                << degrees << " degrees, twist " << twist << ", grid point " << i;
         }
     }
 }
 
 // Between two rings of edges that a twist turns apart, the straight edges pass nearer the bone
-// than their ends; the table widens the rings so that the section between them keeps its area
-// on average (SweepRig::twist_spans). On the synthetic forearm (rings of 24 every 0.014) a
-// twist of 179 degrees turns each span by 9 degrees, which without the widening loses 0.6 % of
-// the mean area (with the table's own chords between entries).
+// than their ends, and the diagonals that split the quads nearer still; the table widens the
+// rings so that the surface between them keeps its section's area on average (SweepRig::
+// twist_chords, twist_diagonals). On the synthetic forearm (rings of 24 every 0.014) a twist of
+// 179 degrees turns each span by 9 degrees, which without the widening loses 1.3 % of the mean
+// area (the rings' edges 0.6 %, with the table's own chords between entries). The section a
+// fraction f along a span is the loop through its edges there, the rings' edges and the
+// diagonals (synthetic_character.cpp's add_tube: from vertex k to vertex k + 1 of the next ring).
 TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
@@ -356,10 +363,11 @@ TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
     const auto ring_vertex = [](int r, int k) { return size_t(64 + r * 24 + k); };
     // The area across `axis` of the section a fraction f from ring r to ring r + 1.
     const auto area = [&](const Frame& f, const Forearm& arm, int r, float at) {
-        glm::vec3 sum(0.0f), first(0.0f), previous(0.0f);
-        for (int k = 0; k <= 24; ++k) {
-            const glm::vec3 q = glm::mix(f.positions[ring_vertex(r, k % 24)],
-                                         f.positions[ring_vertex(r + 1, k % 24)], at) -
+        glm::vec3 sum(0.0f), previous(0.0f);
+        for (int k = 0; k <= 48; ++k) {
+            const int around = k / 2 % 24, next = (k / 2 + k % 2) % 24;
+            const glm::vec3 q = glm::mix(f.positions[ring_vertex(r, around)],
+                                         f.positions[ring_vertex(r + 1, next)], at) -
                                 arm.elbow;
             if (k > 0) sum += glm::cross(previous, q);
             previous = q;

@@ -48,3 +48,10 @@ target_compile_definitions(scan_command_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")
 add_dependencies(scan_command_test sweepskin)
+
+# sweepskin quality on twisted synthetic limbs of 3, 5 and 8 rings per bone.
+sweepskin_add_test(twist_test twist_test.cpp)
+target_link_libraries(twist_test PRIVATE sweepskin_test_support sweepskin::baker
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(twist_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>")
+add_dependencies(twist_test sweepskin)

@@ -45,9 +45,10 @@ constexpr uint32_t kSectionsPerLimb = 64;
 // A posed cross-section of the per-frame table, with the limb's controls and volume bulge in it,
 // as the vertex kernels read it (six rows of four floats; the GPU's std430 layout too). A
 // vertex with coordinates q in its rest plane lands at p = origin + q.x x + q.y y + q.z c normal,
-// and its normal goes through the cofactor of (x, y, c normal), where c = stretch0 + stretch_x
-// q.x + stretch_y q.y is the stretch across the planes: the bone's on straight parts, in the
-// bend fan the planes' turn times the distance from the hinge line. Where an acute bend presses
+// and its normal goes through the cofactor of (x, y, c normal) (which leaves out the twist's shear
+// around the limb: 14 degrees off at most inside a bend fan twisted 90), where c = stretch0 +
+// stretch_x q.x + stretch_y q.y is the stretch across the planes: the bone's on straight parts, in
+// the bend fan the planes' turn times the distance from the hinge line. Where an acute bend presses
 // the two bones' flesh together, p is kept on its bone's side of the joint's bisector plane,
 // side (contact.xyz . p + contact.w) <= 0 with side 1 for the upper bone and -1 for the lower
 // one, the plane's equation scaled so that its unit is the gap the two sides keep: a point a
@@ -166,6 +167,12 @@ struct SweepRig {
         float edge_from, edge_to, blend_from, blend_to;
     };
     std::vector<TwistChords> twist_chords;
+    // Per limb, 2 kSectionsPerLimb: the largest angle (radians) that an edge across each entry's
+    // rest plane turns around the limb already, forward (the way a positive twist turns its far
+    // end) and then backward: the diagonal of a quad split in two, which a twist that way widens
+    // further, so that the section half way along it shrinks faster than between the rings'
+    // own edges (section_table.h).
+    std::vector<float> twist_diagonals;
     // Per limb, its surface as the volume option measures it: the triangles whose vertices are
     // all on the limb, welded and closed (closed_surface.h), each welded vertex bound to this limb,
     // and the volume it encloses at the bind pose.
