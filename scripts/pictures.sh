@@ -3,8 +3,9 @@
 # scripts/setup.sh): mannequiny's walk, the rest pose with its key ellipsoids, the base and the
 # displaced surface, bent elbows and knees and twisted forearms under the sweep, linear blend
 # and dual quaternion skinning (mannequiny and quaternius_men_casual), quaternius' elbow at 150
-# degrees with the volume option, the paper's scaling, a limb's lattice levels one by one, and
-# the viewer (under xvfb-run).
+# degrees and bent 120 with the wrist twisted 180, the paper's scaling, a limb's lattice levels
+# one by one, and the viewer (under xvfb-run). Every deformer with its defaults (the sweep keeps
+# volume).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=build/tools/sweepskin/sweepskin
@@ -43,13 +44,15 @@ for mode in sweep lbs dqs; do
   done
 done
 
-# An acute elbow, 150 degrees between the bones, where the sweep keeps its volume (--volume)
-# without flattening it.
+# An acute elbow, 150 degrees between the bones, where the sweep keeps its volume without
+# flattening it; and the elbow bent 120 degrees with the wrist twisted 180, where every ring of
+# the forearm takes its share of the twist.
 for mode in sweep lbs dqs; do
-  volume=()
-  [ "$mode" = sweep ] && volume=(--volume)
-  render "${q[@]}" --backend cpu --mode "$mode" "${volume[@]}" --flex arm_left=150 --size 240x240 \
+  render "${q[@]}" --backend cpu --mode "$mode" --flex arm_left=150 --size 240x240 \
     --camera yaw=20,pitch=55,zoom=3.5,joint=LowerArm.L -o "$images/elbow150_quaternius_$mode.png"
+  render "${q[@]}" --backend cpu --mode "$mode" --flex arm_left=120 --twist arm_left=180 \
+    --size 240x240 --camera yaw=20,pitch=55,zoom=3.5,joint=LowerArm.L \
+    -o "$images/bend_twist_quaternius_$mode.png"
 done
 
 # The paper's scaling figure: every limb's moving ellipse as baked, 120 %, 80 % and muscular.

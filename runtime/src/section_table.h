@@ -140,11 +140,11 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
                              W::set1(0.5f * kPi));
         // Short of a half turn, where nothing can be kept.
         const V limit = W::set1(0.8f * kPi), beta = W::min(diagonal, limit);
-        V sine, rings, turned, rest;
+        V sine, rings, turned, untwisted;
         sin_cos<W>(W::mul(phi, half), &sine, &rings);
         sin_cos<W>(W::mul(W::min(W::add(beta, phi), limit), half), &sine, &turned);
-        sin_cos<W>(W::mul(beta, half), &sine, &rest);
-        const V r = W::div(W::mul(rings, turned), rest);
+        sin_cos<W>(W::mul(beta, half), &sine, &untwisted);
+        const V r = W::div(W::mul(rings, turned), untwisted);
         return W::min(W::sqrt(W::div(W::set1(6.0f), madd<W>(W::set1(4.0f), r, W::set1(2.0f)))),
                       W::set1(kMostWidening));
     };
