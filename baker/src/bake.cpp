@@ -185,6 +185,7 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
     clock.lap("mba");
     TwistProfile twist = fit_twist_profile(rest.limb, mesh, skeleton);
     rest.limb.twist_profile = std::move(twist.shares);
+    rest.limb.twist_reach = twist.reach;
     report->largest_edge_twist = twist.largest_edge_share;
     clock.lap("twist_profile");
     *limb = std::move(rest.limb);

@@ -24,6 +24,11 @@ constexpr int kIntervals = 64;
 // cos(turn between planes / 2).
 constexpr double kMaxRate = 3.0;
 constexpr int kIterations = 200;
+// A lower bone whose edges turn by more than this share of the twist (fewer than about four spans
+// of faces) shares the twist with the upper bone's last span.
+constexpr double kFewRingsShare = 0.26;
+// Rings within this fraction of the upper bone from the middle joint are the joint's own.
+constexpr float kJointClearance = 0.05f;
 
 struct Edge {
     double lo, hi;  // in intervals
@@ -59,15 +64,15 @@ void cap_and_normalize(std::vector<double>& d) {
     }
 }
 
-}  // namespace
-
-TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton) {
+// The profile over the rest arc lengths from `reach` before the middle joint to the end joint.
+TwistProfile fit_over(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton,
+                      float reach) {
     // Each limb vertex's position along the lower bone, in intervals (clamped to the bone).
     std::vector<double> at(mesh.positions.size(), -1.0);
+    const double from = double(limb.rest_length[0]) - reach,
+                 length = double(limb.rest_length[1]) + reach;
     for (const LimbVertex& v : limb.vertices)
-        at[v.vertex] =
-            kIntervals *
-            std::clamp((double(v.s) - limb.rest_length[0]) / limb.rest_length[1], 0.0, 1.0);
+        at[v.vertex] = kIntervals * std::clamp((double(v.s) - from) / length, 0.0, 1.0);
     // The blended ring: vertices off the limb that turn with the end joint, at the whole twist.
     std::vector<char> past_end(skeleton.size(), 0);
     for (size_t n = 0; n < skeleton.size(); ++n)
@@ -117,7 +122,24 @@ TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Ske
     profile.shares.back() = 1.0f;
     for (const Edge& e : edges)
         profile.largest_edge_share = std::max(profile.largest_edge_share, turn(d, e));
+    profile.reach = reach;
     return profile;
+}
+
+}  // namespace
+
+TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton) {
+    const TwistProfile lower = fit_over(limb, mesh, skeleton, 0.0f);
+    if (!(lower.largest_edge_share > kFewRingsShare)) return lower;
+    // The upper bone's last span: back to its nearest ring clear of the middle joint's (a ring
+    // on the joint is where the twist starts anyway), at most half the bone.
+    const float joint = limb.rest_length[0], clear = kJointClearance * joint;
+    float ring = -1.0f;
+    for (const LimbVertex& v : limb.vertices)
+        if (v.s < joint - clear) ring = std::max(ring, v.s);
+    if (!(ring >= 0.5f * joint)) return lower;
+    const TwistProfile reaching = fit_over(limb, mesh, skeleton, joint - ring);
+    return reaching.largest_edge_share < lower.largest_edge_share ? reaching : lower;
 }
 
 }  // namespace sweepskin::baker

@@ -12,6 +12,7 @@ namespace sweepskin::baker {
 
 struct TwistProfile {
     std::vector<float> shares;      // Limb::twist_profile
+    float reach = 0;                // Limb::twist_reach
     double largest_edge_share = 0;  // of the twist, across any one edge under `shares`
 };
 
@@ -19,7 +20,9 @@ struct TwistProfile {
 // triangles between its vertices, and from its lower bone's vertices to the blended ring past its
 // end: the vertices weighted to the end joint or a node below it in `skeleton`, which the runtime
 // turns with the end joint (all of the twist); no shares where no edge crosses the lower bone (a
-// point cloud).
+// point cloud). Where the lower bone has too few rings for it (one edge would turn more than
+// kFewRingsShare of the twist), the twist reaches back over the upper bone's last span of rings
+// too, if that lowers the most any edge turns.
 TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton);
 
 }  // namespace sweepskin::baker

@@ -314,6 +314,7 @@ void write_limbs(Writer& w, const SweepAsset& a) {
             write_spline(w, *s);
         w.array(l.keys);
         w.array(l.twist_profile);
+        w.pod(l.twist_reach);
     }
 }
 void read_limbs(Reader& r, SweepAsset& a) {
@@ -345,6 +346,9 @@ void read_limbs(Reader& r, SweepAsset& a) {
         if (!p.empty() && (p.size() < 2 || p.front() != 0.0f || p.back() != 1.0f ||
                            !std::is_sorted(p.begin(), p.end())))
             r.fail("has a twist profile that does not rise from 0 to 1");
+        l.twist_reach = r.f32();
+        if (!(l.twist_reach >= 0.0f && l.twist_reach < l.rest_length[0]))
+            r.fail("has a twist that reaches past its upper bone");
         a.limbs.push_back(std::move(l));
     }
 }

@@ -157,6 +157,8 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
     b.middle = pose.length[0];
     b.fan_start = pose.length[0] - t, b.fan_end = pose.length[0] + t;
     b.fan_rate = t > 0.0f ? 0.5f / t : 0.0f;
+    b.share_from = twist_share_taken_back(limb, pose.bend_angle);
+    b.share_rate = 1.0f / std::max(1.0f - b.share_from, 1e-6f);
     b.bend = pose.bend_angle, b.twist = pose.twist;
     for (int i = 0; i < 2; ++i) b.joint[i] = pose.joint[i], b.dir[i] = pose.dir[i];
     b.upper_x = pose.frame_x[0];
@@ -174,7 +176,14 @@ PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose) {
 }  // namespace detail
 
 float twist_share(const Limb& limb, float s) {
-    return evenly_spaced(limb.twist_profile, (s - limb.rest_length[0]) / limb.rest_length[1]);
+    return evenly_spaced(limb.twist_profile, (s - limb.rest_length[0] + limb.twist_reach) /
+                                                 (limb.rest_length[1] + limb.twist_reach));
+}
+
+float twist_share_taken_back(const Limb& limb, float bend_angle) {
+    if (!(limb.twist_reach > 0.0f)) return 0.0f;
+    const float x = std::clamp(bend_angle / kTwistBend, 0.0f, 1.0f);
+    return twist_share(limb, limb.rest_length[0]) * x * x * (3.0f - 2.0f * x);
 }
 
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s) {

@@ -29,6 +29,8 @@ struct PlaneBasis {
     float middle;                    // the middle joint
     float fan_start, fan_end;
     float fan_rate;  // 1 / the fan's length: its position per unit
+    // twist_share_taken_back under this bend, and 1 / what remains of the twist past it.
+    float share_from, share_rate;
     float bend, twist;
     glm::vec3 joint[2], dir[2];
     glm::vec3 upper_x, upper_y, hinge;
@@ -59,7 +61,8 @@ struct LaneTurning {
 // PlaneBasis in every lane.
 template <class W>
 struct SectionBasis {
-    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate;
+    Lane<W> rest_upper, upper_along, lower_along, middle, fan_start, fan_end, fan_rate, share_from,
+        share_rate;
     Lane<W> bend, twist;
     bool twisted;
     Vec3<W> joint[2], dir[2];
@@ -74,6 +77,8 @@ struct SectionBasis {
           fan_start(W::set1(b.fan_start)),
           fan_end(W::set1(b.fan_end)),
           fan_rate(W::set1(b.fan_rate)),
+          share_from(W::set1(b.share_from)),
+          share_rate(W::set1(b.share_rate)),
           bend(W::set1(b.bend)),
           twist(W::set1(b.twist)),
           twisted(b.twist != 0.0f),
@@ -151,13 +156,21 @@ void sin_cos(Lane<W> x, Lane<W>* sin_x, Lane<W>* cos_x) {
     *cos_x = W::select(W::less(W::mul(centered, centered), W::set1(1.0f)), W::sub(W::zero(), c), c);
 }
 
+// How much of the twist a plane of twist_share `share` turns by (twist_share_taken_back).
+template <class W>
+Lane<W> turned_share(const SectionBasis<W>& b, Lane<W> share) {
+    return W::min(W::set1(1.0f),
+                  W::max(W::zero(), W::mul(W::sub(share, b.share_from), b.share_rate)));
+}
+
 // The planes at rest arc lengths s, one per lane, `share` their twist_share (limb.h). Up to the
 // fan the upper bone's; in the fan turned about the hinge line in proportion to the arc length;
 // past it the lower bone's. Each is then twisted in its plane, about its origin, by its share of
 // the twist, so that every ring of the lower bone takes part, those in the bend fan too (twisted
 // about the fan's arc, which the lower bone continues): a bend squeezes no twist into fewer rings.
-// The share is zero up to the middle joint, so the fan's upper half and the crease at the joint
-// stay. A part no lane can be in is skipped (the table's lanes are consecutive planes).
+// The share is zero up to the middle joint where the upper bone has none, and a bend takes back
+// what it has (twist_share_taken_back), so the crease at a bent joint stays. A part no lane can be
+// in is skipped (the table's lanes are consecutive planes).
 template <class W>
 Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
     const auto on_lower = W::greater(s, b.rest_upper);
@@ -177,25 +190,28 @@ Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
     f.origin = madd3<W>(posed, b.dir[0], b.joint[0]);
     f.normal = b.dir[0], f.x = b.upper_x, f.y = b.upper_y;
     f.along = b.upper_along, f.turn_rate = W::zero(), f.fan = W::set1(-1.0f);
-    if (!W::any(past_upper)) return f;
-
-    const Lane<W> fan = W::mul(W::sub(posed, b.fan_start), b.fan_rate);
-    Vec3<W> lower_origin = f.origin;
-    if (!W::all(before_lower))
-        lower_origin = madd3<W>(W::sub(posed, b.middle), b.dir[1], b.joint[1]);
-    Vec3<W> fan_origin = f.origin, fan_normal = f.normal, fan_x = f.x, fan_y = f.y;
-    if (W::any(before_lower)) {
-        Lane<W> c, sn;
-        sin_cos<W>(W::select(past_upper, W::mul(fan, b.bend), W::zero()), &sn, &c);
-        fan_origin = plus<W>(b.hinge, turned<W>(b.fan_offset, c, sn));
-        fan_normal = turned<W>(b.fan_normal, c, sn);
-        fan_x = turned<W>(b.fan_x, c, sn), fan_y = turned<W>(b.fan_y, c, sn);
+    if (W::any(past_upper)) {
+        const Lane<W> fan = W::mul(W::sub(posed, b.fan_start), b.fan_rate);
+        Vec3<W> lower_origin = f.origin;
+        if (!W::all(before_lower))
+            lower_origin = madd3<W>(W::sub(posed, b.middle), b.dir[1], b.joint[1]);
+        Vec3<W> fan_origin = f.origin, fan_normal = f.normal, fan_x = f.x, fan_y = f.y;
+        if (W::any(before_lower)) {
+            Lane<W> c, sn;
+            sin_cos<W>(W::select(past_upper, W::mul(fan, b.bend), W::zero()), &sn, &c);
+            fan_origin = plus<W>(b.hinge, turned<W>(b.fan_offset, c, sn));
+            fan_normal = turned<W>(b.fan_normal, c, sn);
+            fan_x = turned<W>(b.fan_x, c, sn), fan_y = turned<W>(b.fan_y, c, sn);
+        }
+        f.origin = pick3(f.origin, fan_origin, lower_origin);
+        f.normal = pick3(f.normal, fan_normal, b.dir[1]);
+        f.x = pick3(f.x, fan_x, b.lower_x);
+        f.y = pick3(f.y, fan_y, b.lower_y);
+        f.along = pick(f.along, W::set1(1.0f), b.lower_along);
+        f.turn_rate = pick(W::zero(), W::mul(W::mul(b.bend, b.fan_rate), bone_along), W::zero());
+        f.fan = pick(f.fan, fan, f.fan);
     }
-    f.origin = pick3(f.origin, fan_origin, lower_origin);
-    f.normal = pick3(f.normal, fan_normal, b.dir[1]);
-    f.x = pick3(f.x, fan_x, b.lower_x);
-    f.y = pick3(f.y, fan_y, b.lower_y);
-    const Lane<W> twisted = W::min(W::set1(1.0f), W::max(W::zero(), share));
+    const Lane<W> twisted = turned_share<W>(b, share);
     const auto turns = W::greater(twisted, W::zero());
     if (b.twisted && W::any(turns)) {
         // x' = cos a x + sin a y, y' = cos a y - sin a x: a turn about the plane's normal. Selected
@@ -206,9 +222,6 @@ Frames<W> section_frames(const SectionBasis<W>& b, Lane<W> s, Lane<W> share) {
         f.x = select<W>(turns, plus<W>(scaled<W>(x, c), scaled<W>(y, sn)), x);
         f.y = select<W>(turns, minus<W>(scaled<W>(y, c), scaled<W>(x, sn)), y);
     }
-    f.along = pick(f.along, W::set1(1.0f), b.lower_along);
-    f.turn_rate = pick(W::zero(), W::mul(W::mul(b.bend, b.fan_rate), bone_along), W::zero());
-    f.fan = pick(f.fan, fan, f.fan);
     return f;
 }
 

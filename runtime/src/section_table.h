@@ -133,7 +133,8 @@ SWEEPSKIN_FLATTEN void fill_table_lanes(const TableLimb& t, const SweepRig::Rest
     const bool twisted = t.basis.twist != 0.0f;
     constexpr float kMostWidening = 1.22474487f;  // sqrt(3 / 2)
     const auto twist_widening = [&](const V(&chord)[4], V diagonal) {
-        const V edge = W::sub(chord[1], chord[0]), blend = W::sub(chord[3], chord[2]);
+        const V edge = W::sub(turned_share<W>(basis, chord[1]), turned_share<W>(basis, chord[0])),
+                blend = W::sub(turned_share<W>(basis, chord[3]), turned_share<W>(basis, chord[2]));
         const V half = W::set1(0.5f);
         const V phi = W::min(W::mul(W::sqrt(madd<W>(edge, edge, W::mul(blend, blend))),
                                     W::set1(std::abs(t.basis.twist))),

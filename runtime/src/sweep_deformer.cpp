@@ -25,6 +25,8 @@ constexpr float kSeamBand = 0.08f;    // of the limb's length, at the torso cut
 constexpr float kContactGap = 0.01f;  // of the hinge offset, between pressed flesh and the plane
 // The volume option's largest gain, from this bend (radians) on (update_sweep).
 constexpr float kMaxBulge = 4.0f, kFullBulgeBend = 1.0471976f;
+// How far over its rest volume a twisted limb may be before the volume option eases its widening.
+constexpr double kTwistVolumeSlack = 0.02;
 
 float smoothstep01(float x) {
     x = std::clamp(x, 0.0f, 1.0f);
@@ -1010,10 +1012,13 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
                 continue;
             }
         }
+        // The widening is eased back only past kTwistVolumeSlack over the volume: a wrist thinner
+        // than it need be shows more than a forearm a little fuller.
+        const double widened = target * (1.0 + kTwistVolumeSlack);
         for (const detail::Widening easing : {detail::Widening::rings, detail::Widening::none}) {
             const std::array<double, 4> c = solve(false, easing);
-            if (!twisted || c[0] <= target) break;
-            const float g = gain_for(c, target, 1.0f);
+            if (!twisted || c[0] <= widened) break;
+            const float g = gain_for(c, widened, 1.0f);
             move(g);
             if (g < 1.0f) break;
         }

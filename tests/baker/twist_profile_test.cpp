@@ -106,6 +106,24 @@ TEST(TwistProfile, TheBlendedRingPastTheEndTakesItsShare) {
     EXPECT_NEAR(fitted.largest_edge_share, 1.0 / 3.0, 0.02);
 }
 
+// A lower bone of two spans would turn each by half the twist; the twist then reaches back over
+// the upper bone's last span (from its ring 0.4 before the middle joint), and each of the three
+// spans takes a third.
+TEST(TwistProfile, FewRingsShareTheTwistWithTheUpperBone) {
+    const Tube t = make_tube({-0.8f, -0.4f, 0.0f, 0.5f, 1.0f});
+    const TwistProfile fitted = fit_twist_profile(t.limb, t.mesh, t.skeleton);
+    EXPECT_NEAR(fitted.reach, 0.4f, 1e-5f);
+    EXPECT_NEAR(fitted.largest_edge_share, 1.0 / 3.0, 0.02);
+    Limb limb = t.limb;
+    limb.twist_profile = fitted.shares, limb.twist_reach = fitted.reach;
+    EXPECT_EQ(twist_share(limb, 0.6f), 0.0f);  // the upper ring where the twist starts
+    EXPECT_NEAR(twist_share(limb, 1.0f), 1.0f / 3.0f, 0.02f);
+    EXPECT_NEAR(twist_share(limb, 1.5f), 2.0f / 3.0f, 0.02f);
+    // Four spans on the lower bone need no reach.
+    const Tube dense = make_tube({-0.4f, 0.0f, 0.25f, 0.5f, 0.75f, 1.0f});
+    EXPECT_EQ(fit_twist_profile(dense.limb, dense.mesh, dense.skeleton).reach, 0.0f);
+}
+
 TEST(TwistProfile, NoEdgesGiveNoProfile) {
     Tube t = make_tube({0.0f, 0.5f, 1.0f});
     t.mesh.triangles.clear();  // a point cloud

@@ -39,6 +39,7 @@ SweepAsset make_asset() {
     l.profile = {one, one, one, one};
     l.keys = {{0.5f, 0, 0, 0.1f, 0.1f, 0.2f}};
     l.twist_profile = {0, 0.6f, 1};
+    l.twist_reach = 0.25f;
     DisplacementLayer layer;
     layer.s_begin = 0, layer.s_end = 2;
     layer.v_table = {0, 0.7f, 1};
@@ -99,6 +100,7 @@ TEST(Asset, RoundTripsAndIsDeterministic) {
     EXPECT_EQ(b.height, 2.0f);
     EXPECT_EQ(b.limbs[0].layers[0].v_table, a.limbs[0].layers[0].v_table);
     EXPECT_EQ(b.limbs[0].twist_profile, a.limbs[0].twist_profile);
+    EXPECT_EQ(b.limbs[0].twist_reach, 0.25f);
     EXPECT_EQ(b.scene.clips[0].channels[0].values, a.scene.clips[0].channels[0].values);
     EXPECT_EQ(b.metadata, a.metadata);
     for (const auto& [tag, size] : asset_section_sizes(bytes)) EXPECT_EQ(tag.size(), 4u);
@@ -148,6 +150,10 @@ TEST(Asset, RejectsInconsistentContent) {
     a = make_asset();
     a.limbs[0].twist_profile = {0, 0.7f, 0.5f, 1};
     EXPECT_NE(load_error(serialize_asset(a)).find("twist profile"), std::string::npos);
+    a = make_asset();
+    a.limbs[0].twist_reach = 1.5f;  // past the upper bone's 1
+    EXPECT_NE(load_error(serialize_asset(a)).find("reaches past its upper bone"),
+              std::string::npos);
 }
 
 }  // namespace

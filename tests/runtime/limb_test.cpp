@@ -132,6 +132,31 @@ TEST(Limb, WristTwistFollowsTheTwistProfile) {
                 std::cos(0.75f * kPi), 1e-3f);
 }
 
+// A twist that reaches back over the upper bone (Limb::twist_reach) turns the planes there while
+// the limb is straight; a bend takes the middle joint's share back (all of it from 45 degrees),
+// so that the plane at a bent joint, and the crease there, keeps its untwisted frame.
+TEST(Limb, BendTakesTheUpperBonesTwistBack) {
+    Limb limb = make_limb();
+    limb.twist_reach = 0.5f;  // the share rises from s = 0.5 to 2: a third at the middle joint
+    EXPECT_FLOAT_EQ(twist_share(limb, 1.0f), 1.0f / 3.0f);
+    EXPECT_FLOAT_EQ(twist_share_taken_back(limb, 0.0f), 0.0f);
+    EXPECT_FLOAT_EQ(twist_share_taken_back(limb, 0.5f * kTwistBend), 1.0f / 6.0f);
+    EXPECT_FLOAT_EQ(twist_share_taken_back(limb, 2.0f * kTwistBend), 1.0f / 3.0f);
+    const auto x_at = [&](const Chain& c, float s) {
+        return section_at(limb, pose_limb(limb, c.models, c.bind), s).x;
+    };
+    // Straight and twisted 90 degrees: the upper bone's plane half way into the reach turns by
+    // a sixth of it.
+    EXPECT_NEAR(glm::dot(x_at(bend(0.0f, 90.0f), 0.75f), x_at(bend(0.0f), 0.75f)),
+                std::cos(kPi / 12.0f), 1e-4f);
+    // Bent 90 degrees: the plane at the middle joint and the upper bone's stay as without the
+    // twist, and the lower bone takes all of it by the end joint.
+    for (float s : {0.75f, 1.0f})
+        EXPECT_NEAR(glm::distance(x_at(bend(90.0f, 90.0f), s), x_at(bend(90.0f), s)), 0.0f, 1e-5f)
+            << s;
+    EXPECT_NEAR(glm::dot(x_at(bend(90.0f, 90.0f), 2.0f), x_at(bend(90.0f), 2.0f)), 0.0f, 1e-4f);
+}
+
 TEST(Limb, SineAndCosineAreWithin1e7) {
     float worst = 0.0f;
     for (float x = -20.0f; x <= 20.0f; x += 1e-3f) {

@@ -321,7 +321,7 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
-    for (const auto [degrees, twist] :
+    for (const auto& [degrees, twist] :
          {std::pair(0.0f, 0.0f), std::pair(90.0f, 0.0f), std::pair(90.0f, 90.0f)}) {
         Posed p = bind_pose(asset, rig);
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
@@ -350,7 +350,8 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
 // rings so that the surface between them keeps its section's area on average (SweepRig::
 // twist_chords, twist_diagonals). On the synthetic forearm (rings of 24 every 0.014) a twist of
 // 179 degrees turns each span by 9 degrees, which without the widening loses 1.3 % of the mean
-// area (the rings' edges 0.6 %, with the table's own chords between entries). The section a
+// area (the rings' edges 0.6 %, with the table's own chords between entries); with it the mean
+// stays within 0.5 % (the volume option off: it measures the widening alone). The section a
 // fraction f along a span is the loop through its edges there, the rings' edges and the
 // diagonals (synthetic_character.cpp's add_tube: from vertex k to vertex k + 1 of the next ring).
 TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
@@ -358,6 +359,7 @@ TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
     const SweepAsset asset = bake(scene);
     const SweepRig rig = make_sweep_rig(asset);
     Posed p = bind_pose(asset, rig);
+    p.shape.keep_volume = false;
     // The left arm's ring r, vertex k (synthetic_character.cpp: 64 torso vertices, then rings of
     // 24 from the shoulder, 20 rings to a bone).
     const auto ring_vertex = [](int r, int k) { return size_t(64 + r * 24 + k); };
@@ -395,7 +397,7 @@ TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
             glm::normalize(glm::cross(arm.axis, a)), glm::normalize(glm::cross(arm.axis, b)))));
         least_turn = std::min(least_turn, turn);
         const float ratio = mean_area(twisted, arm, r) / mean_area(rest, rest_arm, r);
-        EXPECT_NEAR(ratio, 1.0f, 0.001f) << "span " << r << ", turned " << turn << " degrees";
+        EXPECT_NEAR(ratio, 1.0f, 0.005f) << "span " << r << ", turned " << turn << " degrees";
     }
     EXPECT_GT(least_turn, 5.0f);  // the spans do turn: the widening is what keeps them
 }

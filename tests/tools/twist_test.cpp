@@ -1,9 +1,9 @@
-// `sweepskin quality` on twisted limbs meshed with 5 and 8 spans of faces per bone (built in code,
-// baked here): the sweep spreads a wrist's or ankle's twist over the lower bone's rings, and
-// widens them for what the split quads' diagonals lose, so the smallest cross-section from the
-// middle joint to the end joint's plane keeps 0.9 of its rest area where skinning pinches, and
-// the volume stays; a bend and a twist together keep the bend's section and volume. (Three spans
-// a bone keep 0.79 at 180 degrees: a third of a half turn a span is more than widening holds.)
+// `sweepskin quality` on twisted limbs meshed with 3, 5 and 8 spans of faces per bone (built in
+// code, baked here): the sweep spreads a wrist's or ankle's twist over the lower bone's rings (and
+// where it has only three spans, the upper bone's last one too: the bake's twist_reach), and widens
+// them for what the split quads' diagonals lose, so the smallest cross-section from the middle
+// joint to the end joint's plane keeps 0.9 of its rest area where skinning pinches, and the volume
+// stays within 3 %; a bend and a twist together keep the bend's section and volume.
 #include <fstream>
 #include <string>
 
@@ -77,7 +77,7 @@ TEST_P(Twist, WholeLimbCarriesIt) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(RingsPerBone, Twist, ::testing::Values(5, 8));
+INSTANTIATE_TEST_SUITE_P(RingsPerBone, Twist, ::testing::Values(3, 5, 8));
 
 }  // namespace
 }  // namespace sweepskin

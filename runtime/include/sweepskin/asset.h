@@ -12,7 +12,7 @@
 
 namespace sweepskin {
 
-constexpr uint32_t kAssetVersion = 2;
+constexpr uint32_t kAssetVersion = 3;
 
 struct SweepAsset {
     Scene scene;              // nodes, meshes, skins, instances, clips (the skinning data)

@@ -80,9 +80,13 @@ struct Limb {
     std::vector<KeyEllipsoid> keys;
     std::vector<DisplacementLayer> layers;
     std::vector<LimbVertex> vertices;
-    // The twist's share at evenly spaced rest arc lengths along the lower bone, from 0 at the
-    // middle joint to 1 at the end joint, increasing (empty: in proportion to the arc length).
+    // The twist's share at evenly spaced rest arc lengths from `twist_reach` before the middle
+    // joint (0: from the middle joint) to the end joint, from 0 to 1, increasing (empty: in
+    // proportion to the arc length). A lower bone of few rings shares its twist with the upper
+    // bone's last span, which the runtime gives back to the lower bone as the elbow or knee bends
+    // (PlaneBasis), so that the crease at the joint stays where it is.
     std::vector<float> twist_profile;
+    float twist_reach = 0;
 };
 
 // A posed cross-section plane: origin on the skeleton, frame (x, y) in the plane, normal n.
@@ -126,6 +130,13 @@ LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 
 
 // How much of the lower bone's twist the plane at rest arc length s turns by, with no bend.
 float twist_share(const Limb& limb, float s);
+
+// What a bend of `bend_angle` (radians) takes back of the share the upper bone has (twist_reach):
+// none while straight, all of the middle joint's share from kTwistBend on, eased between, so that
+// the crease at a bent joint stays; a plane then turns by (share - taken) / (1 - taken) of the
+// twist, no less than none.
+constexpr float kTwistBend = 0.7853982f;  // 45 degrees
+float twist_share_taken_back(const Limb& limb, float bend_angle);
 
 // The cross-section plane of rest arc length s under `pose`.
 SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s);
