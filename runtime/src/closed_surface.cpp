@@ -111,6 +111,12 @@ ClosedSurface close_surface(std::vector<Triangle> triangles) {
 std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
                                       Span<const glm::vec3> motions, const ClosedSurface& surface,
                                       const glm::vec3& reference) {
+    return enclosed_volume(positions, motions, surface, reference, {});
+}
+
+std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
+                                      Span<const glm::vec3> motions, const ClosedSurface& surface,
+                                      const glm::vec3& reference, Span<const uint8_t> counted) {
     const D3 r(reference);
     const bool moving = !motions.empty();
     const auto at = [&](uint32_t v) { return D3(positions[v]) - r; };
@@ -121,7 +127,9 @@ std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
     const auto still = [&](uint32_t v) {
         return !moving || (motions[v].x == 0.0f && motions[v].y == 0.0f && motions[v].z == 0.0f);
     };
-    for (const Triangle& t : surface.triangles) {
+    for (size_t i = 0; i < surface.triangles.size(); ++i) {
+        if (!counted.empty() && counted[i]) continue;
+        const Triangle& t = surface.triangles[i];
         if (still(t[0]) && still(t[1]) && still(t[2]))
             c[0] += glm::dot(at(t[0]), glm::cross(at(t[1]), at(t[2])));
         else

@@ -364,15 +364,71 @@ void set_swept_vertex(SweepRig::Binding& b, uint32_t i, const SweepRig::BoundVer
     set_lanes(b.swept[i / 4], i % 4, i + 1 == b.swept_count ? 3 : i % 4, v, local);
 }
 
+// An entry's frame as a matrix (x, y, stretch0 normal: the map of plane coordinates on a straight
+// part), and whether two entries map alike there (a straight part's entries do: their origins
+// lie on the bone, spaced as their rest arc lengths).
+glm::mat3 entry_frame(const SectionTransform& t) {
+    return glm::mat3(t.x, t.y, t.stretch0 * t.normal);
+}
+bool affine_alike(const SectionTransform& a, const SectionTransform& b) {
+    return a.x == b.x && a.y == b.y && a.normal == b.normal && a.stretch0 == b.stretch0 &&
+           b.stretch_x == 0.0f && b.stretch_y == 0.0f && b.extras == 0.0f;
+}
+
+// SweepRig::LimbSurface's affine parts (AffineSums) under the limb's rest table `rest`.
+void set_surface_affine_parts(SweepRig::LimbSurface& s, const SectionTransform* rest) {
+    const uint32_t count = uint32_t(s.vertices.size());
+    std::vector<glm::vec3> at_rest(count);
+    detail::blend_sections(rest, s.blocks.data(), s.blocks.size(), 0, count, {&at_rest[0].x}, {});
+    std::vector<bool> seam(count, false);
+    for (const SweepRig::LimbSurface::SeamPoint& p : s.seams) seam[p.vertex] = true;
+    const size_t triangles = s.surface.triangles.size();
+    // A triangle with a seam vertex is in no affine part: its last entry is past the table.
+    s.triangle_first.assign(triangles, 0), s.triangle_last.assign(triangles, kSectionsPerLimb + 1);
+    s.before = {}, s.from = {};
+    const glm::dvec3 reference(s.rest_reference);
+    for (size_t i = 0; i < triangles; ++i) {
+        const Triangle& t = s.surface.triangles[i];
+        if (seam[t[0]] || seam[t[1]] || seam[t[2]]) continue;
+        uint32_t first = kSectionsPerLimb, last = 0;
+        for (uint32_t v : t) {
+            const uint32_t entry = s.blocks[v / 4].section[v % 4] & ~SweepRig::kLowerBone;
+            first = std::min(first, entry), last = std::max(last, entry + 1);
+        }
+        s.triangle_first[i] = uint8_t(first), s.triangle_last[i] = uint8_t(last);
+        const glm::dvec3 a = glm::dvec3(at_rest[t[0]]) - reference,
+                         b = glm::dvec3(at_rest[t[1]]) - reference,
+                         c = glm::dvec3(at_rest[t[2]]) - reference;
+        const double volume = glm::dot(a, glm::cross(b, c));
+        const glm::dvec3 moment = glm::cross(b, c) + glm::cross(c, a) + glm::cross(a, b);
+        for (uint32_t k = last + 1; k <= kSectionsPerLimb; ++k)
+            s.before.volume[k] += volume, s.before.moment[k] += moment;
+        for (uint32_t k = 0; k <= first; ++k)
+            s.from.volume[k] += volume, s.from.moment[k] += moment;
+    }
+    for (int end = 0; end < 2; ++end) {
+        const SectionTransform& e = rest[end == 0 ? 0 : kSectionsPerLimb - 1];
+        s.rest_frame[end] = entry_frame(e), s.rest_origin[end] = e.origin;
+        uint32_t n = 0;
+        while (n < kSectionsPerLimb &&
+               affine_alike(e, rest[end == 0 ? n : kSectionsPerLimb - 1 - n]))
+            ++n;
+        s.rest_uniform[end] = n;
+    }
+}
+
 // SweepRig::LimbSurface::blocks from its vertices.
 void set_surface_blocks(SweepRig::LimbSurface& s) {
+    static_assert(kSectionsPerLimb <= 64);
     const uint32_t count = uint32_t(s.vertices.size());
     s.blocks.assign((count + 3) / 4, SweepRig::BoundBlock());
+    s.block_entries.assign(s.blocks.size(), 0);
     for (uint32_t i = 0; i < count; ++i) {
         SweepRig::BoundVertex v = s.vertices[i];
-        v.section = (v.section & SweepRig::kLowerBone) |
-                    (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
+        const uint32_t entry = (v.section & ~SweepRig::kLowerBone) % kSectionsPerLimb;
+        v.section = (v.section & SweepRig::kLowerBone) | entry;
         set_lanes(s.blocks[i / 4], i % 4, i + 1 == count ? 3 : i % 4, v, i);
+        s.block_entries[i / 4] |= uint64_t(3) << entry;  // entries k and k + 1 (the last: k)
     }
 }
 
@@ -637,6 +693,8 @@ bool make_sweep_rig(const SweepAsset& asset, SweepRig* out, std::string* error) 
                     {uint32_t(on_limb[t[0]]), uint32_t(on_limb[t[1]]), uint32_t(on_limb[t[2]])});
         surface.surface = close_surface(std::move(own));
         set_surface_blocks(surface);
+        surface.rest_reference = rig.rest_limbs[l].joint[1];
+        set_surface_affine_parts(surface, &rest[l * kSectionsPerLimb]);
         rig.surfaces.push_back(std::move(surface));
     }
 
@@ -741,6 +799,9 @@ bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb_index,
     for (size_t k = 0; k < surface.vertices.size(); ++k)
         bind_detail(detail[surface.limb_vertices[k]], surface.vertices[k]);
     set_surface_blocks(surface);
+    SectionTransform rest[kSectionsPerLimb];
+    fill_sections(limb, rig.rest_limbs[limb_index], LimbControls(), rig, limb_index, rest);
+    set_surface_affine_parts(surface, rest);
     rig.detail_weights[limb_index] = weights;
     ++rig.detail_edits[limb_index];
     return true;
@@ -796,9 +857,25 @@ SweepState make_sweep_state(const SweepAsset& asset) {
         state.skin_matrices.resize(state.skin_matrices.size() + skin.joints.size() +
                                    asset.limbs.size());
     }
-    size_t largest = 0;
-    for (const Limb& limb : asset.limbs) largest = std::max(largest, limb.vertices.size());
+    size_t largest = 0, most_triangles = 0;
+    std::vector<bool> on_limb(vertex_count(asset.scene));
+    for (const Limb& limb : asset.limbs) {
+        largest = std::max(largest, limb.vertices.size());
+        std::fill(on_limb.begin(), on_limb.end(), false);
+        for (const LimbVertex& v : limb.vertices) on_limb[v.vertex] = true;
+        size_t triangles = 0, first = 0;
+        for (const MeshInstance& inst : asset.scene.instances)
+            for (const Primitive& prim : asset.scene.meshes[inst.mesh].primitives) {
+                for (size_t k = 0; k + 2 < prim.indices.size(); k += 3)
+                    triangles += on_limb[first + prim.indices[k]] &&
+                                 on_limb[first + prim.indices[k + 1]] &&
+                                 on_limb[first + prim.indices[k + 2]];
+                first += prim.positions.size();
+            }
+        most_triangles = std::max(most_triangles, triangles);
+    }
     state.volume_positions.resize(largest), state.volume_motions.resize(largest);
+    state.volume_counted.resize(most_triangles);
     return state;
 }
 
@@ -824,9 +901,22 @@ void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* tabl
     detail::blend_sections(table, s.blocks.data(), s.blocks.size(), 0, count, {&positions[0].x},
                            {});
     if (motions) {
-        detail::blend_sections(bulged, s.blocks.data(), s.blocks.size(), 0, count, {&motions[0].x},
-                               {});
-        for (uint32_t i = 0; i < count; ++i) motions[i] -= positions[i];
+        // Only the runs of blocks that read an entry the two tables differ in.
+        uint64_t changed = 0;
+        for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
+            if (std::memcmp(&table[k], &bulged[k], sizeof(SectionTransform)) != 0)
+                changed |= uint64_t(1) << k;
+        const auto moves = [&](size_t b) { return (s.block_entries[b] & changed) != 0; };
+        for (size_t b = 0; b < s.blocks.size();) {
+            size_t end = b;
+            while (end < s.blocks.size() && moves(end)) ++end;
+            if (end > b)
+                detail::blend_sections(bulged, s.blocks.data() + b, end - b, 0, count,
+                                       {&motions[0].x}, {});
+            b = std::max(end, b + 1);
+        }
+        for (uint32_t i = 0; i < count; ++i)
+            motions[i] = moves(i / 4) ? motions[i] - positions[i] : glm::vec3(0.0f);
     }
     for (const SweepRig::LimbSurface::SeamPoint& point : s.seams) {
         const glm::mat4* joints = skin_matrices + skin_offsets[point.skin];
@@ -849,6 +939,39 @@ void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* tabl
         }
         p = at_zero;
     }
+}
+
+// The volume that limb surface s's affine parts (SweepRig::LimbSurface::AffineSums) enclose under
+// its table `table` relative to `reference`, marking their triangles in `counted`: the entries
+// from either end that one affine map takes from the rest table's (a straight stretch of a bone,
+// untwisted and unbulged; none where a contact plane, lift or control is in the table), whose
+// triangles' motions are then zero.
+double affine_volume(const SweepRig::LimbSurface& s, const SectionTransform* table,
+                     const glm::vec3& reference, uint8_t* counted) {
+    constexpr uint32_t kLast = kSectionsPerLimb - 1;
+    uint32_t upper = 0, lower = kSectionsPerLimb;  // entries [0, upper) and [lower, end)
+    while (upper < s.rest_uniform[0] && affine_alike(table[0], table[upper])) ++upper;
+    while (kSectionsPerLimb - lower < s.rest_uniform[1] &&
+           affine_alike(table[kLast], table[lower - 1]))
+        --lower;
+    if (lower < upper) lower = kSectionsPerLimb;  // a straight limb: its upper part holds it all
+    const auto part = [&](int end, const SweepRig::LimbSurface::AffineSums& sums, uint32_t k) {
+        const SectionTransform& e = table[end == 0 ? 0 : kLast];
+        const glm::dmat3 a =
+            glm::dmat3(entry_frame(e)) * glm::inverse(glm::dmat3(s.rest_frame[end]));
+        const glm::dvec3 t = glm::dvec3(e.origin) - a * glm::dvec3(s.rest_origin[end]);
+        // p - reference = A (p_rest - rest_reference + u): det(A) (det + u . moment) a triangle.
+        const glm::dvec3 u =
+            glm::inverse(a) * (t - glm::dvec3(reference)) + glm::dvec3(s.rest_reference);
+        return glm::determinant(a) * (sums.volume[k] + glm::dot(u, sums.moment[k]));
+    };
+    double volume = 0.0;
+    if (upper > 0) volume += part(0, s.before, upper);
+    if (lower < kSectionsPerLimb) volume += part(1, s.from, lower);
+    for (size_t i = 0; i < s.triangle_first.size(); ++i)
+        counted[i] = s.triangle_last[i] < upper ||
+                     (s.triangle_first[i] >= lower && s.triangle_last[i] <= kSectionsPerLimb);
+    return volume / 6.0;
 }
 
 // The x in [0, most] at which the volume cubic c reaches `target`, by bisection where the ends
@@ -956,7 +1079,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         const SweepRig::LimbSurface& surface = rig.surfaces[l];
         const bool bent = lp.fan_half_length > 0.0f, twisted = lp.twist != 0.0f;
         if (!shape.keep_volume || !(bent || twisted) || surface.vertices.empty() ||
-            state.volume_positions.size() < surface.vertices.size())
+            state.volume_positions.size() < surface.vertices.size() ||
+            state.volume_counted.size() < surface.triangle_first.size())
             continue;
         // The bind pose with these controls and this detail.
         if (!same_controls(controls, shape.target_controls[l]) ||
@@ -980,10 +1104,16 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             detail::fill_table(inputs, rest, toward);
             surface_points(surface, table, toward, pose.skin_matrices.data(), pose.skin_offsets,
                            state.volume_positions.data(), state.volume_motions.data());
-            return enclosed_volume(
+            // The straight stretches' share whole, the rest triangle by triangle.
+            const double affine =
+                affine_volume(surface, table, lp.joint[1], state.volume_counted.data());
+            std::array<double, 4> c = enclosed_volume(
                 Span<const glm::vec3>(state.volume_positions.data(), surface.vertices.size()),
                 Span<const glm::vec3>(state.volume_motions.data(), surface.vertices.size()),
-                surface.surface, lp.joint[1]);
+                surface.surface, lp.joint[1],
+                Span<const uint8_t>(state.volume_counted.data(), surface.triangle_first.size()));
+            c[0] += affine;
+            return c;
         };
         const auto move = [&](float g) {
             for (uint32_t k = 0; k < kSectionsPerLimb && g > 0.0f; ++k) {

@@ -41,4 +41,10 @@ std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
                                       Span<const glm::vec3> motions, const ClosedSurface& surface,
                                       const glm::vec3& reference);
 
+// The same over the caps and the triangles t with counted[t] zero (the others' share of the
+// volume found elsewhere, as the sweep finds that of the parts of a limb that move affinely).
+std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
+                                      Span<const glm::vec3> motions, const ClosedSurface& surface,
+                                      const glm::vec3& reference, Span<const uint8_t> counted);
+
 }  // namespace sweepskin

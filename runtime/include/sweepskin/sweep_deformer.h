@@ -11,11 +11,15 @@
 // deform_primitive_sweep per primitive. The per-frame calls never allocate or throw.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
 
 #include "sweepskin/asset.h"
 #include "sweepskin/closed_surface.h"
@@ -179,11 +183,33 @@ struct SweepRig {
     struct LimbSurface {
         std::vector<BoundVertex> vertices;
         // The same in blocks for the sweep's kernels, their sections counted from the limb's
-        // first table entry and their locals their indices in `vertices`.
+        // first table entry and their locals their indices in `vertices`, and per block the
+        // entries its vertices read (bit k: entry k), so that the volume option moves only the
+        // blocks that a change of some entries moves.
         std::vector<BoundBlock> blocks;
+        std::vector<uint64_t> block_entries;
         std::vector<uint32_t> limb_vertices;  // per vertex: its index in Limb::vertices
         ClosedSurface surface;
         double rest_volume = 0;
+        // Where the table's entries are one affine map of the rest table's (a straight stretch
+        // of a bone, untwisted and unbulged), the triangles there enclose det(A) times their rest
+        // share, moved (update_sweep): per triangle its first and last entry read (0 and
+        // kSectionsPerLimb for one with a seam vertex, which skinning moves), and by entry k the
+        // sums over the triangles wholly before k (`before`) and wholly from k on (`from`) of
+        // det(a, b, c) and of b x c + c x a + a x b, with a, b, c the triangle's corners at the
+        // bind pose (rest table, no controls) less `rest_reference`. The rest table's first and
+        // last entries' frames (x, y, stretch0 normal; origin) and how many entries from each
+        // end share them.
+        struct AffineSums {
+            std::array<double, kSectionsPerLimb + 1> volume{};
+            std::array<glm::dvec3, kSectionsPerLimb + 1> moment{};
+        };
+        std::vector<uint8_t> triangle_first, triangle_last;
+        AffineSums before, from;
+        glm::vec3 rest_reference{0.0f};
+        glm::mat3 rest_frame[2];
+        glm::vec3 rest_origin[2];
+        uint32_t rest_uniform[2] = {0, 0};  // leading and trailing entries like the end's
         // Its vertices in the torso seam band, which the volume option blends into their
         // skinning as the deformer does: skinned from their bind positions (without morph
         // targets) by `influences` [first_influence, + influence_count) of skin `skin`.
@@ -299,6 +325,7 @@ struct SweepState {
     std::vector<uint32_t> skin_offsets;
     // Scratch for the volume option.
     std::vector<glm::vec3> volume_positions, volume_motions;
+    std::vector<uint8_t> volume_counted;  // per limb surface triangle
 };
 
 SweepState make_sweep_state(const SweepAsset& asset);
