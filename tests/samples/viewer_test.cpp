@@ -1,7 +1,7 @@
 // sweepskin-viewer end to end under Xvfb (xvfb-run): a baked character plays its walk, a glTF
 // character opens with skinning, scripted keys switch deformer, backend, overlays and shape
-// controls, and every screenshot has the window's size and shows the character. Skips, saying
-// why, without xvfb-run or where the X server offers no OpenGL 4.3 core context.
+// controls and volume keeping, and every screenshot has the window's size and shows the character.
+// Skips, saying why, without xvfb-run or where the X server offers no OpenGL 4.3 core context.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -99,6 +99,18 @@ TEST_F(Viewer, DetailKeysRedrawTheLimbsLattices) {
     const Picture back = screenshot(asset_, "--keys 1" + all_off + "R");
     EXPECT_NE(base.rgb, baked.rgb);
     EXPECT_EQ(back.rgb, baked.rgb);
+}
+
+// V turns the sweep's volume keeping (on by default) off and back on: a knee bent 120 degrees
+// loses its bulge and gets it back.
+TEST_F(Viewer, VolumeKeyTogglesVolumeKeeping) {
+    const std::string bent = "--bind --flex leg_left=120 --flex leg_right=120 --keys 1";
+    const Picture kept = screenshot(asset_, bent);
+    if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
+    const Picture free = screenshot(asset_, bent + "V");
+    const Picture again = screenshot(asset_, bent + "VV");
+    EXPECT_NE(free.rgb, kept.rgb);
+    EXPECT_EQ(again.rgb, kept.rgb);
 }
 
 }  // namespace
