@@ -857,25 +857,14 @@ SweepState make_sweep_state(const SweepAsset& asset) {
         state.skin_matrices.resize(state.skin_matrices.size() + skin.joints.size() +
                                    asset.limbs.size());
     }
-    size_t largest = 0, most_triangles = 0;
-    std::vector<bool> on_limb(vertex_count(asset.scene));
-    for (const Limb& limb : asset.limbs) {
-        largest = std::max(largest, limb.vertices.size());
-        std::fill(on_limb.begin(), on_limb.end(), false);
-        for (const LimbVertex& v : limb.vertices) on_limb[v.vertex] = true;
-        size_t triangles = 0, first = 0;
-        for (const MeshInstance& inst : asset.scene.instances)
-            for (const Primitive& prim : asset.scene.meshes[inst.mesh].primitives) {
-                for (size_t k = 0; k + 2 < prim.indices.size(); k += 3)
-                    triangles += on_limb[first + prim.indices[k]] &&
-                                 on_limb[first + prim.indices[k + 1]] &&
-                                 on_limb[first + prim.indices[k + 2]];
-                first += prim.positions.size();
-            }
-        most_triangles = std::max(most_triangles, triangles);
-    }
+    // A limb surface's triangles are some of the scene's.
+    size_t largest = 0, triangles = 0;
+    for (const Limb& limb : asset.limbs) largest = std::max(largest, limb.vertices.size());
+    for (const MeshInstance& inst : asset.scene.instances)
+        for (const Primitive& prim : asset.scene.meshes[inst.mesh].primitives)
+            triangles += prim.indices.size() / 3;
     state.volume_positions.resize(largest), state.volume_motions.resize(largest);
-    state.volume_counted.resize(most_triangles);
+    state.volume_counted.resize(asset.limbs.empty() ? 0 : triangles);
     return state;
 }
 
@@ -886,59 +875,73 @@ bool same_controls(const LimbControls& a, const LimbControls& b) {
            a.muscle == b.muscle;
 }
 
-// The limb's surface under `table` (this limb's entries) into `positions`, and with `bulged`
-// (the same pose with gain 1) the motion per unit of gain into `motions`: linear, since the
-// bulge stretches each section linearly in the gain (nearly so in the seam band, which blends
-// the sweep into the skinning by `skin_matrices`, laid out as ScenePose's by `skin_offsets`).
-void surface_points(const SweepRig::LimbSurface& s, const SectionTransform* table,
-                    const SectionTransform* bulged, const glm::mat4* skin_matrices,
-                    const std::vector<uint32_t>& skin_offsets, glm::vec3* positions,
-                    glm::vec3* motions) {
-    // The sweep's own kernels: a vertex gets the same bits from both tables where its entries
-    // are the same, as outside the bend fan (fill_table selects their bits unchanged), so that its
-    // motion is exactly zero there and enclosed_volume skips it.
+// A seam point's skinned position: its bind position by its influences of skin matrices laid out
+// as ScenePose's (`skin_matrices` from `skin_offsets`).
+glm::vec3 skinned_point(const SweepRig::LimbSurface& s,
+                        const SweepRig::LimbSurface::SeamPoint& point,
+                        const glm::mat4* skin_matrices, const std::vector<uint32_t>& skin_offsets) {
+    const glm::mat4* joints = skin_matrices + skin_offsets[point.skin];
+    glm::vec3 skinned(0.0f);
+    for (uint32_t k = 0; k < point.influence_count; ++k) {
+        const SweepRig::LimbSurface::Influence& in = s.influences[point.first_influence + k];
+        skinned += in.weight * glm::vec3(joints[in.joint] * glm::vec4(point.bind, 1.0f));
+    }
+    return skinned;
+}
+
+// Seam point `point` with its swept position `swept` on `table`, blended into its skinning.
+glm::vec3 seam_blended(const SweepRig::LimbSurface& s,
+                       const SweepRig::LimbSurface::SeamPoint& point, const SectionTransform* table,
+                       const glm::vec3& swept, const glm::vec3& skinned) {
+    const SweepRig::BoundVertex v = s.blocks[point.vertex / 4].vertex(point.vertex % 4);
+    return detail::seam_point(detail::interpolate_section(table, v), point.center_x, point.center_y,
+                              point.seam, skinned, swept);
+}
+
+// The limb's surface under `table` (this limb's entries) into `positions`, by the sweep's own
+// kernels, its seam band blended into the skinning as the deformer blends it.
+void surface_positions(const SweepRig::LimbSurface& s, const SectionTransform* table,
+                       const glm::mat4* skin_matrices, const std::vector<uint32_t>& skin_offsets,
+                       glm::vec3* positions) {
     const uint32_t count = uint32_t(s.vertices.size());
     detail::blend_sections(table, s.blocks.data(), s.blocks.size(), 0, count, {&positions[0].x},
                            {});
-    if (motions) {
-        // Only the runs of blocks that read an entry the two tables differ in.
-        uint64_t changed = 0;
-        for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
-            if (std::memcmp(&table[k], &bulged[k], sizeof(SectionTransform)) != 0)
-                changed |= uint64_t(1) << k;
-        const auto moves = [&](size_t b) { return (s.block_entries[b] & changed) != 0; };
-        for (size_t b = 0; b < s.blocks.size();) {
-            size_t end = b;
-            while (end < s.blocks.size() && moves(end)) ++end;
-            if (end > b)
-                detail::blend_sections(bulged, s.blocks.data() + b, end - b, 0, count,
-                                       {&motions[0].x}, {});
-            b = std::max(end, b + 1);
-        }
-        for (uint32_t i = 0; i < count; ++i)
-            motions[i] = moves(i / 4) ? motions[i] - positions[i] : glm::vec3(0.0f);
-    }
     for (const SweepRig::LimbSurface::SeamPoint& point : s.seams) {
-        const glm::mat4* joints = skin_matrices + skin_offsets[point.skin];
-        glm::vec3 skinned(0.0f);
-        for (uint32_t k = 0; k < point.influence_count; ++k) {
-            const SweepRig::LimbSurface::Influence& in = s.influences[point.first_influence + k];
-            skinned += in.weight * glm::vec3(joints[in.joint] * glm::vec4(point.bind, 1.0f));
-        }
-        const SweepRig::BoundVertex v = s.blocks[point.vertex / 4].vertex(point.vertex % 4);
-        const auto blended = [&](const SectionTransform* t, const glm::vec3& swept) {
-            return detail::seam_point(detail::interpolate_section(t, v), point.center_x,
-                                      point.center_y, point.seam, skinned, swept);
-        };
         glm::vec3& p = positions[point.vertex];
-        const glm::vec3 at_zero = blended(table, p);
-        // Still on the sweep (its entries unchanged by the bulge), still in the blend.
-        if (motions && motions[point.vertex] != glm::vec3(0.0f)) {
-            glm::vec3& m = motions[point.vertex];
-            m = blended(bulged, p + m) - at_zero;
-        }
-        p = at_zero;
+        p = seam_blended(s, point, table, p, skinned_point(s, point, skin_matrices, skin_offsets));
     }
+}
+
+// With `positions` the surface under `table`, its motion per unit of gain toward `toward` (a table
+// on the line from it: the bulge and the widening are linear in their gains, nearly so in the
+// seam band) into `motions`. Only the blocks that read an entry the two tables differ in are
+// blended again; the others' motions are exactly zero, which enclosed_volume skips.
+void surface_motions(const SweepRig::LimbSurface& s, const SectionTransform* table,
+                     const SectionTransform* toward, const glm::mat4* skin_matrices,
+                     const std::vector<uint32_t>& skin_offsets, const glm::vec3* positions,
+                     glm::vec3* motions) {
+    const uint32_t count = uint32_t(s.vertices.size());
+    uint64_t changed = 0;
+    for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
+        if (std::memcmp(&table[k], &toward[k], sizeof(SectionTransform)) != 0)
+            changed |= uint64_t(1) << k;
+    const auto moves = [&](size_t b) { return (s.block_entries[b] & changed) != 0; };
+    for (size_t b = 0; b < s.blocks.size();) {
+        size_t end = b;
+        while (end < s.blocks.size() && moves(end)) ++end;
+        if (end > b)
+            detail::blend_sections(toward, s.blocks.data() + b, end - b, 0, count, {&motions[0].x},
+                                   {});
+        b = std::max(end, b + 1);
+    }
+    // A moving seam point's swept position there, blended as at `table`.
+    for (const SweepRig::LimbSurface::SeamPoint& point : s.seams)
+        if (moves(point.vertex / 4))
+            motions[point.vertex] =
+                seam_blended(s, point, toward, motions[point.vertex],
+                             skinned_point(s, point, skin_matrices, skin_offsets));
+    for (uint32_t i = 0; i < count; ++i)
+        motions[i] = moves(i / 4) ? motions[i] - positions[i] : glm::vec3(0.0f);
 }
 
 // The volume that limb surface s's affine parts (SweepRig::LimbSurface::AffineSums) enclose under
@@ -1087,8 +1090,8 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
             shape.target_edits[l] != rig.detail_edits[l]) {
             SectionTransform at_bind[kSectionsPerLimb];
             fill_sections(limb, rig.rest_limbs[l], controls, rig, l, at_bind);
-            surface_points(surface, at_bind, nullptr, rig.bind_skin_matrices.data(),
-                           pose.skin_offsets, state.volume_positions.data(), nullptr);
+            surface_positions(surface, at_bind, rig.bind_skin_matrices.data(), pose.skin_offsets,
+                              state.volume_positions.data());
             shape.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
                                                      rig.rest_limbs[l].joint[1])[0];
             shape.target_controls[l] = controls;
@@ -1098,15 +1101,21 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         // (positions move linearly with it, and a section's axes, origin, stretch and lift
         // rows): the bulge's (gain 1) where it is short; where the twist widening overshoots it,
         // the table widened by the rings' edges only, then the one without widening.
+        // The surface under this table, and the straight stretches' share of its volume whole (the
+        // rest is summed triangle by triangle); again only after the table moves.
+        double affine = 0.0;
+        const auto place = [&] {
+            surface_positions(surface, table, pose.skin_matrices.data(), pose.skin_offsets,
+                              state.volume_positions.data());
+            affine = affine_volume(surface, table, lp.joint[1], state.volume_counted.data());
+        };
+        place();
         SectionTransform toward[kSectionsPerLimb];
         const auto solve = [&](bool bulge, detail::Widening widening) {
             inputs.bulge = bulge ? 1.0f : 0.0f, inputs.widening = widening;
             detail::fill_table(inputs, rest, toward);
-            surface_points(surface, table, toward, pose.skin_matrices.data(), pose.skin_offsets,
-                           state.volume_positions.data(), state.volume_motions.data());
-            // The straight stretches' share whole, the rest triangle by triangle.
-            const double affine =
-                affine_volume(surface, table, lp.joint[1], state.volume_counted.data());
+            surface_motions(surface, table, toward, pose.skin_matrices.data(), pose.skin_offsets,
+                            state.volume_positions.data(), state.volume_motions.data());
             std::array<double, 4> c = enclosed_volume(
                 Span<const glm::vec3>(state.volume_positions.data(), surface.vertices.size()),
                 Span<const glm::vec3>(state.volume_motions.data(), surface.vertices.size()),
@@ -1146,11 +1155,13 @@ void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose&
         // than it need be shows more than a forearm a little fuller.
         const double widened = target * (1.0 + kTwistVolumeSlack);
         for (const detail::Widening easing : {detail::Widening::rings, detail::Widening::none}) {
+            if (!twisted) break;
             const std::array<double, 4> c = solve(false, easing);
-            if (!twisted || c[0] <= widened) break;
+            if (c[0] <= widened) break;
             const float g = gain_for(c, widened, 1.0f);
             move(g);
             if (g < 1.0f) break;
+            place();
         }
     }
     update_skin_tables(asset, pose, state);

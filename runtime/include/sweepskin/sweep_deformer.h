@@ -309,7 +309,7 @@ SweepShape make_sweep_shape(const SweepAsset& asset);
 
 // One frame of posed limbs: update_sweep writes all of it, and the sweep's jobs read it. Nothing
 // in it outlives the frame, so a crowd can pose and deform its characters one after another
-// through one SweepState per thread (mannequiny's: 28 KB, 44 KB with the volume option's
+// through one SweepState per thread (mannequiny's: 31 KB, 57 KB with the volume option's
 // scratch), which then stays in cache instead of each character's table going out to memory and
 // back every frame.
 struct SweepState {
