@@ -1,4 +1,4 @@
-// The bake pipeline (DESIGN §2): bind mesh -> limbs from the skeleton -> rest cross-sections ->
+// The bake pipeline (docs/design.md §2): bind mesh -> limbs from the skeleton -> rest cross-sections ->
 // segmentation -> key ellipsoids and their splines -> displacements -> MBA lattices -> asset.
 #include "sweepskin/baker/bake.h"
 

@@ -1,6 +1,6 @@
 // Paper §4.1 "data points arranged so that they form cross-sections along the skeleton": the
 // limb's rest skeleton, the frames of its cross-section planes and the hinge line of the bend
-// region (DESIGN §5), and the rest arc length s of the plane through each vertex.
+// region (docs/design.md §5), and the rest arc length s of the plane through each vertex.
 #pragma once
 
 #include <vector>

@@ -1,5 +1,5 @@
 // How a limb's twist spreads along its lower bone (Limb::twist_profile; paper §4.6 distributes it
-// "smoothly along the segment", DESIGN §5). A mesh turns only at its vertices, so the profile is
+// "smoothly along the segment", docs/design.md §5). A mesh turns only at its vertices, so the profile is
 // fitted to the mesh: the edges across the most twist get as little of it as they can.
 #pragma once
 

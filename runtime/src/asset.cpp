@@ -1,4 +1,4 @@
-// The `.sweep` container (DESIGN §4). Layout:
+// The `.sweep` container (docs/design.md §4). Layout:
 //   header   (32 bytes) magic "SWEEPSK\0", u32 version, u32 flags, u32 section count,
 //            u32 reserved, u64 file size
 //   table    per section: char tag[4], u32 CRC-32 of the section, u64 offset, u64 size, u64 0

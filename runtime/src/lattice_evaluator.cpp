@@ -1,4 +1,4 @@
-// OpenSubdiv evaluation of periodic B-spline lattices (DESIGN §5), following OpenSubdiv's
+// OpenSubdiv evaluation of periodic B-spline lattices (docs/design.md §5), following OpenSubdiv's
 // "far" tutorials: topology from a descriptor, adaptive refinement, a patch table with its local
 // point stencils, then Osd::CpuEvaluator::EvalPatches.
 #include "sweepskin/lattice_evaluator.h"

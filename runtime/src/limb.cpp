@@ -1,4 +1,4 @@
-// The posed sweep of one limb (Hyun et al., §4.4 and §4.6; DESIGN §5 for the bend region).
+// The posed sweep of one limb (Hyun et al., §4.4 and §4.6; docs/design.md §5 for the bend region).
 #include "sweepskin/limb.h"
 
 #include "section_frames.h"

@@ -1,4 +1,4 @@
-// The sweep deformer (Hyun et al. §4.6; DESIGN §5 for the bend region, twist and volume).
+// The sweep deformer (Hyun et al. §4.6; docs/design.md §5 for the bend region, twist and volume).
 #include "sweepskin/sweep_deformer.h"
 
 #include "sweepskin/lattice_evaluator.h"

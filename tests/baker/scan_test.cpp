@@ -557,7 +557,7 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
         worst = std::max(worst, glm::distance(p[i], prims[1].positions[i]));
     EXPECT_LT(worst, 1e-5f * asset.height);
     // The grid's displacements are the lattice's function as OpenSubdiv's patches evaluate it
-    // (DESIGN §5): the arm's surface from OpenSubdiv is the grid.
+    // (docs/design.md §5): the arm's surface from OpenSubdiv is the grid.
     const Limb& arm = asset.limbs[0];
     const DisplacementLayer& layer = arm.layers[0];
     LatticePoints at;

@@ -1,5 +1,5 @@
 # The GL compute backend against the CPU runtime on every fixture. Runs in a headless EGL context
-# (Mesa's llvmpipe where there is no GPU, DESIGN §6) and skips when none can be created. The
+# (Mesa's llvmpipe where there is no GPU, docs/design.md §6) and skips when none can be created. The
 # renderer's pictures are checked there too.
 if(SWEEPSKIN_MESA_DRIVER)
   set(preload ENVIRONMENT "LD_PRELOAD=${SWEEPSKIN_MESA_DRIVER}")

@@ -70,7 +70,7 @@ TEST(Spline, InterpolatesWithContinuousSecondDerivative) {
     EXPECT_NEAR(line(3.0f), 6.0f, 1e-5f);
 }
 
-// DESIGN §5: OpenSubdiv's patches on the quad ring are exactly the lattice's B-spline.
+// docs/design.md §5: OpenSubdiv's patches on the quad ring are exactly the lattice's B-spline.
 TEST(LatticeEvaluator, OpenSubdivMatchesTheLattice) {
     for (auto [columns, cells] : {std::pair{4u, 1u}, std::pair{7u, 3u}, std::pair{16u, 24u}}) {
         const Lattice l = random_lattice(columns, cells, columns * 31 + cells);

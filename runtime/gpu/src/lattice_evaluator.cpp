@@ -1,4 +1,4 @@
-// OpenSubdiv evaluation of periodic B-spline lattices (DESIGN §5), following OpenSubdiv's
+// OpenSubdiv evaluation of periodic B-spline lattices (docs/design.md §5), following OpenSubdiv's
 // glEvalLimit example: Far builds the patch table once, Osd::GLComputeEvaluator::EvalPatches
 // evaluates it at fixed patch coordinates from control values in a GL buffer.
 //

@@ -1,7 +1,7 @@
 // Uniform bicubic B-spline lattices around a limb: periodic in u (around), open in v (along).
 // A lattice of `columns` x `cells` cells has columns x (cells + 3) control values; cell (i, j)
 // is shaped by columns i-1..i+2 (mod columns) and rows j..j+3 (Lee, Wolberg, Shin 1997, with
-// the u direction wrapped). OpenSubdiv evaluates the same function exactly (see DESIGN §5).
+// the u direction wrapped). OpenSubdiv evaluates the same function exactly (see docs/design.md §5).
 #pragma once
 
 #include <cstddef>

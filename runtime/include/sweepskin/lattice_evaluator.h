@@ -1,4 +1,4 @@
-// Displacement lattices evaluated through OpenSubdiv (DESIGN §5): a periodic lattice of M
+// Displacement lattices evaluated through OpenSubdiv (docs/design.md §5): a periodic lattice of M
 // columns and N + 3 rows is a quad-ring control mesh whose Catmull-Clark limit surface, refined
 // adaptively with no boundary interpolation, is exactly the lattice's bicubic B-spline. This is
 // the path for live lattices (edited, or detail scaled per level); a lattice that does not change

@@ -6,7 +6,7 @@
 // Cross-section planes are perpendicular to the bones on straight parts. Around the middle
 // joint the skeleton is filleted by a circular arc about a hinge line parallel to the bend axis
 // and `hinge_offset` away on the inner side, and the planes fan about that line, so two planes
-// meet only outside the limb (DESIGN §5). With bend angle theta the fan spans the rest arc
+// meet only outside the limb (docs/design.md §5). With bend angle theta the fan spans the rest arc
 // lengths within hinge_offset * tan(theta / 2) of the joint; a straight limb has no fan.
 #pragma once
 
@@ -49,7 +49,7 @@ struct LimbVertex {
 
 // The displacement map D(u, v) of one source surface (mesh primitive) over the limb. Surfaces
 // are kept apart because layered clothing puts two of them on one ray, which a single-valued
-// map cannot hold (DESIGN §5).
+// map cannot hold (docs/design.md §5).
 struct DisplacementLayer {
     uint32_t instance = 0, primitive = 0;  // the source surface
     float s_begin = 0, s_end = 0;          // rest arc-length range of its vertices (v = 0..1)
