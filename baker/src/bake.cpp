@@ -1,5 +1,6 @@
-// The bake pipeline (docs/design.md §2): bind mesh -> limbs from the skeleton -> rest cross-sections ->
-// segmentation -> key ellipsoids and their splines -> displacements -> MBA lattices -> asset.
+// The bake pipeline (docs/design.md §2): bind mesh -> limbs from the skeleton -> rest
+// cross-sections -> segmentation -> key ellipsoids and their splines -> displacements -> MBA
+// lattices -> asset.
 #include "sweepskin/baker/bake.h"
 
 #include <algorithm>

@@ -1,5 +1,6 @@
 // Multilevel B-spline approximation (Lee, Wolberg, Shin, "Scattered Data Interpolation with
-// Multilevel B-Splines", IEEE TVCG 3(3):228-244, 1997) on lattices periodic in u (docs/design.md §5).
+// Multilevel B-Splines", IEEE TVCG 3(3):228-244, 1997) on lattices periodic in u (docs/design.md
+// §5).
 #pragma once
 
 #include <cstdint>

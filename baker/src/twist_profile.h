@@ -1,6 +1,6 @@
 // How a limb's twist spreads along its lower bone (Limb::twist_profile; paper §4.6 distributes it
-// "smoothly along the segment", docs/design.md §5). A mesh turns only at its vertices, so the profile is
-// fitted to the mesh: the edges across the most twist get as little of it as they can.
+// "smoothly along the segment", docs/design.md §5). A mesh turns only at its vertices, so the
+// profile is fitted to the mesh: the edges across the most twist get as little of it as they can.
 #pragma once
 
 #include <vector>

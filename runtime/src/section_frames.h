@@ -1,9 +1,10 @@
 // Internal to the runtime: the posed cross-section planes of a limb (Hyun et al. §4.4 and §4.6;
-// docs/design.md §5 for the bend fan and the twist), W::kLanes arc lengths at a time: section_at is the
-// one-lane case (Scalar), the per-frame section table (section_table.h) four or eight. The fan's
-// turn about the hinge line and the twist about the lower bone are applied by Rodrigues' formula to
-// vectors split once per pose against their axes, so a plane costs one sine and cosine, and those
-// are polynomials here rather than libm calls, so that every lane at every width rounds alike.
+// docs/design.md §5 for the bend fan and the twist), W::kLanes arc lengths at a time: section_at is
+// the one-lane case (Scalar), the per-frame section table (section_table.h) four or eight. The
+// fan's turn about the hinge line and the twist about the lower bone are applied by Rodrigues'
+// formula to vectors split once per pose against their axes, so a plane costs one sine and cosine,
+// and those are polynomials here rather than libm calls, so that every lane at every width rounds
+// alike.
 #pragma once
 
 #include <glm/geometric.hpp>

@@ -1,8 +1,8 @@
 // Internal to the runtime: the sweep's vertex kernels (Hyun et al. §4.6) written once for any
 // SIMD width. Each limb vertex moves with the two posed cross-sections around its rest plane, as
 // in skinning with two influences, and its normal goes through the cofactor of the blended frame
-// with the stretch across the planes in its third column (docs/design.md §5: normals of the deformed
-// surface). In the seam bands the result is blended into the skinning about the ellipse's
+// with the stretch across the planes in its third column (docs/design.md §5: normals of the
+// deformed surface). In the seam bands the result is blended into the skinning about the ellipse's
 // center. W is a register of lanes (simd.h: Sse; section_blend_avx.cpp: Avx) and Io<W> its
 // memory side, which reads Io<W>::kBlocks BoundBlocks of four vertices at a time. Every lane
 // does the same arithmetic at every width, so a vertex gets the same bits whichever runs it.

@@ -1,6 +1,6 @@
-// The baked character (`.sweep`, docs/design.md §4): everything the runtime needs to draw and deform it
-// without the source file. Binary, little-endian, versioned; a header, a section table (tag,
-// offset, size, CRC-32) and sections aligned to 16 bytes.
+// The baked character (`.sweep`, docs/design.md §4): everything the runtime needs to draw and
+// deform it without the source file. Binary, little-endian, versioned; a header, a section table
+// (tag, offset, size, CRC-32) and sections aligned to 16 bytes.
 #pragma once
 
 #include <cstdint>

@@ -1,8 +1,8 @@
 // Live displacement lattices on the GPU: D(u, v) of a fixed set of points re-evaluated whenever
 // the control values change (editing, animated detail), by OpenSubdiv's GL compute evaluator.
-// The periodic lattice is OpenSubdiv's quad-ring control mesh (docs/design.md §5: vertex r * columns + i,
-// Catmull-Clark, VTX_BOUNDARY_NONE, adaptive refinement), whose patch table holds exactly one
-// regular bicubic B-spline patch per lattice cell, so the values are those of
+// The periodic lattice is OpenSubdiv's quad-ring control mesh (docs/design.md §5: vertex r *
+// columns + i, Catmull-Clark, VTX_BOUNDARY_NONE, adaptive refinement), whose patch table holds
+// exactly one regular bicubic B-spline patch per lattice cell, so the values are those of
 // sweepskin::evaluate up to float rounding. gpu::Deformer evaluates a baked character's lattices
 // with it when it is made and whenever their detail weights change.
 //
