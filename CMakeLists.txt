@@ -15,6 +15,7 @@ option(SWEEPSKIN_BUILD_GPU "Build the GL 4.3 compute backend (libepoxy, EGL)" ON
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(cmake/warnings.cmake)
+include(cmake/embed_shaders.cmake)
 
 # Every dependency is a Debian 12 package; nothing is downloaded at configure time.
 find_package(glm REQUIRED)
@@ -43,6 +44,9 @@ if(SWEEPSKIN_BUILD_GPU)
 endif()
 
 add_subdirectory(runtime)
+if(SWEEPSKIN_BUILD_GPU)
+  add_subdirectory(render)
+endif()
 add_subdirectory(baker)
 add_subdirectory(tools/sweepskin)
 if(SWEEPSKIN_BUILD_GPU)

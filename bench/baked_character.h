@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/sweep_deformer.h"
 
@@ -15,7 +16,8 @@ namespace sweepskin::bench {
 // A baked asset that plays `walk`, or without one bends the `bent` joints back and forth.
 struct BakedCharacter {
     SweepAsset asset;
-    SweepRig rig;
+    std::shared_ptr<SweepRig> rig;
+    std::vector<OutputPrimitive> layout;  // planar_layout
     const Clip* walk = nullptr;
     std::vector<int32_t> bent;
     size_t vertices = 0;
@@ -30,7 +32,12 @@ inline BakedCharacter* bake_character(const Scene& scene) {
         delete a;
         return nullptr;
     }
-    a->rig = make_sweep_rig(a->asset);
+    a->rig = make_sweep_rig(a->asset, &error);
+    if (!a->rig) {
+        delete a;
+        return nullptr;
+    }
+    a->layout = planar_layout(a->asset.scene);
     a->vertices = vertex_count(a->asset.scene);
     return a;
 }

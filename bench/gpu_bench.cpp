@@ -1,7 +1,7 @@
-// Per-frame cost of the GL compute deformer (gpu::Deformer) on baked mannequiny: linear blend and
-// dual quaternion skinning and the sweep, for one character and for crowds of 10 and 100 (one
-// Deformer per character, all made from one asset: about 100k and 1M vertices), and one edit of a
-// limb's detail.
+// Per-frame cost of the GL compute deformer (gpu::ComputeDeformer) on baked mannequiny: linear
+// blend and dual quaternion skinning and the sweep, for one character and for crowds of 10 and 100
+// (one compute deformer per character, all made from one asset: about 100k and 1M vertices), and
+// one edit of a limb's detail.
 //
 // The reported time is the GPU's: GL timestamps (glQueryCounter) around one frame's update()
 // calls, so it covers the per-frame uploads and the dispatches as the GPU executes them. The CPU's
@@ -45,12 +45,12 @@ const gpu::Context* context(std::string* reason) {
 constexpr size_t kLargestCrowd = 100;  // the crowds' poses are spread over this many
 
 struct GpuCharacter {
-    sweepskin::ScenePose pose;
-    sweepskin::SweepState state;
-    gpu::Deformer deformer;
+    sweepskin::Character character;
+    sweepskin::SweepStatePtr frame;
+    gpu::ComputeDeformer deformer;
 };
 
-// The first `count` characters of a crowd kept across benchmarks, since each Deformer compiles
+// The first `count` characters of a crowd kept across benchmarks, since each deformer compiles
 // its kernels and uploads the asset. Each stands at its own time of the walk, with its dual
 // quaternions and sweep state ready, so one pose serves every mode. Null with `error` on failure.
 std::vector<GpuCharacter>* crowd(const BakedCharacter& a, size_t count, std::string* error) {
@@ -59,22 +59,24 @@ std::vector<GpuCharacter>* crowd(const BakedCharacter& a, size_t count, std::str
     characters.reserve(count);
     while (characters.size() < count) {
         GpuCharacter c;
-        if (!gpu::Deformer::create(a.asset, a.rig, &c.deformer, error)) return nullptr;
-        c.pose = sweepskin::make_pose(scene);
-        c.pose.dual_quaternions = true;
+        if (!gpu::ComputeDeformer::create(a.asset, *a.rig, &c.deformer, error) ||
+            !sweepskin::make_character(a.asset, a.rig, sweepskin::Deformer::sweep, &c.character,
+                                       error))
+            return nullptr;
         const float phase = float(characters.size()) / float(kLargestCrowd);  // out of step
-        sweepskin::sample(*a.walk, a.walk->start + a.walk->duration * phase, c.pose.locals,
-                          c.pose.weights);
-        sweepskin::update_matrices(scene, c.pose);
-        sweepskin::SweepShape shape = sweepskin::make_sweep_shape(a.asset);
-        c.state = sweepskin::make_sweep_state(a.asset);
-        sweepskin::update_sweep(a.asset, a.rig, c.pose, shape, c.state);
+        sweepskin::pose_clip(c.character, int32_t(a.walk - scene.clips.data()),
+                             a.walk->start + a.walk->duration * phase);
+        c.frame = sweepskin::make_sweep_state(a.asset);
+        sweepskin::update_character(c.character, c.frame.get());
+        // The dual quaternions too, for the dqs benchmark.
+        c.character.pose.dual_quaternions = true;
+        sweepskin::update_matrices(scene, c.character.pose);
         characters.push_back(std::move(c));
     }
     return &characters;
 }
 
-void gpu_frames(benchmark::State& state, gpu::Mode mode) {
+void gpu_frames(benchmark::State& state, sweepskin::Deformer deformer) {
     std::string error;
     const gpu::Context* gl = context(&error);
     if (!gl) {
@@ -103,7 +105,8 @@ void gpu_frames(benchmark::State& state, gpu::Mode mode) {
         glQueryCounter(stamps[0], GL_TIMESTAMP);
         for (size_t i = 0; i < count; ++i) {
             GpuCharacter& c = (*characters)[i];
-            ok &= c.deformer.update(c.pose, c.state, mode);
+            c.character.deformer = deformer;
+            ok &= c.deformer.update(c.character, c.frame.get());
         }
         glQueryCounter(stamps[1], GL_TIMESTAMP);
         cpu_seconds +=
@@ -135,13 +138,13 @@ void gpu_frames(benchmark::State& state, gpu::Mode mode) {
 }
 
 void BM_GpuCrowd_LinearBlend(benchmark::State& s) {
-    gpu_frames(s, gpu::Mode::lbs);
+    gpu_frames(s, sweepskin::Deformer::lbs);
 }
 void BM_GpuCrowd_DualQuaternion(benchmark::State& s) {
-    gpu_frames(s, gpu::Mode::dqs);
+    gpu_frames(s, sweepskin::Deformer::dqs);
 }
 void BM_GpuCrowd_Sweep(benchmark::State& s) {
-    gpu_frames(s, gpu::Mode::sweep);
+    gpu_frames(s, sweepskin::Deformer::sweep);
 }
 // One character and crowds of 10 and 100, GPU time in microseconds.
 void crowds(benchmark::internal::Benchmark* b) {
@@ -166,7 +169,13 @@ void BM_GpuDetailEdit(benchmark::State& state) {
         state.SkipWithError(("the GPU deformer cannot be set up: " + error).c_str());
         return;
     }
-    sweepskin::SweepRig rig = a->rig;
+    // Its own rig, since the edit writes it.
+    const std::shared_ptr<sweepskin::SweepRig> own = sweepskin::make_sweep_rig(a->asset, &error);
+    if (!own) {
+        state.SkipWithError(error.c_str());
+        return;
+    }
+    sweepskin::SweepRig& rig = *own;
     std::vector<float> weights(16, 1.0f);
     for (auto _ : state) {
         state.PauseTiming();

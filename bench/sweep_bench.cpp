@@ -28,13 +28,15 @@ using Asset = sweepskin::bench::BakedCharacter;
 using sweepskin::bench::FramePool;
 using sweepskin::bench::mannequiny;
 
-// The sweep as a character gets it by default (keeping its limbs' volume), and without its volume
-// pass, which shows what the pass costs.
-enum class Mode { linear, dual_quaternion, sweep, sweep_without_volume };
-
-bool sweeps(Mode mode) {
-    return mode == Mode::sweep || mode == Mode::sweep_without_volume;
-}
+// How a crowd is deformed: by one of the deformers, the sweep also without its volume pass,
+// which shows what the pass costs.
+struct Mode {
+    sweepskin::Deformer deformer;
+    bool keep_volume = true;
+    bool operator!=(const Mode& o) const {
+        return deformer != o.deformer || keep_volume != o.keep_volume;
+    }
+};
 
 #if defined(SWEEPSKIN_BENCH_SYNTHETIC)
 // The tests' synthetic humanoid, bending its elbows and knees.
@@ -50,66 +52,45 @@ const Asset* synthetic() {
 }
 #endif
 
-// One character's pose, sweep shape and output buffers (all its primitives, one after another).
+// One character of a crowd and its output buffer (all its positions, then all its normals).
 // Its posed limbs last one frame, so the sweep deforms the crowd through one SweepState per
 // thread, as an engine would: each character's own table would go out to memory and back every
 // frame (25 KB against the outputs' 97 KB a synthetic character: its 250-character crowd's median
 // frame took 1.11 x LBS's with a state per character, 1.02 x with one per thread).
-struct Character {
-    sweepskin::ScenePose pose;
-    sweepskin::SweepShape shape;
-    std::vector<glm::vec3> scratch_p, scratch_n, positions, normals;
+struct CrowdMember {
+    sweepskin::Character character;
+    std::vector<glm::vec3> output;
     float time = 0.0f;
 };
 
-std::vector<Character> make_crowd(const Asset& a, size_t count, Mode mode) {
-    std::vector<Character> crowd(count);
-    size_t largest = 0;
-    for (const sweepskin::Mesh& m : a.asset.scene.meshes)
-        for (const sweepskin::Primitive& p : m.primitives)
-            largest = std::max(largest, p.positions.size());
+std::vector<CrowdMember> make_crowd(const Asset& a, size_t count, Mode mode) {
+    std::vector<CrowdMember> crowd(count);
+    std::string error;
     for (size_t i = 0; i < count; ++i) {
-        Character& c = crowd[i];
-        c.pose = sweepskin::make_pose(a.asset.scene);
-        // Only dual quaternion skinning pays for converting the joints.
-        c.pose.dual_quaternions = mode == Mode::dual_quaternion;
-        c.shape = sweepskin::make_sweep_shape(a.asset);
-        c.shape.keep_volume = mode != Mode::sweep_without_volume;
-        c.scratch_p.resize(largest), c.scratch_n.resize(largest);
-        c.positions.resize(a.vertices), c.normals.resize(a.vertices);
+        CrowdMember& c = crowd[i];
+        sweepskin::make_character(a.asset, a.rig, mode.deformer, &c.character, &error);
+        c.character.shape.keep_volume = mode.keep_volume;
+        c.output.resize(2 * a.vertices);
         c.time = a.walk ? a.walk->start + a.walk->duration * float(i) / float(count)  // out of step
                         : float(i);
     }
     return crowd;
 }
 
-void frame(const Asset& a, Character& c, Mode mode, sweepskin::SweepState& sweep) {
-    const sweepskin::Scene& scene = a.asset.scene;
+void frame(const Asset& a, CrowdMember& c, sweepskin::SweepState& sweep) {
+    sweepskin::ScenePose& pose = c.character.pose;
     if (a.walk) {
-        sweepskin::sample(*a.walk, c.time, c.pose.locals, c.pose.weights);
+        sweepskin::sample(*a.walk, c.time, pose.locals, pose.weights);
     } else {  // elbows and knees between 0 and 120 degrees
-        sweepskin::set_bind_pose(scene, c.pose);
+        sweepskin::set_bind_pose(a.asset.scene, pose);
         const float degrees = 60.0f * (1.0f - std::cos(c.time));
         for (int32_t joint : a.bent)
-            c.pose.locals[joint].rotation *=
+            pose.locals[joint].rotation *=
                 glm::angleAxis(glm::radians(degrees), glm::vec3(0.0f, 0.0f, 1.0f));
     }
-    sweepskin::update_matrices(scene, c.pose);
-    if (sweeps(mode)) sweepskin::update_sweep(a.asset, a.rig, c.pose, c.shape, sweep);
-    size_t first = 0;
-    for (size_t i = 0; i < scene.instances.size(); ++i)
-        for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
-            const size_t n = scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
-            const sweepskin::VertexOutput op{&c.positions[first].x}, on{&c.normals[first].x};
-            if (sweeps(mode))
-                sweepskin::deform_primitive_sweep(a.asset, a.rig, c.pose, sweep, i, p, op, on);
-            else
-                sweepskin::deform_primitive(
-                    scene, c.pose, i, p, {c.scratch_p.data(), n}, {c.scratch_n.data(), n}, op, on,
-                    mode == Mode::dual_quaternion ? sweepskin::Skinning::dual_quaternion
-                                                  : sweepskin::Skinning::linear);
-            first += n;
-        }
+    sweepskin::update_character(c.character, &sweep);
+    sweepskin::deform_character(c.character, &sweep, a.layout, c.output.data(),
+                                c.output.size() * sizeof(glm::vec3));
     c.time += 1.0f / 60.0f;
     if (a.walk && c.time > a.walk->start + a.walk->duration) c.time = a.walk->start;
 }
@@ -122,20 +103,20 @@ void crowd_frames(benchmark::State& state, const Asset* a, Mode mode, bool all_t
     // The crowd outlives a repetition, as characters outlive frames: made again (and warmed up
     // below) only when another benchmark ran in between, so that a repetition measures frames
     // and not a character's first frame, which works out its limbs' rest volumes once.
-    static std::tuple<const Asset*, size_t, Mode> made;
-    static std::vector<Character> crowd;
-    const bool fresh = made != std::make_tuple(a, size_t(state.range(0)), mode);
-    if (fresh)
-        crowd = make_crowd(*a, size_t(state.range(0)), mode),
-        made = std::make_tuple(a, size_t(state.range(0)), mode);
+    static const Asset* made_of = nullptr;
+    static Mode made_for{};
+    static std::vector<CrowdMember> crowd;
+    const bool fresh = made_of != a || made_for != mode || crowd.size() != size_t(state.range(0));
+    if (fresh) crowd = make_crowd(*a, size_t(state.range(0)), mode), made_of = a, made_for = mode;
     const unsigned threads =
         all_threads
             ? std::max(1u, std::min(std::thread::hardware_concurrency(), unsigned(crowd.size())))
             : 1u;
     FramePool pool(threads);
-    std::vector<sweepskin::SweepState> sweeps(threads, sweepskin::make_sweep_state(a->asset));
+    std::vector<sweepskin::SweepStatePtr> sweeps;
+    for (unsigned t = 0; t < threads; ++t) sweeps.push_back(sweepskin::make_sweep_state(a->asset));
     const std::function<void(unsigned)> task = [&](unsigned t) {
-        for (size_t i = t; i < crowd.size(); i += threads) frame(*a, crowd[i], mode, sweeps[t]);
+        for (size_t i = t; i < crowd.size(); i += threads) frame(*a, crowd[i], *sweeps[t]);
     };
     if (fresh) pool.run(task);
     for (auto _ : state) {
@@ -156,15 +137,15 @@ void section_tables(benchmark::State& state, const Asset* a) {
         state.SkipWithError("cannot load or bake the character");
         return;
     }
-    Character c = make_crowd(*a, 1, Mode::sweep)[0];
-    sweepskin::SweepState sweep = sweepskin::make_sweep_state(a->asset);
-    frame(*a, c, Mode::sweep, sweep);
+    CrowdMember c = make_crowd(*a, 1, {sweepskin::Deformer::sweep})[0];
+    const sweepskin::SweepStatePtr sweep = sweepskin::make_sweep_state(a->asset);
+    frame(*a, c, *sweep);
     for (auto _ : state) {
-        sweepskin::update_sweep(a->asset, a->rig, c.pose, c.shape, sweep);
-        benchmark::DoNotOptimize(sweep.sections.data());
+        sweepskin::update_sweep(a->asset, *a->rig, c.character.pose, c.character.shape, *sweep);
+        benchmark::DoNotOptimize(sweepskin::posed_limbs(*sweep).data);
         benchmark::ClobberMemory();
     }
-    state.counters["sections"] = double(sweep.sections.size());
+    state.counters["limbs"] = double(a->asset.limbs.size());
 }
 
 // An edit of one limb's detail (set_detail with one level's weight changed, as the viewer's
@@ -175,12 +156,12 @@ void detail_edit(benchmark::State& state, const Asset* a) {
         state.SkipWithError("cannot load or bake the character");
         return;
     }
-    sweepskin::SweepRig rig = a->rig;
-    std::vector<float> weights(16, 1.0f);
     std::string error;
+    const std::shared_ptr<sweepskin::SweepRig> rig = sweepskin::make_sweep_rig(a->asset, &error);
+    std::vector<float> weights(16, 1.0f);
     for (auto _ : state) {
         weights[1] = weights[1] == 1.0f ? 0.5f : 1.0f;
-        if (!sweepskin::set_detail(a->asset, rig, 0, weights, 1.0f, &error)) {
+        if (!rig || !sweepskin::set_detail(a->asset, *rig, 0, weights, 1.0f, &error)) {
             state.SkipWithError(error.c_str());
             return;
         }
@@ -203,10 +184,11 @@ const bool registered = [] {
         {"Synthetic", synthetic, 25, 250},
 #endif
     };
-    const std::pair<const char*, Mode> modes[] = {{"LinearBlend", Mode::linear},
-                                                  {"DualQuaternion", Mode::dual_quaternion},
-                                                  {"Sweep", Mode::sweep},
-                                                  {"SweepNoVolume", Mode::sweep_without_volume}};
+    using sweepskin::Deformer;
+    const std::pair<const char*, Mode> modes[] = {{"LinearBlend", {Deformer::lbs}},
+                                                  {"DualQuaternion", {Deformer::dqs}},
+                                                  {"Sweep", {Deformer::sweep}},
+                                                  {"SweepNoVolume", {Deformer::sweep, false}}};
     for (const Crowds& c : characters)
         for (const auto& [mode_name, mode] : modes)
             for (const bool all_threads : {false, true}) {

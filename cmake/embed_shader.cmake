@@ -1,15 +1,17 @@
-# Turns one GLSL file into a C++ source defining `extern const char* const NAME`, so the library
-# carries its kernels and never reads the source tree at run time. Run as
-#   cmake -DINPUT=kernel.comp -DOUTPUT=kernel.cpp -DNAME=kKernelSource -P embed_shader.cmake
-# The text goes into a raw string literal; the delimiter cannot occur in GLSL.
+# Turns one GLSL file into a C++ source defining `extern const char* const NAMESPACE::NAME`, so
+# a library carries its shaders and never reads the source tree at run time. Run as
+#   cmake -DINPUT=kernel.comp -DOUTPUT=kernel.cpp -DNAMESPACE=sweepskin::gpu::shaders
+#         -DNAME=kKernelSource -P embed_shader.cmake
+# (sweepskin_embed_shaders in embed_shaders.cmake does). The text goes into a raw string literal;
+# the delimiter cannot occur in GLSL.
 file(READ "${INPUT}" source)
 get_filename_component(file_name "${INPUT}" NAME)
 file(WRITE "${OUTPUT}.tmp"
   "// Generated from shaders/${file_name} by cmake/embed_shader.cmake; do not edit.\n"
-  "namespace sweepskin::gpu::shaders {\n"
+  "namespace ${NAMESPACE} {\n"
   "extern const char* const ${NAME};\n"
   "const char* const ${NAME} = R\"sweepskin_glsl(${source})sweepskin_glsl\";\n"
-  "}  // namespace sweepskin::gpu::shaders\n")
+  "}  // namespace ${NAMESPACE}\n")
 # Only touch the output when it changes, so an unchanged shader does not rebuild the library.
 file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)
 file(REMOVE "${OUTPUT}.tmp")

@@ -1,7 +1,13 @@
 # sweepskin::runtime — per-frame evaluation; GLM in its headers, zlib and OpenSubdiv inside (the
 # displacement lattices). Public headers never include tinygltf or Eigen.
+# The layout of the sweep's runtime data behind the opaque SweepRig and SweepState, shared with
+# sweepskin::gpu and the tests; never part of a public interface.
+add_library(sweepskin_runtime_internal INTERFACE)
+target_include_directories(sweepskin_runtime_internal INTERFACE internal)
+
 add_library(sweepskin_runtime STATIC
   src/asset.cpp
+  src/character.cpp
   src/clip.cpp
   src/closed_surface.cpp
   src/dual_quaternion_skinning.cpp
@@ -13,8 +19,13 @@ add_library(sweepskin_runtime STATIC
   src/skeleton.cpp
   src/skinning.cpp
   src/section_blend.cpp
+  src/rig_layout.cpp
   src/spline.cpp
-  src/sweep_deformer.cpp
+  src/sweep_detail.cpp
+  src/sweep_frame.cpp
+  src/sweep_job.cpp
+  src/sweep_rig.cpp
+  src/sweep_volume.cpp
   src/tessellate.cpp
   src/transform.cpp)
 add_library(sweepskin::runtime ALIAS sweepskin_runtime)
@@ -25,7 +36,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
   target_compile_definitions(sweepskin_runtime PRIVATE SWEEPSKIN_AVX_KERNELS)
 endif()
 target_include_directories(sweepskin_runtime PUBLIC include)
-target_link_libraries(sweepskin_runtime PUBLIC glm::glm PRIVATE ZLIB::ZLIB OpenSubdiv::osdCPU)
+target_link_libraries(sweepskin_runtime PUBLIC glm::glm
+                      PRIVATE sweepskin_runtime_internal ZLIB::ZLIB OpenSubdiv::osdCPU)
 sweepskin_target_defaults(sweepskin_runtime)
 
 # sweepskin::gltf — characters and clips from glTF 2.0 files, usable without the baker; Draco and

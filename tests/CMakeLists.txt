@@ -39,10 +39,12 @@ add_test(NAME compress_fixtures
           "${SWEEPSKIN_TEST_DATA}" "${SWEEPSKIN_COMPRESSED_DATA}")
 set_tests_properties(compress_fixtures PROPERTIES FIXTURES_SETUP compressed_fixtures)
 
-# Characters built in code, shared by the baker and runtime tests.
-add_library(sweepskin_test_support STATIC support/synthetic_character.cpp)
+# Characters built in code, shared by the baker and runtime tests, and their vertices deformed on
+# the CPU as the GPU and deformer tests compare them.
+add_library(sweepskin_test_support STATIC support/cpu_frame.cpp support/synthetic_character.cpp)
 target_include_directories(sweepskin_test_support PUBLIC support)
-target_link_libraries(sweepskin_test_support PUBLIC sweepskin::runtime)
+target_link_libraries(sweepskin_test_support PUBLIC sweepskin::runtime GTest::gtest
+                                             PRIVATE sweepskin_runtime_internal)
 # Point clouds sampled from meshes, for the scan tests of the baker and the tool.
 add_library(sweepskin_scan_support STATIC support/scan_samples.cpp)
 target_include_directories(sweepskin_scan_support PUBLIC support)
@@ -52,6 +54,18 @@ add_executable(sample_cloud support/sample_cloud.cpp)
 target_link_libraries(sample_cloud PRIVATE sweepskin_scan_support)
 sweepskin_target_defaults(sample_cloud)
 sweepskin_target_defaults(sweepskin_test_support)
+if(SWEEPSKIN_BUILD_GPU)
+  # The headless GL context of the GPU and renderer tests (SWEEPSKIN_SKIP_WITHOUT_GL), and what
+  # their ctest entries set so Mesa's driver is preloaded (above).
+  add_library(sweepskin_gl_test_support STATIC support/gl_context.cpp)
+  target_include_directories(sweepskin_gl_test_support PUBLIC support)
+  target_link_libraries(sweepskin_gl_test_support PUBLIC sweepskin::gpu GTest::gtest)
+  sweepskin_target_defaults(sweepskin_gl_test_support)
+  set(SWEEPSKIN_GL_TEST_ENVIRONMENT)
+  if(SWEEPSKIN_MESA_DRIVER)
+    set(SWEEPSKIN_GL_TEST_ENVIRONMENT ENVIRONMENT "LD_PRELOAD=${SWEEPSKIN_MESA_DRIVER}")
+  endif()
+endif()
 
 add_subdirectory(runtime)
 add_subdirectory(baker)
@@ -59,5 +73,6 @@ add_subdirectory(gltf)
 add_subdirectory(tools)
 if(SWEEPSKIN_BUILD_GPU)
   add_subdirectory(gpu)
+  add_subdirectory(render)
   add_subdirectory(samples)
 endif()

@@ -18,7 +18,7 @@
 #include "reconstruction.h"
 #include "segment.h"
 #include "skeleton.h"
-#include "sweepskin/sweep_deformer.h"
+#include "sweepskin/character.h"
 #include "twist_profile.h"
 
 namespace sweepskin::baker {
@@ -256,29 +256,18 @@ std::string metadata_json(const BakeReport& report, const BakeOptions& options) 
 
 // Every vertex of the asset at the bind pose, in its vertex order: the skinning, or with `rig`
 // the sweep.
-std::vector<glm::vec3> bind_pose_positions(const SweepAsset& asset, const SweepRig* rig) {
-    const Scene& scene = asset.scene;
-    ScenePose pose = make_pose(scene);
-    set_bind_pose(scene, pose);
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
-    if (rig) update_sweep(asset, *rig, pose, shape, state);
-    std::vector<glm::vec3> out(vertex_count(scene)), normals(out.size());
-    size_t first = 0;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const size_t n = mesh.primitives[p].positions.size();
-            const VertexOutput positions{&out[first].x}, out_normals{&normals[first].x};
-            if (rig) {
-                deform_primitive_sweep(asset, *rig, pose, state, i, p, positions, out_normals);
-            } else {
-                std::vector<glm::vec3> scratch_p(n), scratch_n(n);
-                deform_primitive(scene, pose, i, p, scratch_p, scratch_n, positions, out_normals);
-            }
-            first += n;
-        }
-    }
+std::vector<glm::vec3> bind_pose_positions(const SweepAsset& asset,
+                                           const std::shared_ptr<SweepRig>& rig) {
+    Character character;
+    std::string error;
+    make_character(asset, rig, rig ? Deformer::sweep : Deformer::lbs, &character, &error);
+    set_bind_pose(asset.scene, character.pose);
+    const SweepStatePtr frame = make_sweep_state(asset);
+    update_character(character, frame.get());
+    std::vector<glm::vec3> out(vertex_count(asset.scene));
+    const std::vector<OutputPrimitive> layout =
+        interleaved_layout(asset.scene, sizeof(glm::vec3), 0, kNoNormal);
+    deform_character(character, frame.get(), layout, out.data(), out.size() * sizeof(glm::vec3));
     return out;
 }
 
@@ -286,8 +275,8 @@ std::vector<glm::vec3> bind_pose_positions(const SweepAsset& asset, const SweepR
 // lattices through OpenSubdiv, the seam band at the torso cut blended into the skinning), with
 // the lattices alone and with the residuals, against the skinned source.
 bool measure_as_drawn(const SweepAsset& asset, BakeReport* report, std::string* error) {
-    SweepRig rig;
-    if (!make_sweep_rig(asset, &rig, error)) {
+    const std::shared_ptr<SweepRig> rig = make_sweep_rig(asset, error);
+    if (!rig) {
         *error = asset.scene.source + ": " + *error;
         return false;
     }
@@ -298,10 +287,10 @@ bool measure_as_drawn(const SweepAsset& asset, BakeReport* report, std::string* 
             e.push_back(glm::distance(drawn[v.vertex], source[v.vertex]));
         return error_stats(e);
     };
-    const std::vector<glm::vec3> exact = bind_pose_positions(asset, &rig);
+    const std::vector<glm::vec3> exact = bind_pose_positions(asset, rig);
     for (size_t l = 0; l < asset.limbs.size(); ++l)
-        if (!set_detail(asset, rig, l, {}, 0.0f, error)) return false;
-    const std::vector<glm::vec3> lattice_only = bind_pose_positions(asset, &rig);
+        if (!set_detail(asset, *rig, l, {}, 0.0f, error)) return false;
+    const std::vector<glm::vec3> lattice_only = bind_pose_positions(asset, rig);
     for (LimbReport& lr : report->limbs)
         for (const Limb& limb : asset.limbs)
             if (limb.name == lr.name) {

@@ -4,6 +4,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "vertex_stream.h"
+
 namespace sweepskin {
 
 bool apply_morph_targets(const Primitive& primitive, Span<const float> weights,
@@ -31,4 +33,30 @@ bool apply_morph_targets(const Primitive& primitive, Span<const float> weights,
     return true;
 }
 
+namespace detail {
+
+bool morphs(const Primitive& primitive, Span<const float> weights) {
+    for (size_t t = 0; t < weights.size && t < primitive.targets.size(); ++t)
+        if (weights[t] != 0.0f) return true;
+    return false;
+}
+
+void morph_into(const Primitive& primitive, Span<const float> weights, size_t begin, size_t end,
+                VertexOutput out_positions, VertexOutput out_normals) {
+    const size_t targets = std::min(weights.size, primitive.targets.size());
+    for (size_t v = begin; v < end; ++v) {
+        glm::vec3 p = primitive.positions[v], n = primitive.normals[v];
+        for (size_t t = 0; t < targets; ++t) {
+            if (weights[t] == 0.0f) continue;
+            if (!primitive.targets[t].positions.empty())
+                p += weights[t] * primitive.targets[t].positions[v];
+            if (!primitive.targets[t].normals.empty())
+                n += weights[t] * primitive.targets[t].normals[v];
+        }
+        store(out_positions, v, p);
+        if (out_normals.data) store(out_normals, v, n / std::max(glm::length(n), 1e-20f));
+    }
+}
+
+}  // namespace detail
 }  // namespace sweepskin

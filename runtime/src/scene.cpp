@@ -9,6 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include "sweepskin/morph.h"
+#include "vertex_stream.h"
 
 namespace sweepskin {
 
@@ -250,17 +251,19 @@ namespace {
 
 // The skinning jobs share every field but the joint transforms, which the caller has set.
 template <typename Job>
-bool run_on_primitive(Job& job, const Primitive& prim, bool skinned, const glm::vec3* positions,
-                      const glm::vec3* normals, VertexOutput out_positions,
-                      VertexOutput out_normals) {
+bool run_on_range(Job& job, const Primitive& prim, bool skinned, size_t first, size_t count,
+                  VertexInput in_positions, VertexInput in_normals, VertexOutput out_positions,
+                  VertexOutput out_normals) {
     job.influences = skinned ? prim.influences : 0;
     if (skinned) {
-        job.joint_indices = prim.joints;
-        job.joint_weights = prim.weights;
+        job.joint_indices = Span<const uint16_t>(prim.joints)
+                                .subspan(first * prim.influences, count * prim.influences);
+        job.joint_weights = Span<const float>(prim.weights)
+                                .subspan(first * prim.influences, count * prim.influences);
     }
-    job.vertex_count = prim.positions.size();
-    job.in_positions = {&positions->x, sizeof(glm::vec3)};
-    job.in_normals = {out_normals.data ? &normals->x : nullptr, sizeof(glm::vec3)};
+    job.vertex_count = count;
+    job.in_positions = in_positions;
+    job.in_normals = out_normals.data ? in_normals : VertexInput{nullptr, in_normals.stride};
     job.out_positions = out_positions;
     job.out_normals = out_normals;
     return job.run();
@@ -268,10 +271,28 @@ bool run_on_primitive(Job& job, const Primitive& prim, bool skinned, const glm::
 
 }  // namespace
 
+const char* deformer_name(Deformer deformer) {
+    switch (deformer) {
+        case Deformer::lbs:
+            return "lbs";
+        case Deformer::dqs:
+            return "dqs";
+        case Deformer::sweep:
+            return "sweep";
+    }
+    return "";
+}
+
+bool parse_deformer(const std::string& name, Deformer* out) {
+    for (const Deformer d : {Deformer::lbs, Deformer::dqs, Deformer::sweep})
+        if (name == deformer_name(d)) return *out = d, true;
+    return false;
+}
+
 bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance, size_t primitive,
                       Span<glm::vec3> scratch_positions, Span<glm::vec3> scratch_normals,
-                      VertexOutput out_positions, VertexOutput out_normals, Skinning skinning) {
-    if (instance >= scene.instances.size()) return false;
+                      VertexOutput out_positions, VertexOutput out_normals, Deformer deformer) {
+    if (instance >= scene.instances.size() || deformer == Deformer::sweep) return false;
     const MeshInstance& inst = scene.instances[instance];
     const Mesh& mesh = scene.meshes[inst.mesh];
     if (primitive >= mesh.primitives.size()) return false;
@@ -280,28 +301,47 @@ bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance
     const glm::vec3* positions = prim.positions.data();
     const glm::vec3* normals = prim.normals.data();
     const Span<const float> weights(pose.weights.data() + inst.weights_offset, inst.weights_count);
-    const bool morphed = !prim.targets.empty() && std::any_of(weights.begin(), weights.end(),
-                                                              [](float w) { return w != 0; });
-    if (morphed) {
+    if (detail::morphs(prim, weights)) {
         if (!apply_morph_targets(prim, weights, scratch_positions, scratch_normals)) return false;
         positions = scratch_positions.data;
         normals = scratch_normals.data;
     }
-
-    const bool skinned = inst.skin >= 0;
-    const size_t first = skinned ? pose.skin_offsets[inst.skin] : 0;
-    const size_t joints = skinned ? scene.skins[inst.skin].joints.size() : 0;
-    if (skinned && skinning == Skinning::dual_quaternion) {
-        if (!pose.dual_quaternions) return false;  // its dual quaternions are not kept current
-        DualQuaternionSkinningJob job;
-        job.joint_dual_quaternions =
-            Span<const DualQuaternion>(pose.skin_dual_quaternions.data() + first, joints);
-        return run_on_primitive(job, prim, true, positions, normals, out_positions, out_normals);
-    }
-    SkinningJob job;
-    job.joint_matrices = skinned ? Span<const glm::mat4>(pose.skin_matrices.data() + first, joints)
-                                 : Span<const glm::mat4>(&pose.models[inst.node], 1);
-    return run_on_primitive(job, prim, skinned, positions, normals, out_positions, out_normals);
+    return detail::skin_range(scene, pose, deformer, instance, primitive, 0, prim.positions.size(),
+                              {&positions->x, sizeof(glm::vec3)}, {&normals->x, sizeof(glm::vec3)},
+                              out_positions, out_normals);
 }
 
+namespace detail {
+
+bool skin_range(const Scene& scene, const ScenePose& pose, Deformer deformer, size_t instance,
+                size_t primitive, size_t first, size_t count, VertexInput in_positions,
+                VertexInput in_normals, VertexOutput out_positions, VertexOutput out_normals) {
+    if (instance >= scene.instances.size() || deformer == Deformer::sweep) return false;
+    const MeshInstance& inst = scene.instances[instance];
+    const Primitive& prim = scene.meshes[inst.mesh].primitives[primitive];
+    const bool skinned = inst.skin >= 0;
+    if (skinned ? size_t(inst.skin) >= pose.skin_offsets.size()
+                : size_t(inst.node) >= pose.models.size())
+        return false;
+    const size_t offset = skinned ? pose.skin_offsets[inst.skin] : 0;
+    const size_t joints = skinned ? scene.skins[inst.skin].joints.size() : 0;
+    if (skinned && deformer == Deformer::dqs) {
+        // Without them its dual quaternions are not kept current.
+        if (!pose.dual_quaternions || offset + joints > pose.skin_dual_quaternions.size())
+            return false;
+        DualQuaternionSkinningJob job;
+        job.joint_dual_quaternions =
+            Span<const DualQuaternion>(pose.skin_dual_quaternions.data() + offset, joints);
+        return run_on_range(job, prim, true, first, count, in_positions, in_normals, out_positions,
+                            out_normals);
+    }
+    if (offset + joints > pose.skin_matrices.size()) return false;
+    SkinningJob job;
+    job.joint_matrices = skinned ? Span<const glm::mat4>(pose.skin_matrices.data() + offset, joints)
+                                 : Span<const glm::mat4>(&pose.models[inst.node], 1);
+    return run_on_range(job, prim, skinned, first, count, in_positions, in_normals, out_positions,
+                        out_normals);
+}
+
+}  // namespace detail
 }  // namespace sweepskin

@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "sweepskin/internal/sweep_rig.h"
 #include "sweepskin/skinning.h"
-#include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin::detail {
 

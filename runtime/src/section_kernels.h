@@ -12,7 +12,7 @@
 #include <cstdint>
 
 #include "simd.h"
-#include "sweepskin/sweep_deformer.h"
+#include "sweepskin/internal/sweep_rig.h"
 
 namespace sweepskin::detail {
 

@@ -10,7 +10,7 @@
 
 #include "section_frames.h"
 #include "section_kernels.h"
-#include "sweepskin/sweep_deformer.h"
+#include "sweepskin/internal/sweep_rig.h"
 
 namespace sweepskin::detail {
 

@@ -9,18 +9,27 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "sweepskin/mesh.h"
+#include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
 
 namespace sweepskin::detail {
 
+// Vertex i's three floats in a strided stream.
+inline const float* vertex_at(const VertexInput& in, size_t i) {
+    return reinterpret_cast<const float*>(reinterpret_cast<const char*>(in.data) + i * in.stride);
+}
+inline float* vertex_at(const VertexOutput& out, size_t i) {
+    return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
+}
+
 inline glm::vec3 load(const VertexInput& in, size_t i) {
-    const float* p =
-        reinterpret_cast<const float*>(reinterpret_cast<const char*>(in.data) + i * in.stride);
+    const float* p = vertex_at(in, i);
     return glm::vec3(p[0], p[1], p[2]);
 }
 
 inline void store(const VertexOutput& out, size_t i, const glm::vec3& v) {
-    float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
+    float* p = vertex_at(out, i);
     p[0] = v.x, p[1] = v.y, p[2] = v.z;
 }
 
@@ -56,5 +65,21 @@ struct Window {
 // across them (only the window's last step is partial). Each vertex gets the bits SkinningJob
 // gives it. False, writing nothing, if the job does not validate.
 bool skin_window(const SkinningJob& job, const Window& window);
+
+// Vertices [begin, end) of `primitive` with its morph targets under `weights` (one per target;
+// zero weights cost nothing) into the output streams, normals renormalized (out_normals.data may
+// be null). The skinning then reads them there in place. No allocation.
+void morph_into(const Primitive& primitive, Span<const float> weights, size_t begin, size_t end,
+                VertexOutput out_positions, VertexOutput out_normals);
+// Whether any of an instance's morph weights moves the primitive.
+bool morphs(const Primitive& primitive, Span<const float> weights);
+
+// Linear blend or dual quaternion skinning (deform_primitive's) of vertices [first, first + count)
+// of an instance's primitive, read from `in_positions` / `in_normals` (vertex `first` first: the
+// primitive's own streams or morphed ones) into the outputs, whose vertex 0 is vertex `first`.
+// False, writing nothing, where the jobs do not validate or dqs lacks the pose's dual quaternions.
+bool skin_range(const Scene& scene, const ScenePose& pose, Deformer deformer, size_t instance,
+                size_t primitive, size_t first, size_t count, VertexInput in_positions,
+                VertexInput in_normals, VertexOutput out_positions, VertexOutput out_normals);
 
 }  // namespace sweepskin::detail

@@ -1,6 +1,6 @@
 // sweepskin-viewer: plays a character's clips in a window (GLFW) with the sweep, linear blend or
 // dual quaternion deformer on the CPU or the GPU, overlays of the sweep model and per-limb shape
-// controls, drawn by the library's gpu::Renderer as `sweepskin render` draws its pictures. Keys
+// controls, drawn by the library's render::Renderer as `sweepskin render` draws its pictures. Keys
 // and mouse are listed in the window; `--screenshot FILE.png --frames N` draws N frames, saves
 // the last and exits (for tests and docs).
 #include <epoxy/gl.h>  // before GLFW, which then includes no GL header of its own
@@ -23,7 +23,7 @@
 #include "output_file.h"
 #include "posed_character.h"
 #include "sweepskin/asset.h"
-#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/render/renderer.h"
 
 namespace sweepskin::viewer {
 namespace {
@@ -59,16 +59,12 @@ int scripted_key(char c) {
     return c >= 'a' && c <= 'z' ? c - 'a' + 'A' : c;
 }
 
-const char* mode_name(cli::DeformMode mode) {
-    return mode == cli::DeformMode::sweep ? "sweep" : mode == cli::DeformMode::dqs ? "dqs" : "lbs";
-}
-
 class Viewer {
   public:
-    Viewer(const Args& args, cli::Character&& character, GLFWwindow* window)
+    Viewer(const Args& args, cli::CharacterFile&& character, GLFWwindow* window)
         : args_(args), options_(args.pose), window_(window), character_(std::move(character)) {
         std::string error;
-        if (!gpu::Renderer::create(character_.asset.scene, &renderer_, &error))
+        if (!render::Renderer::create(character_.asset.scene, &renderer_, &error))
             throw CommandError("The viewer cannot draw: " + error);
         overlays_ = cli::parse_overlays(args.overlays, character_.baked, args.input);
         make_posed(options_);
@@ -146,8 +142,8 @@ class Viewer {
         target_ = 0.5f * (lo + hi);
         ground_ = lo.y;
         ground_radius_ = std::max(glm::length(hi - lo), 1e-3f);
-        distance_ = gpu::framing_distance(lo, hi, yaw_, pitch_,
-                                          float(std::max(width, 1)) / float(std::max(height, 1)));
+        distance_ = render::framing_distance(
+            lo, hi, yaw_, pitch_, float(std::max(width, 1)) / float(std::max(height, 1)));
     }
 
     void advance(float seconds) {
@@ -169,9 +165,9 @@ class Viewer {
         } catch (const CommandError& e) {
             message_ = e.what();
         }
-        const gpu::View view =
-            gpu::orbit_view(target_, distance_, yaw_, pitch_, float(width) / float(height), ground_,
-                            ground_radius_);
+        const render::View view =
+            render::orbit_view(target_, distance_, yaw_, pitch_, float(width) / float(height),
+                               ground_, ground_radius_);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         drawing_->draw(*posed_, overlays_, view, uint32_t(width), uint32_t(height));
         // Text as large as the help lines fit the window's width.
@@ -190,7 +186,7 @@ class Viewer {
         const std::string& clip_name = clip >= 0 ? scene.clips[size_t(clip)].name : no_clip_;
         int n = std::snprintf(status_, sizeof status_, "%s   clip %s %.2f s x%.2g %s   %s %s",
                               file_name_.c_str(), clip_name.c_str(), double(time_), double(speed_),
-                              playing_ ? "playing" : "paused", mode_name(posed_->mode()),
+                              playing_ ? "playing" : "paused", deformer_name(posed_->mode()),
                               posed_->backend() == cli::Backend::gpu ? "GPU" : "CPU");
         if (!character_.asset.limbs.empty() && n > 0 && size_t(n) < sizeof status_) {
             const LimbControls& c = posed_->shape().controls[limb_];
@@ -214,7 +210,7 @@ class Viewer {
         const bool to_gpu = posed_->backend() == cli::Backend::cpu;
         cli::PoseOptions options = options_;
         options.backend = to_gpu ? "gpu" : "cpu";
-        options.mode = mode_name(posed_->mode());
+        options.mode = deformer_name(posed_->mode());
         options.clip.clear();
         const std::vector<LimbControls> controls = posed_->shape().controls;
         const bool keep_volume = posed_->shape().keep_volume;
@@ -284,13 +280,13 @@ class Viewer {
                 break;
             }
             case GLFW_KEY_1:
-                posed_->set_mode(cli::DeformMode::sweep);
+                posed_->set_mode(Deformer::sweep);
                 break;
             case GLFW_KEY_2:
-                posed_->set_mode(cli::DeformMode::lbs);
+                posed_->set_mode(Deformer::lbs);
                 break;
             case GLFW_KEY_3:
-                posed_->set_mode(cli::DeformMode::dqs);
+                posed_->set_mode(Deformer::dqs);
                 break;
             case GLFW_KEY_G:
                 toggle_backend();
@@ -374,10 +370,10 @@ class Viewer {
         int width, height;
         glfwGetFramebufferSize(window_, &width, &height);
         glReadBuffer(GL_BACK);
-        gpu::Image image;
-        gpu::read_framebuffer(uint32_t(width), uint32_t(height), &image);
+        render::Image image;
+        render::read_framebuffer(uint32_t(width), uint32_t(height), &image);
         std::string error;
-        if (!cli::write_file_atomically(args_.screenshot, gpu::encode_png(image), &error))
+        if (!cli::write_file_atomically(args_.screenshot, render::encode_png(image), &error))
             throw CommandError(error);
         std::printf("wrote %s (%dx%d, frame %d)\n", args_.screenshot.c_str(), width, height,
                     args_.frames);
@@ -387,8 +383,8 @@ class Viewer {
     const Args& args_;
     cli::PoseOptions options_;
     GLFWwindow* window_;
-    cli::Character character_;
-    gpu::Renderer renderer_;
+    cli::CharacterFile character_;
+    render::Renderer renderer_;
     std::unique_ptr<cli::PosedCharacter> posed_;
     std::unique_ptr<cli::CharacterDrawing> drawing_;
     cli::Overlays overlays_;
@@ -422,7 +418,7 @@ int run(Args args, bool mode_given) {
     if (args.frames < 1) throw CommandError("--frames must be at least 1.");
     if (!args.screenshot.empty() && args.screenshot.size() < 4)
         throw CommandError("--screenshot " + args.screenshot + " must name a .png file.");
-    cli::Character character = cli::load_character(args.input);
+    cli::CharacterFile character = cli::load_character(args.input);
     // A glTF character opens with skinning unless told otherwise: the sweep needs a baked asset.
     if (!mode_given && !character.baked) args.pose.mode = "lbs";
     if (!glfwInit()) throw CommandError("GLFW cannot start: is there a display (DISPLAY)?");

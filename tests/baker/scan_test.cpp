@@ -21,6 +21,7 @@
 #include "skeleton.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/baker/retarget.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/lattice_evaluator.h"
 #include "sweepskin/sweep_deformer.h"
@@ -542,16 +543,19 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     EXPECT_TRUE(prims[0].indices.empty());
     EXPECT_EQ(prims[1].positions.size(), 4u * 97u * 49u);
     EXPECT_EQ(prims[1].indices.size(), 4u * 96u * 48u * 6u);
-    const SweepRig rig = make_sweep_rig(asset);
-    ScenePose pose = make_pose(asset.scene);
-    set_bind_pose(asset.scene, pose);
-    update_matrices(asset.scene, pose);
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
-    update_sweep(asset, rig, pose, shape, state);
+    Character character;
+    ASSERT_TRUE(
+        make_character(asset, make_sweep_rig(asset, &error), Deformer::sweep, &character, &error))
+        << error;
+    set_bind_pose(asset.scene, character.pose);
+    const SweepStatePtr frame = make_sweep_state(asset);
+    ASSERT_TRUE(update_character(character, frame.get()));
+    std::vector<glm::vec3> drawn(vertex_count(asset.scene));
+    ASSERT_TRUE(deform_character(character, frame.get(),
+                                 interleaved_layout(asset.scene, sizeof(glm::vec3), 0, kNoNormal),
+                                 drawn.data(), drawn.size() * sizeof(glm::vec3)));
+    const glm::vec3* p = &drawn[prims[0].positions.size()];  // the second primitive's
     const size_t n = prims[1].positions.size();
-    std::vector<glm::vec3> p(n), nn(n);
-    ASSERT_TRUE(deform_primitive_sweep(asset, rig, pose, state, 0, 1, {&p[0].x}, {&nn[0].x}));
     float worst = 0;
     for (size_t i = 0; i < n; ++i)
         worst = std::max(worst, glm::distance(p[i], prims[1].positions[i]));
@@ -563,7 +567,7 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     LatticePoints at;
     std::vector<glm::vec3> expected;
     glm::mat4 bind[3];
-    for (int k = 0; k < 3; ++k) bind[k] = pose.models[arm.joints[k]];
+    for (int k = 0; k < 3; ++k) bind[k] = character.pose.models[arm.joints[k]];
     const LimbPose rest = pose_limb(arm, bind, bind);
     for (const LimbVertex& v : arm.vertices)
         if (v.vertex >= prims[0].positions.size()) {

@@ -12,6 +12,7 @@
 
 #include "gl_context.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gpu/deformer.h"
 #include "sweepskin/gpu/lattice_evaluator.h"
 #include "synthetic_character.h"
@@ -55,14 +56,14 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
     baker::BakeReport report;
     std::string error;
     ASSERT_TRUE(baker::bake(testing::make_character(), {}, &asset, &report, &error)) << error;
-    const SweepRig rig = make_sweep_rig(asset);
-    gpu::Deformer deformer;
-    ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
-    shape.keep_volume = true;
-    ScenePose pose = make_pose(asset.scene);
-    pose.dual_quaternions = true;
+    const std::shared_ptr<SweepRig> rig = make_sweep_rig(asset, &error);
+    ASSERT_TRUE(rig) << error;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, *rig, &deformer, &error)) << error;
+    Character character;
+    ASSERT_TRUE(make_character(asset, rig, Deformer::sweep, &character, &error)) << error;
+    const SweepStatePtr sweep = make_sweep_state(asset);
+    ScenePose& pose = character.pose;
     set_bind_pose(asset.scene, pose);
     const std::vector<Transform> bind_locals = pose.locals;
     const int32_t elbow = asset.scene.skeleton.find("lowerarm.l");
@@ -79,11 +80,11 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
         pose.locals = bind_locals;  // same size: copies into the existing storage
         pose.locals[elbow].rotation =
             glm::angleAxis(0.15f * float(frame), glm::vec3(0, 0, 1)) * pose.locals[elbow].rotation;
-        update_matrices(asset.scene, pose);
-        update_sweep(asset, rig, pose, shape, state);
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::lbs));
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));
+        for (const Deformer d : {Deformer::sweep, Deformer::lbs, Deformer::dqs}) {
+            character.deformer = d;
+            ASSERT_TRUE(update_character(character, sweep.get()));
+            ASSERT_TRUE(deformer.update(character, sweep.get()));
+        }
         ASSERT_TRUE(evaluator.evaluate(lattice));
     }
     EXPECT_EQ(g_allocations.load(), before);

@@ -15,9 +15,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "cpu_frame.h"
 #include "gl_context.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/gltf/load.h"
+#include "sweepskin/internal/sweep_rig.h"
 #include "synthetic_character.h"
 
 namespace sweepskin {
@@ -26,31 +28,26 @@ namespace {
 constexpr float kPositionTolerance = 1e-5f;  // of the character's height
 constexpr float kNormalTolerance = 1e-4f;    // unit normals
 
-struct Frame {
-    std::vector<glm::vec3> positions, normals;
-};
+using Frame = testing::Vertices;
+using testing::character_in;
 
 // Every vertex of the character through the CPU backend, in the GPU output's order.
-Frame cpu_frame(const Scene& scene, const ScenePose& pose, const SweepAsset* asset,
-                const SweepRig* rig, const SweepState* state,
-                Skinning skinning = Skinning::linear) {
-    Frame out;
-    out.positions.resize(vertex_count(scene));
-    out.normals.resize(out.positions.size());
-    std::vector<glm::vec3> sp, sn;
-    size_t first = 0;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const size_t n = mesh.primitives[p].positions.size();
-            sp.resize(n), sn.resize(n);
-            const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
-            EXPECT_TRUE(state ? deform_primitive_sweep(*asset, *rig, pose, *state, i, p, op, on)
-                              : deform_primitive(scene, pose, i, p, sp, sn, op, on, skinning));
-            first += n;
-        }
-    }
-    return out;
+Frame cpu_frame(const SweepAsset& asset, const SweepRig* rig, const ScenePose& pose,
+                Deformer deformer, const SweepState* frame = nullptr) {
+    return testing::deform_on_cpu(character_in(asset, rig, pose, deformer), frame);
+}
+
+// The GPU's frame of the same.
+bool gpu_update(gpu::ComputeDeformer& gpu, const SweepAsset& asset, const SweepRig* rig,
+                const ScenePose& pose, Deformer deformer, const SweepState* frame = nullptr) {
+    return gpu.update(character_in(asset, rig, pose, deformer), frame);
+}
+
+// A scene as an asset without limbs, for plain skinning.
+SweepAsset scene_asset(const Scene& scene) {
+    SweepAsset asset;
+    asset.scene = scene;
+    return asset;
 }
 
 // Largest extent of the points' bounding box.
@@ -65,7 +62,7 @@ float extent(const std::vector<glm::vec3>& points) {
 float bind_height(const Scene& scene) {
     ScenePose pose = make_pose(scene);
     set_bind_pose(scene, pose);
-    return extent(cpu_frame(scene, pose, nullptr, nullptr, nullptr).positions);
+    return extent(cpu_frame(scene_asset(scene), nullptr, pose, Deformer::lbs).positions);
 }
 
 void rotate(ScenePose& pose, int32_t node, const glm::vec3& axis, float degrees) {
@@ -80,7 +77,7 @@ void rotate(ScenePose& pose, int32_t node, const glm::vec3& axis, float degrees)
 std::vector<ScenePose> test_poses(const Scene& scene, const SweepAsset* asset) {
     std::vector<ScenePose> poses;
     const auto add = [&](ScenePose pose) {
-        pose.dual_quaternions = true;  // for Skinning::dual_quaternion and Mode::dqs
+        pose.dual_quaternions = true;  // for Deformer::dqs
         update_matrices(scene, pose);
         poses.push_back(std::move(pose));
     };
@@ -133,7 +130,7 @@ struct Difference {
 // Float rounding grows with the coordinates, so the scale is the larger of the character's height
 // and the frame's own extent: RobotExpressive's clips play it about 70 times its bind-pose size
 // (the stored node pose scales its armature).
-Difference compare(const Frame& cpu, const gpu::Deformer& deformer, float height) {
+Difference compare(const Frame& cpu, const gpu::ComputeDeformer& deformer, float height) {
     Frame g;
     EXPECT_TRUE(deformer.read_back(&g.positions, &g.normals));
     const float scale = std::max(height, extent(cpu.positions));
@@ -172,18 +169,17 @@ TEST_P(GpuDeformer, MatchesTheCpuBackend) {
     const bool baked = baker::bake(scene, {}, &asset, &report, &error);
 
     // Plain glTF skinning from the Scene alone.
-    gpu::Deformer skinning;
-    ASSERT_TRUE(gpu::Deformer::create(scene, &skinning, &error)) << error;
+    const SweepAsset plain = scene_asset(scene);
+    gpu::ComputeDeformer skinning;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(scene, &skinning, &error)) << error;
     const float height = baked ? asset.height : bind_height(scene);
     const std::vector<ScenePose> poses = test_poses(scene, baked ? &asset : nullptr);
     Difference lbs, dqs;
     for (const ScenePose& pose : poses) {
-        ASSERT_TRUE(skinning.update(pose));
-        lbs.include(compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), skinning, height));
-        ASSERT_TRUE(skinning.update(pose, Skinning::dual_quaternion));
-        dqs.include(
-            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr, Skinning::dual_quaternion),
-                    skinning, height));
+        ASSERT_TRUE(gpu_update(skinning, plain, nullptr, pose, Deformer::lbs));
+        lbs.include(compare(cpu_frame(plain, nullptr, pose, Deformer::lbs), skinning, height));
+        ASSERT_TRUE(gpu_update(skinning, plain, nullptr, pose, Deformer::dqs));
+        dqs.include(compare(cpu_frame(plain, nullptr, pose, Deformer::dqs), skinning, height));
     }
     std::printf(
         "%s: %zu vertices, %zu poses; max |gpu - cpu| lbs %.3g / %.3g, dqs %.3g / %.3g "
@@ -200,32 +196,31 @@ TEST_P(GpuDeformer, MatchesTheCpuBackend) {
     }
 
     // The baked character: both skinnings and the sweep, plain and with every shape control.
-    const SweepRig rig = make_sweep_rig(asset);
-    gpu::Deformer deformer;
-    ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, rig, &deformer, &error)) << error;
     Difference asset_lbs, asset_dqs, sweep, controlled;
     for (const ScenePose& pose : poses) {
-        shape.keep_volume = false;
-        for (LimbControls& c : shape.controls) c = LimbControls();
-        update_sweep(asset, rig, pose, shape, state);
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::lbs));
-        asset_lbs.include(
-            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr), deformer, height));
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));
-        asset_dqs.include(
-            compare(cpu_frame(scene, pose, nullptr, nullptr, nullptr, Skinning::dual_quaternion),
-                    deformer, height));
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-        sweep.include(compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height));
+        Character c = character_in(asset, &rig, pose, Deformer::lbs);
+        const SweepStatePtr frame = make_sweep_state(asset);
+        c.shape.keep_volume = false;
+        ASSERT_TRUE(deformer.update(c, nullptr));
+        asset_lbs.include(compare(testing::deform_on_cpu(c, nullptr), deformer, height));
+        c.deformer = Deformer::dqs;
+        ASSERT_TRUE(deformer.update(c, nullptr));
+        asset_dqs.include(compare(testing::deform_on_cpu(c, nullptr), deformer, height));
+        c.deformer = Deformer::sweep;
+        update_sweep(asset, rig, c.pose, c.shape, *frame);
+        ASSERT_TRUE(deformer.update(c, frame.get()));
+        sweep.include(compare(testing::deform_on_cpu(c, frame.get()), deformer, height));
 
-        shape.keep_volume = true;
-        for (size_t l = 0; l < shape.controls.size(); ++l)
-            shape.controls[l] = {1.1f + 0.05f * float(l), 1.0f, 0.9f, 0.3f};
-        update_sweep(asset, rig, pose, shape, state);
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-        controlled.include(compare(cpu_frame(scene, pose, &asset, &rig, &state), deformer, height));
+        c.shape.keep_volume = true;
+        for (size_t l = 0; l < c.shape.controls.size(); ++l)
+            c.shape.controls[l] = {1.1f + 0.05f * float(l), 1.0f, 0.9f, 0.3f};
+        update_sweep(asset, rig, c.pose, c.shape, *frame);
+        ASSERT_TRUE(deformer.update(c, frame.get()));
+        controlled.include(compare(testing::deform_on_cpu(c, frame.get()), deformer, height));
     }
     std::printf(
         "%s: %zu limb vertices; asset lbs %.3g / %.3g, asset dqs %.3g / %.3g, sweep %.3g / %.3g, "
@@ -257,26 +252,27 @@ TEST(GpuDeformerContract, RejectsPosesOfAnotherScene) {
     baker::BakeReport report;
     std::string error;
     ASSERT_TRUE(baker::bake(scene, {}, &asset, &report, &error)) << error;
-    const SweepRig rig = make_sweep_rig(asset);
-    gpu::Deformer skinning, deformer;
-    ASSERT_TRUE(gpu::Deformer::create(scene, &skinning, &error)) << error;
-    ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
-    ScenePose pose = make_pose(scene);
-    update_matrices(scene, pose);
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
-    update_sweep(asset, rig, pose, shape, state);
-    EXPECT_FALSE(skinning.update(pose, state, gpu::Mode::sweep));  // made without a rig
-    EXPECT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-    state.limbs.pop_back();
-    EXPECT_FALSE(deformer.update(pose, state, gpu::Mode::sweep));
+    const std::shared_ptr<SweepRig> rig = testing::rig_of(asset);
+    gpu::ComputeDeformer skinning, deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(scene, &skinning, &error)) << error;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, *rig, &deformer, &error)) << error;
+    Character c;
+    ASSERT_TRUE(make_character(asset, rig, Deformer::sweep, &c, &error)) << error;
+    SweepStatePtr frame = make_sweep_state(asset);
+    ASSERT_TRUE(update_character(c, frame.get()));
+    EXPECT_FALSE(skinning.update(c, frame.get()));  // made without a rig
+    EXPECT_FALSE(deformer.update(c, nullptr));      // the sweep without its frame
+    EXPECT_TRUE(deformer.update(c, frame.get()));
+    frame->limbs.pop_back();
+    EXPECT_FALSE(deformer.update(c, frame.get()));
     // Dual quaternion skinning needs the pose's dual quaternions kept current.
-    EXPECT_FALSE(deformer.update(pose, state, gpu::Mode::dqs));
-    pose.dual_quaternions = true;
-    update_matrices(scene, pose);
-    EXPECT_TRUE(deformer.update(pose, state, gpu::Mode::dqs));
-    pose.models.pop_back();
-    EXPECT_FALSE(deformer.update(pose));
+    c.deformer = Deformer::dqs;
+    EXPECT_FALSE(deformer.update(c, nullptr));
+    ASSERT_TRUE(update_character(c, nullptr));
+    EXPECT_TRUE(deformer.update(c, nullptr));
+    c.pose.models.pop_back();
+    c.deformer = Deformer::lbs;
+    EXPECT_FALSE(deformer.update(c, nullptr));
     EXPECT_EQ(deformer.vertex_count(), vertex_count(scene));
     EXPECT_EQ(deformer.first_vertex(0, 0), 0u);
 }
@@ -287,8 +283,9 @@ TEST(GpuDeformerContract, DualQuaternionsBlendAcrossHemispheres) {
     SWEEPSKIN_SKIP_WITHOUT_GL();
     const Scene scene = testing::make_character();
     std::string error;
-    gpu::Deformer deformer;
-    ASSERT_TRUE(gpu::Deformer::create(scene, &deformer, &error)) << error;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(scene, &deformer, &error)) << error;
+    const SweepAsset plain = scene_asset(scene);
     ScenePose pose = make_pose(scene);
     set_bind_pose(scene, pose);
     pose.dual_quaternions = true;
@@ -303,8 +300,8 @@ TEST(GpuDeformerContract, DualQuaternionsBlendAcrossHemispheres) {
     ASSERT_LT(glm::dot(pose.skin_dual_quaternions[joint(upper)].real,
                        pose.skin_dual_quaternions[joint(lower)].real),
               0.0f);
-    ASSERT_TRUE(deformer.update(pose, Skinning::dual_quaternion));
-    const Frame cpu = cpu_frame(scene, pose, nullptr, nullptr, nullptr, Skinning::dual_quaternion);
+    ASSERT_TRUE(gpu_update(deformer, plain, nullptr, pose, Deformer::dqs));
+    const Frame cpu = cpu_frame(plain, nullptr, pose, Deformer::dqs);
     const Difference d = compare(cpu, deformer, bind_height(scene));
     EXPECT_LE(d.position, kPositionTolerance);
     EXPECT_LE(d.normal, kNormalTolerance);
@@ -328,22 +325,22 @@ TEST(GpuDeformerContract, FollowsEditedDetail) {
     SweepAsset asset;
     ASSERT_TRUE(bake(scene, &asset));
     std::string error;
-    SweepRig rig = make_sweep_rig(asset);
-    gpu::Deformer deformer;
-    ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
-    shape.controls[0] = {1.2f, 1.1f, 0.9f, 0.3f};
-    const ScenePose pose = test_poses(scene, &asset).back();
-    update_sweep(asset, rig, pose, shape, state);
-    const Frame before = cpu_frame(scene, pose, &asset, &rig, &state);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    SweepRig& rig = *shared_rig;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, rig, &deformer, &error)) << error;
+    Character c = character_in(asset, &rig, test_poses(scene, &asset).back(), Deformer::sweep);
+    const SweepStatePtr frame = make_sweep_state(asset);
+    c.shape.controls[0] = {1.2f, 1.1f, 0.9f, 0.3f};
+    update_sweep(asset, rig, c.pose, c.shape, *frame);
+    const Frame before = testing::deform_on_cpu(c, frame.get());
     for (const float residual : {1.0f, 0.0f}) {
         const std::vector<float> weights = {1.0f, 0.5f, residual};
         ASSERT_TRUE(set_detail(asset, rig, 0, weights, residual, &error)) << error;
         ASSERT_TRUE(deformer.update_detail(asset, rig, 0, &error)) << error;
-        update_sweep(asset, rig, pose, shape, state);
-        ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-        const Frame cpu = cpu_frame(scene, pose, &asset, &rig, &state);
+        update_sweep(asset, rig, c.pose, c.shape, *frame);
+        ASSERT_TRUE(deformer.update(c, frame.get()));
+        const Frame cpu = testing::deform_on_cpu(c, frame.get());
         EXPECT_NE(cpu.positions, before.positions);
         const Difference d = compare(cpu, deformer, asset.height);
         EXPECT_LE(d.position, kPositionTolerance);
@@ -365,14 +362,15 @@ TEST(GpuDeformerContract, EvaluatesTheLatticesItself) {
     SweepAsset asset;
     ASSERT_TRUE(bake(scene, &asset));
     std::string error;
-    const SweepRig rig = make_sweep_rig(asset);
-    gpu::Deformer deformer;
-    ASSERT_TRUE(gpu::Deformer::create(asset, rig, &deformer, &error)) << error;
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, rig, &deformer, &error)) << error;
     const ScenePose pose = test_poses(scene, &asset).back();
-    update_sweep(asset, rig, pose, shape, state);
-    const Frame before = cpu_frame(scene, pose, &asset, &rig, &state);
+    const SweepStatePtr frame = make_sweep_state(asset);
+    Character c = character_in(asset, &rig, pose, Deformer::sweep);
+    update_sweep(asset, rig, c.pose, c.shape, *frame);
+    const Frame before = testing::deform_on_cpu(c, frame.get());
 
     SweepAsset edited = asset;
     // The control value nearest the limb's first vertex, which its basis weighs most there.
@@ -381,11 +379,12 @@ TEST(GpuDeformerContract, EvaluatesTheLatticesItself) {
     const LatticeCoordinate at = locate(finest, vertex.u, vertex.v);
     finest.at(at.row + 1 + (at.t > 0.5f), (at.column + (at.s > 0.5f)) % finest.columns) +=
         0.01f * asset.height;
-    const SweepRig edited_rig = make_sweep_rig(edited);
-    update_sweep(edited, edited_rig, pose, shape, state);
+    const std::shared_ptr<SweepRig> edited_rig = testing::rig_of(edited);
+    Character e = character_in(edited, edited_rig.get(), pose, Deformer::sweep);
+    update_sweep(edited, *edited_rig, e.pose, e.shape, *frame);
     ASSERT_TRUE(deformer.update_detail(edited, rig, 0, &error)) << error;
-    ASSERT_TRUE(deformer.update(pose, state, gpu::Mode::sweep));
-    const Frame cpu = cpu_frame(scene, pose, &edited, &edited_rig, &state);
+    ASSERT_TRUE(deformer.update(c, frame.get()));
+    const Frame cpu = testing::deform_on_cpu(e, frame.get());
     size_t moved = 0;
     for (size_t v = 0; v < cpu.positions.size(); ++v)
         moved += glm::distance(cpu.positions[v], before.positions[v]) > 1e-3f * asset.height;

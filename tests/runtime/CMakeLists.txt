@@ -1,3 +1,22 @@
+# The README's "Using the runtime" example as it is written there: the code block after its
+# readme-example marker, compiled into the runtime tests (readme_example_test.cpp runs it).
+set(readme "${PROJECT_SOURCE_DIR}/README.md")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${readme}")
+file(READ "${readme}" readme_text)
+string(FIND "${readme_text}" "<!-- readme-example" marker)
+if(marker LESS 0)
+  message(FATAL_ERROR "README.md has lost its readme-example block (tests/runtime).")
+endif()
+string(SUBSTRING "${readme_text}" ${marker} -1 readme_text)
+string(FIND "${readme_text}" "```cpp\n" open)
+math(EXPR open "${open} + 7")
+string(SUBSTRING "${readme_text}" ${open} -1 readme_text)
+string(FIND "${readme_text}" "\n```" close)
+string(SUBSTRING "${readme_text}" 0 ${close} example)
+file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp"
+     CONTENT "// Extracted from README.md by tests/runtime/CMakeLists.txt.\n#include <string>\n#include <vector>\n\n#include \"sweepskin/character.h\"\n\n@example@\n"
+     @ONLY)
+
 sweepskin_add_test(runtime_tests
   allocation_test.cpp
   asset_test.cpp
@@ -6,13 +25,15 @@ sweepskin_add_test(runtime_tests
   dual_quaternion_skinning_test.cpp
   lattice_test.cpp
   limb_test.cpp
+  readme_example_test.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp
   scene_test.cpp
   skeleton_test.cpp
   section_kernels_test.cpp
   skinning_test.cpp
   sweep_deformer_test.cpp)
 # The sweep deformer is tested on assets the baker makes from real and synthetic characters.
-target_link_libraries(runtime_tests PRIVATE sweepskin::runtime sweepskin::baker sweepskin::gltf sweepskin_test_support
+target_link_libraries(runtime_tests PRIVATE sweepskin::runtime sweepskin_runtime_internal sweepskin::baker sweepskin::gltf sweepskin_test_support
                                             Threads::Threads)
 # section_kernels_test reaches the kernels' internal width switch (runtime/src/section_blend.h).
 target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)

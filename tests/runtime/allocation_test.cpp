@@ -7,6 +7,8 @@
 #include <new>
 
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/character.h"
+#include "sweepskin/internal/sweep_rig.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
 #include "synthetic_character.h"
@@ -97,33 +99,39 @@ TEST(Allocation, PerFramePathDoesNotAllocate) {
     EXPECT_GT(g_allocations.load(), 0u);   // the counter is live (gtest allocated before)
 }
 
-TEST(Allocation, SweepFrameDoesNotAllocate) {
+// A whole character's frame through the character API, with every deformer: posing, updating
+// and deforming into the caller's interleaved buffer.
+TEST(Allocation, CharacterFrameDoesNotAllocate) {
     SweepAsset asset;
     baker::BakeReport report;
     std::string error;
     ASSERT_TRUE(baker::bake(testing::make_character(), {}, &asset, &report, &error)) << error;
-    const SweepRig rig = make_sweep_rig(asset);
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState state = make_sweep_state(asset);
-    shape.keep_volume = true;
-    ScenePose pose = make_pose(asset.scene);
-    const size_t n = asset.scene.meshes[0].primitives[0].positions.size();
-    std::vector<glm::vec3> out_p(n), out_n(n);
+    const std::shared_ptr<SweepRig> rig = make_sweep_rig(asset, &error);
+    ASSERT_TRUE(rig) << error;
+    Character character;
+    ASSERT_TRUE(make_character(asset, rig, Deformer::sweep, &character, &error)) << error;
+    character.shape.keep_volume = true;
+    const SweepStatePtr frame = make_sweep_state(asset);
+    const std::vector<OutputPrimitive> layout = interleaved_layout(asset.scene, 32, 0, 16);
+    std::vector<float> vertices(8 * vertex_count(asset.scene));
     const int32_t elbow = asset.scene.skeleton.find("lowerarm.l");
-    set_bind_pose(asset.scene, pose);
-    const std::vector<Transform> bind_locals = pose.locals;
+    set_bind_pose(asset.scene, character.pose);
+    const std::vector<Transform> bind_locals = character.pose.locals;
     const size_t before = g_allocations.load();
-    for (int frame = 0; frame < 10; ++frame) {
-        pose.locals = bind_locals;  // same size: copies into the existing storage
-        pose.locals[elbow].rotation =
-            glm::angleAxis(0.15f * float(frame), glm::vec3(0, 0, 1)) * pose.locals[elbow].rotation;
-        update_matrices(asset.scene, pose);
-        update_sweep(asset, rig, pose, shape, state);
-        ASSERT_TRUE(
-            deform_primitive_sweep(asset, rig, pose, state, 0, 0, {&out_p[0].x}, {&out_n[0].x}));
+    for (const Deformer deformer : {Deformer::sweep, Deformer::lbs, Deformer::dqs}) {
+        ASSERT_TRUE(set_deformer(character, deformer));
+        for (int step = 0; step < 10; ++step) {
+            character.pose.locals = bind_locals;  // same size: copies into the existing storage
+            glm::quat& r = character.pose.locals[elbow].rotation;
+            r = glm::angleAxis(0.15f * float(step), glm::vec3(0, 0, 1)) * r;
+            ASSERT_TRUE(update_character(character, frame.get()));
+            ASSERT_TRUE(deform_character(character, frame.get(), layout, vertices.data(),
+                                         vertices.size() * sizeof(float)));
+        }
+        if (deformer == Deformer::sweep)  // the elbow was bent and the volume option did work
+            EXPECT_GT(frame->bulge[0], 0.0f);
     }
     EXPECT_EQ(g_allocations.load(), before);
-    EXPECT_GT(state.bulge[0], 0.0f);  // the elbow was bent and the volume option did work
 }
 
 // The dual quaternion path: update_matrices converts the joints into the pose's own buffer and
@@ -139,7 +147,7 @@ TEST(Allocation, DualQuaternionSkinningDoesNotAllocate) {
         sample(scene.clips[0], float(frame) / 9.0f, pose.locals, pose.weights);
         update_matrices(scene, pose);
         ASSERT_TRUE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&dqs_p[0].x},
-                                     {&dqs_n[0].x}, Skinning::dual_quaternion));
+                                     {&dqs_n[0].x}, Deformer::dqs));
     }
     EXPECT_EQ(g_allocations.load(), before);
     // And it did real work. Joint b's final skin matrix turns 90 degrees about the z axis through
@@ -166,11 +174,11 @@ TEST(Allocation, DualQuaternionsOnlyWhenAskedFor) {
     EXPECT_TRUE(
         deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x}, {&out_n[0].x}));
     EXPECT_FALSE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x},
-                                  {&out_n[0].x}, Skinning::dual_quaternion));
+                                  {&out_n[0].x}, Deformer::dqs));
     pose.dual_quaternions = true;
     update_matrices(scene, pose);
     EXPECT_TRUE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x},
-                                 {&out_n[0].x}, Skinning::dual_quaternion));
+                                 {&out_n[0].x}, Deformer::dqs));
 }
 
 }  // namespace

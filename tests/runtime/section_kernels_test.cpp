@@ -14,6 +14,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/character.h"
 #include "sweepskin/sweep_deformer.h"
 #include "synthetic_character.h"
 
@@ -22,7 +23,7 @@ namespace {
 
 struct Posed {
     SweepAsset asset;
-    SweepRig rig;
+    std::shared_ptr<SweepRig> rig;
     ScenePose pose;
     SweepShape shape;
     SweepState state;
@@ -35,7 +36,8 @@ Posed posed_character() {
     baker::BakeReport report;
     std::string error;
     EXPECT_TRUE(baker::bake(testing::make_character(), {}, &p.asset, &report, &error)) << error;
-    p.rig = make_sweep_rig(p.asset);
+    p.rig = make_sweep_rig(p.asset, &error);
+    EXPECT_TRUE(p.rig) << error;
     const Scene& scene = p.asset.scene;
     p.pose = make_pose(scene);
     set_bind_pose(scene, p.pose);
@@ -48,10 +50,10 @@ Posed posed_character() {
     rotate("hand.l", glm::vec3(1, 0, 0), 120.0f);
     update_matrices(scene, p.pose);
     p.shape = make_sweep_shape(p.asset);
-    p.state = make_sweep_state(p.asset);
+    p.state = *make_sweep_state(p.asset);
     p.shape.keep_volume = true;
     p.shape.controls[1] = {1.2f, 1.0f, 0.9f, 0.3f};
-    update_sweep(p.asset, p.rig, p.pose, p.shape, p.state);
+    update_sweep(p.asset, *p.rig, p.pose, p.shape, p.state);
     return p;
 }
 
@@ -59,29 +61,24 @@ struct Output {
     std::vector<glm::vec3> positions, normals;
 };
 
-// Every primitive, as jobs over `parts` ranges each (cutting blocks of four apart).
+// Every vertex, as character jobs over `parts` ranges (cutting primitives and blocks of four
+// apart).
 Output deform(const Posed& p, size_t parts) {
-    Output out;
-    out.positions.resize(vertex_count(p.asset.scene));
-    out.normals.resize(out.positions.size());
-    size_t first = 0;
-    for (size_t i = 0; i < p.asset.scene.instances.size(); ++i) {
-        const Mesh& mesh = p.asset.scene.meshes[p.asset.scene.instances[i].mesh];
-        for (size_t prim = 0; prim < mesh.primitives.size(); ++prim) {
-            const size_t n = mesh.primitives[prim].positions.size();
-            for (size_t part = 0; part < parts; ++part) {
-                SweepJob job;
-                job.asset = &p.asset, job.rig = &p.rig, job.pose = &p.pose, job.state = &p.state;
-                job.instance = i, job.primitive = prim;
-                job.first = n * part / parts, job.count = n * (part + 1) / parts - job.first;
-                job.out_positions = {&out.positions[first].x};
-                job.out_normals = {&out.normals[first].x};
-                EXPECT_TRUE(job.run());
-            }
-            first += n;
-        }
+    Character c;
+    c.asset = &p.asset, c.rig = p.rig, c.deformer = Deformer::sweep, c.pose = p.pose;
+    const size_t n = vertex_count(p.asset.scene);
+    std::vector<glm::vec3> both(2 * n);
+    const std::vector<OutputPrimitive> layout = planar_layout(p.asset.scene);
+    for (size_t part = 0; part < parts; ++part) {
+        CharacterJob job;
+        job.character = &c, job.frame = &p.state;
+        job.first = n * part / parts, job.count = n * (part + 1) / parts - job.first;
+        job.layout = layout, job.output = both.data();
+        job.output_size = both.size() * sizeof(glm::vec3);
+        EXPECT_TRUE(job.run());
     }
-    return out;
+    return {std::vector<glm::vec3>(both.begin(), both.begin() + ptrdiff_t(n)),
+            std::vector<glm::vec3>(both.begin() + ptrdiff_t(n), both.end())};
 }
 
 TEST(SectionKernels, EightAndFourLanesGiveTheSameBits) {
@@ -114,7 +111,7 @@ TEST(SectionKernels, OddBlockCountsGiveTheSameBitsAtEightLanes) {
     if (detail::kernel_lanes() != 8) GTEST_SKIP() << "this CPU has no AVX: only four lanes run";
     const SectionTransform* table = p.state.sections.data();
     size_t runs = 0;
-    for (const SweepRig::Binding& b : p.rig.primitives) {
+    for (const SweepRig::Binding& b : p.rig->primitives) {
         if (b.swept.size() < 6 || b.seams.size() < 6) continue;
         uint32_t n = 0;
         for (const auto& block : b.swept) n = std::max(n, block.local[3] + 1);
@@ -160,10 +157,10 @@ TEST(SectionKernels, TableGetsTheSameBitsAtEveryWidth) {
     const auto table = [&](int lanes) {
         detail::set_kernel_lanes(lanes);
         SweepShape shape = make_sweep_shape(p.asset);
-        SweepState state = make_sweep_state(p.asset);
+        SweepState state = *make_sweep_state(p.asset);
         shape.keep_volume = true;
         shape.controls = p.shape.controls;
-        update_sweep(p.asset, p.rig, p.pose, shape, state);
+        update_sweep(p.asset, *p.rig, p.pose, shape, state);
         bool bulged = false;
         for (float g : state.bulge) bulged |= g > 0.0f;
         EXPECT_TRUE(bulged);
@@ -197,8 +194,8 @@ TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
                std::abs(glm::dot(glm::vec3(t.contact), at) + t.contact.w) < 1e-3f;
     };
     size_t compared = 0, flipped = 0;
-    for (size_t b = 0; b < p.rig.primitives.size(); ++b) {
-        const SweepRig::Binding& binding = p.rig.primitives[b];
+    for (size_t b = 0; b < p.rig->primitives.size(); ++b) {
+        const SweepRig::Binding& binding = p.rig->primitives[b];
         for (uint32_t i = 0; i < binding.swept_count; ++i) {
             uint32_t local;
             const SweepRig::BoundVertex v = swept_vertex(binding, i, &local);

@@ -10,9 +10,12 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "cpu_frame.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/character.h"
 #include "sweepskin/closed_surface.h"
 #include "sweepskin/gltf/load.h"
+#include "sweepskin/internal/sweep_rig.h"
 #include "synthetic_character.h"
 
 namespace sweepskin {
@@ -35,29 +38,12 @@ Scene load_fixture(const std::string& file) {
     return scene;
 }
 
-struct Frame {
-    std::vector<glm::vec3> positions, normals;
-};
+using Frame = testing::Vertices;
 
 Frame deform(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
              const SweepState* state) {
-    Frame out;
-    out.positions.resize(vertex_count(asset.scene));
-    out.normals.resize(out.positions.size());
-    std::vector<glm::vec3> sp, sn;
-    size_t first = 0;
-    for (size_t i = 0; i < asset.scene.instances.size(); ++i) {
-        const Mesh& mesh = asset.scene.meshes[asset.scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const size_t n = mesh.primitives[p].positions.size();
-            sp.resize(n), sn.resize(n);
-            const VertexOutput op{&out.positions[first].x}, on{&out.normals[first].x};
-            EXPECT_TRUE(state ? deform_primitive_sweep(asset, rig, pose, *state, i, p, op, on)
-                              : deform_primitive(asset.scene, pose, i, p, sp, sn, op, on));
-            first += n;
-        }
-    }
-    return out;
+    return testing::deform_on_cpu(
+        testing::character_in(asset, &rig, pose, state ? Deformer::sweep : Deformer::lbs), state);
 }
 
 struct Posed {
@@ -68,7 +54,7 @@ struct Posed {
 
 // Every skin at its own bind (set_bind_pose_per_skin), as the source models each mesh.
 Posed bind_pose(const SweepAsset& asset, const SweepRig& rig) {
-    Posed p{make_pose(asset.scene), make_sweep_shape(asset), make_sweep_state(asset)};
+    Posed p{make_pose(asset.scene), make_sweep_shape(asset), *make_sweep_state(asset)};
     set_bind_pose_per_skin(asset.scene, p.pose);
     update_sweep(asset, rig, p.pose, p.shape, p.state);
     return p;
@@ -97,7 +83,8 @@ INSTANTIATE_TEST_SUITE_P(Proportions, Humanoid, ::testing::Values("regular", "ch
 // Exact mode: the bind pose reproduces the source mesh to 1e-5 of the character's height.
 void expect_exact_bind_pose(const Scene& scene, const char* name) {
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     const Frame skinned = deform(asset, rig, p.pose, nullptr),
                 swept = deform(asset, rig, p.pose, &p.state);
@@ -131,7 +118,8 @@ const glm::mat4 kSleeveOffset = glm::translate(glm::mat4(1.0f), glm::vec3(0.01f,
 TEST(SweepDeformer, RigidPlatesMoveAsSkinningMovesThem) {
     const Scene scene = testing::make_robot_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     for (const char* elbow : {"lowerarm.l", "lowerarm.r"})
         rotate_joint(scene, p, elbow, {0, 0, 1}, 90.0f);
@@ -188,12 +176,13 @@ std::vector<std::pair<size_t, size_t>> sleeve_on_body(const Scene& scene, const 
 TEST(SweepDeformer, DisagreeingSkinsFollowOneSkeletonOrTheirOwn) {
     const Scene scene = testing::make_character_with_disagreeing_skins(kSleeveOffset);
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     const auto pairs = sleeve_on_body(scene, kSleeveOffset);
     ASSERT_GT(pairs.size(), 50u);
     EXPECT_GT(rig.primitives[rig.first_primitive[2]].swept_count, 50u);  // the sweep moves it
     for (const bool own : {false, true}) {
-        Posed p{make_pose(scene), make_sweep_shape(asset), make_sweep_state(asset)};
+        Posed p{make_pose(scene), make_sweep_shape(asset), *make_sweep_state(asset)};
         own ? set_bind_pose_per_skin(scene, p.pose) : set_bind_pose(scene, p.pose);
         rotate_joint(scene, p, "lowerarm.l", {0, 0, 1}, 90.0f);
         update_matrices(scene, p.pose);
@@ -260,7 +249,8 @@ std::vector<float> radii(const Frame& f, const Forearm& arm, const std::vector<s
 TEST_P(Humanoid, TwistedForearmKeepsItsCrossSection) {
     const Scene scene = character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     const Forearm arm = forearm(scene, p.pose);
     const Frame at_rest = deform(asset, rig, p.pose, &p.state);
@@ -289,7 +279,8 @@ TEST_P(Humanoid, TwistedForearmKeepsItsCrossSection) {
 TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     for (float degrees : {30.0f, 90.0f, 150.0f}) {
         Posed p = bind_pose(asset, rig);
         rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), degrees);
@@ -320,7 +311,8 @@ TEST(SweepDeformer, BentElbowStaysFiniteAndFollowsTheForearm) {
 TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     for (const auto& [degrees, twist] :
          {std::pair(0.0f, 0.0f), std::pair(90.0f, 0.0f), std::pair(90.0f, 90.0f)}) {
         Posed p = bind_pose(asset, rig);
@@ -357,7 +349,8 @@ TEST(SweepDeformer, PosedBaseSurfaceIsTheSweepsBaseSurface) {
 TEST(SweepDeformer, TwistWideningKeepsTheMeanAreaBetweenRings) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     p.shape.keep_volume = false;
     // The left arm's ring r, vertex k (synthetic_character.cpp: 64 torso vertices, then rings of
@@ -410,7 +403,8 @@ TEST(SweepDeformer, TwistedWristKeepsTheHandsBlendedRing) {
     const Scene scene = load_fixture("quaternius_men_casual.glb");
     ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     const int32_t lower = scene.skeleton.find("LowerArm.L"), hand = scene.skeleton.find("Hand.L");
     ASSERT_GE(lower, 0);
@@ -469,11 +463,12 @@ TEST(SweepDeformer, TwistedWristKeepsTheHandsBlendedRing) {
 TEST(SweepDeformer, OneStateServesCharactersInTurn) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed a = bind_pose(asset, rig), b = bind_pose(asset, rig);
     a.shape.keep_volume = true;
     a.shape.controls[0] = {1.2f, 1.0f, 0.9f, 0.3f};
-    SweepState shared = make_sweep_state(asset);
+    SweepState shared = *make_sweep_state(asset);
     for (int frame = 1; frame <= 3; ++frame) {
         rotate_joint(scene, a, "lowerarm.l", glm::vec3(0, 0, 1), 30.0f);
         rotate_joint(scene, b, "calf.l", glm::vec3(1, 0, 0), -25.0f);
@@ -500,7 +495,8 @@ TEST(SweepDeformer, OneStateServesCharactersInTurn) {
 TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     const Forearm arm = forearm(scene, p.pose);
     const std::vector<size_t> ids = mid_forearm(deform(asset, rig, p.pose, &p.state), arm);
@@ -526,7 +522,8 @@ TEST(SweepDeformer, ScaleControlsScaleTheCrossSections) {
 TEST(SweepDeformer, ScaledSkeletonScalesTheSections) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     p.pose.locals[scene.skeleton.find("pelvis")].scale = glm::vec3(3.0f);
     update_matrices(scene, p.pose);
@@ -541,7 +538,8 @@ TEST(SweepDeformer, ScaledSkeletonScalesTheSections) {
 TEST(SweepDeformer, VolumeOptionBulgesTheBendRegion) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     EXPECT_TRUE(p.shape.keep_volume);
     rotate_joint(scene, p, "lowerarm.l", glm::vec3(0, 0, 1), 120.0f);
@@ -582,7 +580,8 @@ double arm_volume(const Scene& scene, const SweepAsset& asset, const Frame& f) {
 TEST_P(Humanoid, VolumeOptionKeepsTheLimbsVolume) {
     const Scene scene = character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     // The target is the bind pose's volume with the same controls.
     Posed rest = bind_pose(asset, rig);
     rest.shape.controls[0].scale = 1.1f;
@@ -609,7 +608,8 @@ TEST_P(Humanoid, VolumeOptionKeepsTheLimbsVolume) {
 TEST(SweepDeformer, VolumeOptionKeepsAnAcuteElbowRound) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     const Limb& arm = asset.limbs[0];
     const auto farthest = [&](const Posed& p, const Frame& f) {
         glm::vec3 joint[3];
@@ -646,7 +646,8 @@ TEST(SweepDeformer, AcuteBendKeepsTheBaseSurfaceOffTheHingeLine) {
     const Scene scene = load_fixture("quaternius_men_casual.glb");
     ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     // The bind pose bends the elbow 8.4 degrees forward already.
     rotate_joint(scene, p, "LowerArm.L", glm::vec3(0, 0, 1), -141.6f);
@@ -689,7 +690,8 @@ TEST(SweepJob, RangesOnThreadsMatchTheWholePrimitive) {
     const Scene scene = load_fixture("RobotExpressive.glb");
     ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     for (float& w : p.pose.weights) w = 0.7f;
     rotate_joint(asset.scene, p, "LowerArmL", glm::vec3(1, 0, 0), 80.0f);
@@ -743,7 +745,8 @@ TEST(SweepRig, SeamBandStartsOnTheVerticesThatTouchTheTorso) {
     const Scene scene = load_fixture("quaternius_men_casual.glb");
     ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     const Posed rest = bind_pose(asset, rig);
     const Frame at_rest = deform(asset, rig, rest.pose, nullptr);
     Posed p = bind_pose(asset, rig);
@@ -799,7 +802,8 @@ TEST(SweepRig, SkinnedRunsAreExactlyTheVerticesOffTheSweep) {
         const Scene scene = load_fixture(file);
         ASSERT_FALSE(scene.meshes.empty());
         const SweepAsset asset = bake(scene);
-        const SweepRig rig = make_sweep_rig(asset);
+        const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+        const SweepRig& rig = *shared_rig;
         size_t primitive = 0, swept_total = 0, unaligned = 0;
         for (size_t i = 0; i < asset.scene.instances.size(); ++i)
             for (const Primitive& prim :
@@ -851,7 +855,8 @@ std::vector<std::vector<bool>> swept_alone(const SweepAsset& asset, const SweepR
 TEST(SweepDeformer, OneControlValueMovesItsSupportByItsBasis) {
     const Scene scene = testing::make_character();
     SweepAsset asset = bake(scene);
-    SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    SweepRig& rig = *shared_rig;
     std::string error;
     // Both frames through set_detail's evaluation (the baked one is rounded otherwise).
     ASSERT_TRUE(set_detail(asset, rig, 0, {}, 1.0f, &error)) << error;
@@ -908,7 +913,8 @@ TEST(SweepDeformer, OneControlValueMovesItsSupportByItsBasis) {
 TEST(SweepDeformer, DetailWeightsScaleEachLevel) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     const Frame baked = deform(asset, rig, p.pose, &p.state);
     std::string error;
@@ -956,7 +962,8 @@ TEST(SweepDeformer, DetailWeightsScaleEachLevel) {
 TEST(SweepDeformer, ScaleGrowsTheEllipseAndKeepsTheDetail) {
     const Scene scene = testing::make_character();
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     Posed p = bind_pose(asset, rig);
     const Frame rest = deform(asset, rig, p.pose, &p.state);
     const Limb& limb = asset.limbs[0];
@@ -1021,7 +1028,7 @@ class ClipPlayback : public ::testing::TestWithParam<ClipCase> {
         std::vector<uint32_t> limb_vertices;
         for (const Limb& limb : asset.limbs)
             for (const LimbVertex& v : limb.vertices) limb_vertices.push_back(v.vertex);
-        Posed p{make_pose(asset.scene), make_sweep_shape(asset), make_sweep_state(asset)};
+        Posed p{make_pose(asset.scene), make_sweep_shape(asset), *make_sweep_state(asset)};
         p.shape.keep_volume = GetParam().keep_volume;
         std::vector<Frame> sweep, lbs;  // the last three frames
         Motion m;
@@ -1063,7 +1070,8 @@ TEST_P(ClipPlayback, NeverPops) {
     const Scene scene = load_fixture(GetParam().file);
     ASSERT_FALSE(scene.meshes.empty());
     const SweepAsset asset = bake(scene);
-    const SweepRig rig = make_sweep_rig(asset);
+    const std::shared_ptr<SweepRig> shared_rig = testing::rig_of(asset);
+    const SweepRig& rig = *shared_rig;
     const int32_t index = asset.scene.find_clip(GetParam().clip);
     ASSERT_GE(index, 0);
     const Clip& clip = asset.scene.clips[size_t(index)];

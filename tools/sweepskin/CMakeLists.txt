@@ -6,15 +6,16 @@ target_link_libraries(sweepskin_quality PUBLIC sweepskin::runtime)
 sweepskin_target_defaults(sweepskin_quality)
 
 if(NOT SWEEPSKIN_BUILD_GPU)
-  message(FATAL_ERROR "The sweepskin tool renders and deforms through sweepskin::gpu (render, "
-                      "pose --backend gpu): configure with SWEEPSKIN_BUILD_GPU=ON.")
+  message(FATAL_ERROR "The sweepskin tool renders through sweepskin::render and deforms through "
+                      "sweepskin::gpu (render, pose --backend gpu): configure with "
+                      "SWEEPSKIN_BUILD_GPU=ON.")
 endif()
 # What the commands and the viewer share: opening a character, posing it with the command-line
 # options on either backend, drawing it, atomic output files.
 add_library(sweepskin_cli STATIC character_drawing.cpp character_file.cpp output_file.cpp
                                  posed_character.cpp rotate_option.cpp)
 target_include_directories(sweepskin_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sweepskin_cli PUBLIC sweepskin::gltf sweepskin::gpu CLI11::CLI11
+target_link_libraries(sweepskin_cli PUBLIC sweepskin::gltf sweepskin::gpu sweepskin::render CLI11::CLI11
                                     PRIVATE nlohmann_json::nlohmann_json)
 sweepskin_target_defaults(sweepskin_cli)
 

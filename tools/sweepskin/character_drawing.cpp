@@ -45,13 +45,13 @@ Overlays parse_overlays(const std::vector<std::string>& lists, bool baked,
     return o;
 }
 
-CharacterDrawing::CharacterDrawing(gpu::Renderer& renderer, const PosedCharacter& character)
+CharacterDrawing::CharacterDrawing(render::Renderer& renderer, const PosedCharacter& character)
     : renderer_(renderer) {
-    if (character.baked()) renderer_.set_heat(gpu::displacement_heat(character.asset()));
+    if (character.baked()) renderer_.set_heat(render::displacement_heat(character.asset()));
 }
 
 void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& overlays,
-                            const gpu::View& view, uint32_t width, uint32_t height) {
+                            const render::View& view, uint32_t width, uint32_t height) {
     const SweepAsset& asset = character.asset();
     const uint32_t vertices = character.vertex_buffer(renderer_);
     renderer_.begin_frame(view, width, height);
@@ -69,13 +69,13 @@ void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& ove
                     continue;
                 }
                 for (const KeyEllipsoid& key : limb.keys)
-                    tessellate_ellipsoid(limb, state.limbs[l], key, kEllipsoidRows,
+                    tessellate_ellipsoid(limb, posed_limbs(state)[l], key, kEllipsoidRows,
                                          kEllipsoidColumns, mesh_);
             }
             renderer_.draw_mesh(mesh_, {base ? kBaseColor : kEllipsoidColor, 1.0f, false});
         }
     }
-    gpu::Material skin;
+    render::Material skin;
     skin.heat = overlays.heat;
     if (overlays.base || overlays.ellipsoids) skin.opacity = kGhostOpacity;
     renderer_.draw_character(vertices, skin);

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "posed_character.h"
-#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/render/renderer.h"
 #include "sweepskin/tessellate.h"
 
 namespace sweepskin::cli {
@@ -25,14 +25,14 @@ class CharacterDrawing {
   public:
     // The renderer must be made for the character's scene; sets its heat values when the
     // character is baked.
-    CharacterDrawing(gpu::Renderer& renderer, const PosedCharacter& character);
+    CharacterDrawing(render::Renderer& renderer, const PosedCharacter& character);
     // Draws the character as posed by its last pose_at, into the bound framebuffer. Allocates
     // only while the overlay meshes grow.
-    void draw(const PosedCharacter& character, const Overlays& overlays, const gpu::View& view,
+    void draw(const PosedCharacter& character, const Overlays& overlays, const render::View& view,
               uint32_t width, uint32_t height);
 
   private:
-    gpu::Renderer& renderer_;
+    render::Renderer& renderer_;
     TriangleMesh mesh_;  // overlay geometry, reused every frame
 };
 

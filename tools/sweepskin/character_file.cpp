@@ -20,8 +20,8 @@ bool is_sweep_asset(const std::string& path) {
 
 }  // namespace
 
-Character load_character(const std::string& path) {
-    Character c;
+CharacterFile load_character(const std::string& path) {
+    CharacterFile c;
     std::string error;
     if (is_sweep_asset(path)) {
         if (!load_asset(path, &c.asset, &error)) throw CommandError(error);

@@ -8,12 +8,12 @@
 
 namespace sweepskin::cli {
 
-struct Character {
+struct CharacterFile {
     SweepAsset asset;    // for glTF input: the scene only, no limbs
     bool baked = false;  // the input was a .sweep asset
 };
 
 // Loads `path`; glTF warnings go to stderr. Throws CommandError with one sentence on failure.
-Character load_character(const std::string& path);
+CharacterFile load_character(const std::string& path);
 
 }  // namespace sweepskin::cli

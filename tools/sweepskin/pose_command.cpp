@@ -99,7 +99,7 @@ std::string posed_glb(const Scene& scene, const std::vector<PosedPrimitive>& pos
 }
 
 void run_pose(const PoseArgs& o) {
-    const Character character = load_character(o.input);
+    const CharacterFile character = load_character(o.input);
     const Scene& scene = character.asset.scene;
     gpu::Context context;  // the GPU backend's; current for the rest of the command
     std::string error;

@@ -138,17 +138,16 @@ void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& ri
             throw CommandError(asset.scene.source + ": " + error + ".");
 }
 
-PosedCharacter::PosedCharacter(const Character& character, const std::string& input,
+PosedCharacter::PosedCharacter(const CharacterFile& file, const std::string& input,
                                const PoseOptions& options)
-    : character_(character), input_(input), bind_(options.bind) {
-    const SweepAsset& asset = character.asset;
+    : file_(file), input_(input), bind_(options.bind) {
+    const SweepAsset& asset = file.asset;
     const Scene& scene = asset.scene;
-    mode_ = options.mode == "sweep" ? DeformMode::sweep
-            : options.mode == "dqs" ? DeformMode::dqs
-                                    : DeformMode::lbs;
+    Deformer mode = Deformer::lbs;
+    parse_deformer(options.mode, &mode);  // CLI11 admits only the deformers' names
     backend_ = options.backend == "gpu" ? Backend::gpu : Backend::cpu;
-    check_mode(mode_);
-    if (mode_ != DeformMode::sweep &&
+    check_mode(mode);
+    if (mode != Deformer::sweep &&
         (!options.scales.empty() || !options.details.empty() || options.volume != 0))
         throw CommandError(
             "--scale, --detail and --[no-]volume control the sweep deformer: use them with --mode "
@@ -160,16 +159,18 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
                                std::to_string(scene.clips.size()) +
                                " clips; see `sweepskin inspect`).");
     }
-    pose_ = make_pose(scene);
-    if (character.baked) {
-        std::string error;
-        if (!make_sweep_rig(asset, &rig_, &error))
-            throw CommandError(input + ": cannot draw its sweep: " + error + ".");
-        shape_ = make_sweep_shape(asset);
-        state_ = make_sweep_state(asset);
-        shape_.keep_volume = options.volume >= 0;
-        for (const std::string& spec : options.scales) apply_scale(asset, spec, shape_);
-        for (const std::string& spec : options.details) apply_detail(asset, spec, rig_);
+    std::string error;
+    if (file.baked) {
+        rig_ = make_sweep_rig(asset, &error);
+        if (!rig_) throw CommandError(input + ": cannot draw its sweep: " + error + ".");
+        frame_ = make_sweep_state(asset);
+    }
+    if (!make_character(asset, rig_, mode, &character_, &error))
+        throw CommandError(input + ": " + error + ".");
+    if (file.baked) {
+        character_.shape.keep_volume = options.volume >= 0;
+        for (const std::string& spec : options.scales) apply_scale(asset, spec, character_.shape);
+        for (const std::string& spec : options.details) apply_detail(asset, spec, *rig_);
     }
     if (!options.pose_file.empty()) rotations_ = read_pose_file(scene, options.pose_file);
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
@@ -179,86 +180,66 @@ PosedCharacter::PosedCharacter(const Character& character, const std::string& in
         motions_.push_back(parse_limb_motion(asset, f, LimbMotion::flex));
     for (const std::string& t : options.twists)
         motions_.push_back(parse_limb_motion(asset, t, LimbMotion::twist));
-    std::string error;
     if (backend_ == Backend::gpu &&
-        !(character.baked ? gpu::Deformer::create(asset, rig_, &deformer_, &error)
-                          : gpu::Deformer::create(scene, &deformer_, &error)))
+        !(file.baked ? gpu::ComputeDeformer::create(asset, *rig_, &compute_, &error)
+                     : gpu::ComputeDeformer::create(scene, &compute_, &error)))
         throw CommandError(input + ": the GPU backend cannot be set up: " + error);
+    layout_ =
+        interleaved_layout(scene, gpu::kOutputStride, gpu::kPositionOffset, gpu::kNormalOffset);
     cpu_vertices_.resize(6 * vertex_count(scene));
 }
 
 void PosedCharacter::set_detail(size_t limb, const std::vector<float>& level_weights,
                                 float residual_weight) {
     std::string error;
-    if (!sweepskin::set_detail(character_.asset, rig_, limb, level_weights, residual_weight,
-                               &error) ||
-        (backend_ == Backend::gpu &&
-         !deformer_.update_detail(character_.asset, rig_, limb, &error)))
+    if (!sweepskin::set_detail(file_.asset, *rig_, limb, level_weights, residual_weight, &error) ||
+        (backend_ == Backend::gpu && !compute_.update_detail(file_.asset, *rig_, limb, &error)))
         throw CommandError(input_ + ": " + error + ".");
 }
 
-void PosedCharacter::check_mode(DeformMode mode) const {
-    if (mode == DeformMode::sweep && !character_.baked)
+void PosedCharacter::check_mode(Deformer mode) const {
+    if (mode == Deformer::sweep && !file_.baked)
         throw CommandError(
             input_ + ": --mode sweep needs a baked .sweep asset (run `sweepskin bake` first).");
 }
 
-void PosedCharacter::set_mode(DeformMode mode) {
+void PosedCharacter::set_mode(Deformer mode) {
     check_mode(mode);
-    mode_ = mode;
+    set_deformer(character_, mode);
 }
 
 void PosedCharacter::pose_at(float time) {
-    const Scene& scene = character_.asset.scene;
+    const SweepAsset& asset = file_.asset;
     if (!std::isfinite(time)) throw CommandError("--time must be a finite number of seconds.");
-    pose_.dual_quaternions = mode_ == DeformMode::dqs;
-    bind_ ? set_bind_pose_per_skin(scene, pose_) : set_rest_pose(scene, pose_);
-    if (clip_ >= 0) sample(scene.clips[size_t(clip_)], time, pose_.locals, pose_.weights);
-    for (const JointRotation& r : rotations_) apply_rotation(r, pose_);
-    for (const LimbMotionSpec& m : motions_) apply_limb_motion(character_.asset, m, pose_);
-    for (const LimbMotionSpec& m : extra_motions) apply_limb_motion(character_.asset, m, pose_);
-    update_matrices(scene, pose_);
-    if (character_.baked) update_sweep(character_.asset, rig_, pose_, shape_, state_);
+    ScenePose& pose = character_.pose;
+    if (bind_) {
+        set_bind_pose_per_skin(asset.scene, pose);
+        if (clip_ >= 0) sample(asset.scene.clips[size_t(clip_)], time, pose.locals, pose.weights);
+    } else {
+        pose_clip(character_, clip_, time);
+    }
+    for (const JointRotation& r : rotations_) apply_rotation(r, pose);
+    for (const LimbMotionSpec& m : motions_) apply_limb_motion(asset, m, pose);
+    for (const LimbMotionSpec& m : extra_motions) apply_limb_motion(asset, m, pose);
+    update_character(character_, frame_.get());
     deform();
 }
 
 void PosedCharacter::deform() {
-    const SweepAsset& asset = character_.asset;
-    const Scene& scene = asset.scene;
-    const Skinning skinning =
-        mode_ == DeformMode::dqs ? Skinning::dual_quaternion : Skinning::linear;
-    if (backend_ == Backend::gpu) {
-        const bool ok = mode_ == DeformMode::sweep
-                            ? deformer_.update(pose_, state_, gpu::Mode::sweep)
-                            : deformer_.update(pose_, skinning);
-        if (!ok) throw CommandError(input_ + ": the GPU backend cannot deform this pose.");
-        return;
-    }
-    size_t first = 0;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const MeshInstance& inst = scene.instances[i];
-        for (size_t p = 0; p < scene.meshes[inst.mesh].primitives.size(); ++p) {
-            const size_t n = scene.meshes[inst.mesh].primitives[p].positions.size();
-            scratch_positions_.resize(n), scratch_normals_.resize(n);
-            const VertexOutput out_p{&cpu_vertices_[6 * first], gpu::kOutputStride};
-            const VertexOutput out_n{&cpu_vertices_[6 * first + 3], gpu::kOutputStride};
-            const bool ok =
-                mode_ == DeformMode::sweep
-                    ? deform_primitive_sweep(asset, rig_, pose_, state_, i, p, out_p, out_n)
-                    : deform_primitive(scene, pose_, i, p, scratch_positions_, scratch_normals_,
-                                       out_p, out_n, skinning);
-            if (!ok)
-                throw CommandError(scene.source + ": mesh " + std::to_string(inst.mesh) +
-                                   " cannot be deformed (inconsistent skin data).");
-            first += n;
-        }
-    }
+    const bool ok = backend_ == Backend::gpu
+                        ? compute_.update(character_, frame_.get())
+                        : deform_character(character_, frame_.get(), layout_, cpu_vertices_.data(),
+                                           cpu_vertices_.size() * sizeof(float));
+    if (!ok)
+        throw CommandError(input_ + ": the " +
+                           std::string(backend_ == Backend::gpu ? "GPU" : "CPU") +
+                           " backend cannot deform this pose (inconsistent skin data).");
 }
 
 const std::vector<float>& PosedCharacter::vertices() {
     if (backend_ == Backend::gpu) {
         std::vector<glm::vec3> positions, normals;
-        if (!deformer_.read_back(&positions, &normals))
+        if (!compute_.read_back(&positions, &normals))
             throw CommandError(input_ + ": the GPU backend's output cannot be read back.");
         for (size_t v = 0; v < positions.size(); ++v) {
             std::memcpy(&cpu_vertices_[6 * v], &positions[v], sizeof(glm::vec3));

@@ -1,7 +1,7 @@
 // Posing and deforming a character the way `pose`, `render` and the viewer share: the options
 // (--clip, --bind, --mode, --backend, --rotate, --bend, --twist, --scale, --detail, --[no-]volume),
-// their checks against the character, and every vertex deformed on the CPU or by gpu::Deformer in
-// the Deformer's layout.
+// their checks against the character, and every vertex of its runtime Character deformed on the
+// CPU (a CharacterJob) or by gpu::ComputeDeformer, in the compute deformer's interleaved layout.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,14 +12,14 @@
 
 #include "character_file.h"
 #include "rotate_option.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gpu/deformer.h"
-#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/render/renderer.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin::cli {
 
-enum class DeformMode : uint8_t { lbs, dqs, sweep };
 enum class Backend : uint8_t { cpu, gpu };
 
 struct PoseOptions {
@@ -54,7 +54,7 @@ class PosedCharacter {
     // clip must exist, shape controls need the sweep) and throws
     // CommandError with one sentence naming the problem. The GPU backend needs a GL 4.3 context
     // current (gpu::Context) for the object's whole life. `character` must outlive this.
-    PosedCharacter(const Character& character, const std::string& input,
+    PosedCharacter(const CharacterFile& character, const std::string& input,
                    const PoseOptions& options);
 
     // Poses the character at `time` on its clip (or the stored/bind pose without one), then the
@@ -62,8 +62,8 @@ class PosedCharacter {
     // deforms every vertex.
     void pose_at(float time);
     // Switches the deformer (same checks as the constructor).
-    void set_mode(DeformMode mode);
-    DeformMode mode() const { return mode_; }
+    void set_mode(Deformer mode);
+    Deformer mode() const { return character_.deformer; }
     Backend backend() const { return backend_; }
 
     // Every vertex after pose_at, 6 floats each (position, normal), in the asset's vertex order.
@@ -74,17 +74,17 @@ class PosedCharacter {
     void extend_bounds(glm::vec3& lo, glm::vec3& hi);
     // The GL buffer to draw: the Deformer's output as is, or the CPU vertices uploaded into
     // `renderer`'s vertex buffer.
-    uint32_t vertex_buffer(gpu::Renderer& renderer) const {
-        return backend_ == Backend::gpu ? deformer_.output_buffer()
+    uint32_t vertex_buffer(render::Renderer& renderer) const {
+        return backend_ == Backend::gpu ? compute_.output_buffer()
                                         : renderer.upload_vertices(cpu_vertices_);
     }
 
-    const SweepAsset& asset() const { return character_.asset; }
-    bool baked() const { return character_.baked; }
-    const ScenePose& pose() const { return pose_; }
-    SweepShape& shape() { return shape_; }  // shape controls: edit, then pose_at
-    const SweepState& state() const { return state_; }
-    const SweepRig& rig() const { return rig_; }  // baked assets only
+    const SweepAsset& asset() const { return file_.asset; }
+    bool baked() const { return file_.baked; }
+    const ScenePose& pose() const { return character_.pose; }
+    SweepShape& shape() { return character_.shape; }     // shape controls: edit, then pose_at
+    const SweepState& state() const { return *frame_; }  // baked assets only
+    const SweepRig& rig() const { return *rig_; }        // baked assets only
     // Redraws a limb with these detail weights (set_detail), on the GPU too; then pose_at.
     void set_detail(size_t limb, const std::vector<float>& level_weights, float residual_weight);
     int32_t clip() const { return clip_; }
@@ -93,24 +93,22 @@ class PosedCharacter {
     std::vector<LimbMotionSpec> extra_motions;
 
   private:
-    void check_mode(DeformMode mode) const;
+    void check_mode(Deformer mode) const;
     void deform();
 
-    const Character& character_;
+    const CharacterFile& file_;
     std::string input_;
     bool bind_ = false;
     std::vector<JointRotation> rotations_;  // --pose-file, then --rotate, parsed once
     std::vector<LimbMotionSpec> motions_;   // --bend, then --twist
-    DeformMode mode_ = DeformMode::lbs;
     Backend backend_ = Backend::cpu;
     int32_t clip_ = -1;
-    ScenePose pose_;
-    SweepRig rig_;
-    SweepShape shape_;
-    SweepState state_;
-    gpu::Deformer deformer_;
-    std::vector<float> cpu_vertices_;  // or the GPU output read back
-    std::vector<glm::vec3> scratch_positions_, scratch_normals_;
+    std::shared_ptr<SweepRig> rig_;  // baked assets only
+    Character character_;
+    SweepStatePtr frame_;
+    gpu::ComputeDeformer compute_;
+    std::vector<OutputPrimitive> layout_;  // the compute deformer's, on the CPU
+    std::vector<float> cpu_vertices_;      // or the GPU output read back
 };
 
 }  // namespace sweepskin::cli

@@ -18,6 +18,7 @@
 #include "quality.h"
 #include "rotate_option.h"
 #include "sweepskin/asset.h"
+#include "sweepskin/character.h"
 #include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin::cli {
@@ -47,44 +48,8 @@ struct QualityOptions {
     bool json = false;
 };
 
-// What one frame is deformed from.
-struct Frame {
-    const SweepAsset& asset;
-    const SweepRig& rig;
-    const ScenePose& pose;
-    const SweepState& state;
-};
-
-using DeformFn = bool (*)(const Frame&, size_t instance, size_t primitive,
-                          Span<glm::vec3> scratch_p, Span<glm::vec3> scratch_n,
-                          VertexOutput positions, VertexOutput normals);
-
-struct Deformer {
-    const char* name;
-    DeformFn deform;
-};
-
-// Linear blend skinning, also what gives the rest shape: at the bind pose it is the source mesh.
-const Deformer kLinearBlend = {
-    "lbs",
-    [](const Frame& f, size_t i, size_t p, Span<glm::vec3> sp, Span<glm::vec3> sn, VertexOutput op,
-       VertexOutput on) { return deform_primitive(f.asset.scene, f.pose, i, p, sp, sn, op, on); }};
-
 // The deformers compared, in the order they are reported.
-const Deformer kDeformers[] = {
-    {"sweep",
-     [](const Frame& f, size_t i, size_t p, Span<glm::vec3>, Span<glm::vec3>, VertexOutput op,
-        VertexOutput on) {
-         return deform_primitive_sweep(f.asset, f.rig, f.pose, f.state, i, p, op, on);
-     }},
-    kLinearBlend,
-    {"dqs",
-     [](const Frame& f, size_t i, size_t p, Span<glm::vec3> sp, Span<glm::vec3> sn, VertexOutput op,
-        VertexOutput on) {
-         return deform_primitive(f.asset.scene, f.pose, i, p, sp, sn, op, on,
-                                 Skinning::dual_quaternion);
-     }},
-};
+constexpr Deformer kDeformers[] = {Deformer::sweep, Deformer::lbs, Deformer::dqs};
 
 // Every vertex of the character in the asset's flat order (instance by instance, primitive by
 // primitive), and every triangle in those indices.
@@ -110,26 +75,16 @@ struct Mesh3 {
     std::vector<glm::vec3> positions, normals;
 };
 
-Mesh3 deform_all(const Frame& frame, const Deformer& deformer, size_t vertices) {
-    const Scene& scene = frame.asset.scene;
-    Mesh3 out;
-    out.positions.resize(vertices), out.normals.resize(vertices);
-    std::vector<glm::vec3> sp, sn;
-    size_t first = 0;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const size_t n = mesh.primitives[p].positions.size();
-            sp.resize(n), sn.resize(n);
-            if (!deformer.deform(frame, i, p, sp, sn, {&out.positions[first].x},
-                                 {&out.normals[first].x}))
-                throw CommandError(scene.source + ": mesh " +
-                                   std::to_string(scene.instances[i].mesh) +
-                                   " cannot be deformed (inconsistent skin data).");
-            first += n;
-        }
-    }
-    return out;
+// Every vertex of the character as updated for its deformer (planar_layout: all positions, then
+// all normals).
+Mesh3 deform_all(const Character& character, const SweepState* frame,
+                 const std::vector<OutputPrimitive>& layout, size_t vertices) {
+    std::vector<glm::vec3> both(2 * vertices);
+    if (!deform_character(character, frame, layout, both.data(), both.size() * sizeof(glm::vec3)))
+        throw CommandError(character.asset->scene.source +
+                           ": cannot be deformed (inconsistent skin data).");
+    return {std::vector<glm::vec3>(both.begin(), both.begin() + ptrdiff_t(vertices)),
+            std::vector<glm::vec3>(both.begin() + ptrdiff_t(vertices), both.end())};
 }
 
 // One limb's share of the mesh, fixed by the bind pose.
@@ -149,7 +104,7 @@ std::pair<float, float> from_segment(const glm::vec3& p, const glm::vec3& a, con
 // Whether each vertex (at `rest`) is near limb l's lower bone (kLowerReach, kPastEnd): whatever
 // moves it there, the section through it belongs to the forearm or shin.
 std::vector<bool> near_lower_bone(const SweepAsset& asset, size_t l, const Mesh3& rest,
-                                  const std::vector<LimbPose>& rest_limbs) {
+                                  Span<const LimbPose> rest_limbs) {
     const Limb& limb = asset.limbs[l];
     const LimbPose& pose = rest_limbs[l];
     const glm::vec3 end = pose.joint[1] + (1.0f + kPastEnd) * (pose.joint[2] - pose.joint[1]);
@@ -164,7 +119,7 @@ std::vector<bool> near_lower_bone(const SweepAsset& asset, size_t l, const Mesh3
         const auto [distance, along] = from_segment(p, pose.joint[1], end);
         if (along < 0.0f || along > 1.0f || distance > kLowerReach * radius) continue;
         bool nearest = true;
-        for (size_t o = 0; o < rest_limbs.size() && nearest; ++o)
+        for (size_t o = 0; o < rest_limbs.size && nearest; ++o)
             for (int bone = 0; bone < 2 && nearest; ++bone)
                 if (o != l || bone == 0)
                     nearest =
@@ -177,7 +132,7 @@ std::vector<bool> near_lower_bone(const SweepAsset& asset, size_t l, const Mesh3
 
 LimbGeometry limb_geometry(const SweepAsset& asset, size_t l, const Layout& layout,
                            const std::vector<uint32_t>& weld, const Mesh3& rest,
-                           const std::vector<LimbPose>& rest_limbs) {
+                           Span<const LimbPose> rest_limbs) {
     const Limb& limb = asset.limbs[l];
     std::vector<float> s(layout.vertices, std::nanf(""));
     for (const LimbVertex& v : limb.vertices) s[v.vertex] = v.s;
@@ -349,46 +304,54 @@ void print_row(const Limb& limb, const char* mode, const Measures& m, const Meas
 }
 
 void run_quality(const QualityOptions& o) {
-    Character character = load_character(o.input);
-    if (!character.baked)
+    const CharacterFile file = load_character(o.input);
+    if (!file.baked)
         throw CommandError(o.input + ": is not a baked .sweep asset (see `sweepskin bake`).");
-    const SweepAsset& asset = character.asset;
+    const SweepAsset& asset = file.asset;
     if (asset.limbs.empty()) throw CommandError(o.input + ": has no sweep limbs to measure.");
     const Scene& scene = asset.scene;
-    const SweepRig rig = make_sweep_rig(asset);
+    std::string error;
+    const std::shared_ptr<SweepRig> rig = make_sweep_rig(asset, &error);
+    if (!rig) throw CommandError(o.input + ": cannot draw its sweep: " + error + ".");
     const Layout layout = flat_layout(scene);
+    const std::vector<OutputPrimitive> planar = planar_layout(scene);
+    Character character;
+    make_character(asset, rig, Deformer::sweep, &character, &error);
 
-    ScenePose bind = make_pose(scene);
-    set_bind_pose(scene, bind);
-    SweepShape shape = make_sweep_shape(asset);
-    SweepState bind_state = make_sweep_state(asset);
-    update_sweep(asset, rig, bind, shape, bind_state);
-    // The rest shape is the source mesh, which skinning reproduces at the bind pose.
-    const Mesh3 rest_mesh =
-        deform_all({asset, rig, bind, bind_state}, kLinearBlend, layout.vertices);
+    // The limbs at the bind pose; the rest shape is the source mesh, which skinning reproduces
+    // there.
+    set_bind_pose(scene, character.pose);
+    const SweepStatePtr bind_frame = make_sweep_state(asset);
+    update_character(character, bind_frame.get());
+    set_deformer(character, Deformer::lbs);
+    update_character(character, nullptr);
+    const Mesh3 rest_mesh = deform_all(character, nullptr, planar, layout.vertices);
     const std::vector<uint32_t> weld = quality::weld_positions(rest_mesh.positions);
+    const Span<const LimbPose> bind_limbs = posed_limbs(*bind_frame);
 
-    ScenePose pose = make_pose(scene);
-    pose.dual_quaternions = true;  // the dqs rows
+    ScenePose& pose = character.pose;
     set_bind_pose(scene, pose);
     for (const std::string& r : o.rotations) apply_rotation(scene, r, pose);
     for (const std::string& b : o.bends) apply_limb_motion(asset, b, LimbMotion::bend, pose);
     for (const std::string& f : o.flexes) apply_limb_motion(asset, f, LimbMotion::flex, pose);
     for (const std::string& t : o.twists) apply_limb_motion(asset, t, LimbMotion::twist, pose);
-    update_matrices(scene, pose);
-    SweepState state = make_sweep_state(asset);
-    shape.keep_volume = o.volume >= 0;
-    update_sweep(asset, rig, pose, shape, state);
+    character.shape.keep_volume = o.volume >= 0;
+    const SweepStatePtr frame = make_sweep_state(asset);
     std::vector<Mesh3> posed;
-    for (const Deformer& d : kDeformers)
-        posed.push_back(deform_all({asset, rig, pose, state}, d, layout.vertices));
+    for (const Deformer d : kDeformers) {
+        set_deformer(character, d);
+        update_character(character, frame.get());
+        posed.push_back(deform_all(character, frame.get(), planar, layout.vertices));
+    }
+    const SweepState& state = *frame;
+    const Span<const LimbPose> limbs = posed_limbs(state);
 
     nlohmann::ordered_json json = {{"input", o.input},
                                    {"rotations", o.rotations},
                                    {"bends", o.bends},
                                    {"flexes", o.flexes},
                                    {"twists", o.twists},
-                                   {"keep_volume", shape.keep_volume},
+                                   {"keep_volume", character.shape.keep_volume},
                                    {"sections_per_limb", kSections},
                                    {"limbs", nlohmann::ordered_json::array()}};
     if (!o.json)
@@ -396,8 +359,8 @@ void run_quality(const QualityOptions& o) {
                     "min sect", "at s", "joint sct", "self-isct", "joint deg", "seam deg");
     for (size_t l = 0; l < asset.limbs.size(); ++l) {
         const Limb& limb = asset.limbs[l];
-        const LimbGeometry g = limb_geometry(asset, l, layout, weld, rest_mesh, bind_state.limbs);
-        const Measures rest = measure(limb, g, bind_state.limbs[l], rest_mesh, weld);
+        const LimbGeometry g = limb_geometry(asset, l, layout, weld, rest_mesh, bind_limbs);
+        const Measures rest = measure(limb, g, bind_limbs[l], rest_mesh, weld);
         nlohmann::ordered_json limb_json = {{"name", limb.name},
                                             {"triangles", g.triangles.size()},
                                             {"joint_edges", g.joint_edges.size()},
@@ -406,18 +369,18 @@ void run_quality(const QualityOptions& o) {
                                             {"modes", nlohmann::ordered_json::object()}};
         if (!o.json) print_row(limb, "rest", rest, nullptr);
         for (size_t d = 0; d < posed.size(); ++d) {
-            const Measures m = measure(limb, g, state.limbs[l], posed[d], weld);
-            limb_json["modes"][kDeformers[d].name] = measures_json(limb, m, &rest);
-            if (!o.json) print_row(limb, kDeformers[d].name, m, &rest);
+            const Measures m = measure(limb, g, limbs[l], posed[d], weld);
+            limb_json["modes"][deformer_name(kDeformers[d])] = measures_json(limb, m, &rest);
+            if (!o.json) print_row(limb, deformer_name(kDeformers[d]), m, &rest);
         }
-        const size_t base = base_self_intersections(asset, rig, state, l);
+        const size_t base = base_self_intersections(asset, *rig, state, l);
         limb_json["base_surface"] = {
             {"rows", kBaseRows}, {"columns", kBaseColumns}, {"self_intersections", base}};
         // The angle between the bones, which --bend changes from the bind pose's.
         const auto between = [](const LimbPose& p) {
             return std::acos(std::clamp(glm::dot(p.dir[0], p.dir[1]), -1.0f, 1.0f)) * kDegrees;
         };
-        const double bent = between(state.limbs[l]), bent_at_rest = between(bind_state.limbs[l]);
+        const double bent = between(limbs[l]), bent_at_rest = between(bind_limbs[l]);
         limb_json["bend_deg"] = {{"rest", bent_at_rest}, {"posed", bent}};
         if (!o.json) {
             std::printf("%-11s %-6s %8s %9s %7s %9s %9zu %10s %10s\n", limb.name.c_str(), "base",

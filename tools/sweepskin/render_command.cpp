@@ -11,7 +11,7 @@
 #include "output_file.h"
 #include "posed_character.h"
 #include "sweepskin/gpu/context.h"
-#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/render/renderer.h"
 
 namespace sweepskin::cli {
 namespace {
@@ -118,13 +118,13 @@ Camera parse_camera(const std::string& spec) {
     return c;
 }
 
-void write_png(const std::string& path, const gpu::Image& image) {
+void write_png(const std::string& path, const render::Image& image) {
     std::string error;
-    if (!write_file_atomically(path, gpu::encode_png(image), &error)) throw CommandError(error);
+    if (!write_file_atomically(path, render::encode_png(image), &error)) throw CommandError(error);
 }
 
 void run_render(const RenderArgs& args) {
-    const Character character = load_character(args.input);
+    const CharacterFile character = load_character(args.input);
     const Scene& scene = character.asset.scene;
     const std::vector<float> times =
         args.frames.empty() ? std::vector<float>{float(args.time)} : parse_frames(args.frames);
@@ -167,21 +167,21 @@ void run_render(const RenderArgs& args) {
     if (!(lo.x <= hi.x)) throw CommandError(args.input + ": has no vertices to render.");
     // Into the world, where y is up: the rotation only permutes and flips axes, so the box
     // stays one.
-    const glm::mat4 model = gpu::up_rotation(camera.up);
+    const glm::mat4 model = render::up_rotation(camera.up);
     const glm::vec3 a(model * glm::vec4(lo, 1.0f)), b(model * glm::vec4(hi, 1.0f));
     lo = glm::min(a, b), hi = glm::max(a, b);
     joint_position = glm::vec3(model * glm::vec4(joint_position, 1.0f));
     const float aspect = float(width) / float(height);
     const float distance =
-        gpu::framing_distance(lo, hi, camera.yaw, camera.pitch, aspect) / camera.zoom;
+        render::framing_distance(lo, hi, camera.yaw, camera.pitch, aspect) / camera.zoom;
     const glm::vec3 target = joint >= 0 ? joint_position : 0.5f * (lo + hi);
-    gpu::View view = gpu::orbit_view(target, distance, camera.yaw, camera.pitch, aspect, lo.y,
-                                     glm::length(hi - lo));
+    render::View view = render::orbit_view(target, distance, camera.yaw, camera.pitch, aspect, lo.y,
+                                           glm::length(hi - lo));
     view.model = model;
-    gpu::OffscreenTarget offscreen;
-    gpu::Renderer renderer;
-    if (!gpu::OffscreenTarget::create(width, height, &offscreen, &error) ||
-        !gpu::Renderer::create(scene, &renderer, &error))
+    render::OffscreenTarget offscreen;
+    render::Renderer renderer;
+    if (!render::OffscreenTarget::create(width, height, &offscreen, &error) ||
+        !render::Renderer::create(scene, &renderer, &error))
         throw CommandError("render cannot draw: " + error);
     CharacterDrawing drawing(renderer, posed);
 
@@ -192,7 +192,7 @@ void run_render(const RenderArgs& args) {
             throw CommandError(args.out + ": cannot create the output directory (" +
                                (ec ? ec.message() : "a file is in the way") + ").");
     }
-    gpu::Image sheet, frame;
+    render::Image sheet, frame;
     if (!args.contact_sheet.empty()) {
         sheet.width = columns * width, sheet.height = rows * height;
         sheet.rgba.assign(size_t(4) * sheet.width * sheet.height, 235);

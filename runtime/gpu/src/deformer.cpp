@@ -8,6 +8,7 @@
 
 #include "layout.h"
 #include "program.h"
+#include "sweepskin/internal/sweep_rig.h"
 
 namespace sweepskin::gpu {
 namespace {
@@ -62,11 +63,11 @@ std::string where(size_t instance, size_t primitive) {
 
 }  // namespace
 
-Deformer::Deformer(Deformer&& other) noexcept {
+ComputeDeformer::ComputeDeformer(ComputeDeformer&& other) noexcept {
     *this = std::move(other);
 }
 
-Deformer& Deformer::operator=(Deformer&& other) noexcept {
+ComputeDeformer& ComputeDeformer::operator=(ComputeDeformer&& other) noexcept {
     if (this != &other) {
         release();
         std::copy(std::begin(other.buffers_), std::end(other.buffers_), std::begin(buffers_));
@@ -87,11 +88,11 @@ Deformer& Deformer::operator=(Deformer&& other) noexcept {
     return *this;
 }
 
-Deformer::~Deformer() {
+ComputeDeformer::~ComputeDeformer() {
     release();
 }
 
-void Deformer::release() {
+void ComputeDeformer::release() {
     detail_layers_.clear();  // their GL objects first, while the context is current
     if (buffers_[kRest]) glDeleteBuffers(kBufferCount, buffers_);
     for (GLuint program : {skin_program_, dual_quaternion_program_, sweep_program_})
@@ -100,22 +101,22 @@ void Deformer::release() {
     skin_program_ = dual_quaternion_program_ = sweep_program_ = 0;
 }
 
-bool Deformer::create(const Scene& scene, Deformer* out, std::string* error) {
-    Deformer d;
+bool ComputeDeformer::create(const Scene& scene, ComputeDeformer* out, std::string* error) {
+    ComputeDeformer d;
     if (!d.create_skinning(scene, error)) return false;
     *out = std::move(d);
     return true;
 }
 
-bool Deformer::create(const SweepAsset& asset, const SweepRig& rig, Deformer* out,
-                      std::string* error) {
-    Deformer d;
+bool ComputeDeformer::create(const SweepAsset& asset, const SweepRig& rig, ComputeDeformer* out,
+                             std::string* error) {
+    ComputeDeformer d;
     if (!d.create_skinning(asset.scene, error) || !d.create_sweep(asset, rig, error)) return false;
     *out = std::move(d);
     return true;
 }
 
-bool Deformer::create_skinning(const Scene& scene, std::string* error) {
+bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
     if (epoxy_gl_version() < 43)
         return fail(error, "The GPU deformer needs a current OpenGL 4.3 context.");
     skin_program_ = compile_compute("skin.comp", shaders::kSkinKernel, "", error);
@@ -216,7 +217,8 @@ bool Deformer::create_skinning(const Scene& scene, std::string* error) {
     return true;
 }
 
-bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::string* error) {
+bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
+                                   std::string* error) {
     sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel, "", error);
     if (!sweep_program_) return false;
     limb_count_ = asset.limbs.size();
@@ -365,8 +367,8 @@ bool Deformer::create_sweep(const SweepAsset& asset, const SweepRig& rig, std::s
     return true;
 }
 
-bool Deformer::update_detail(const SweepAsset& asset, const SweepRig& rig, size_t limb_index,
-                             std::string* error) {
+bool ComputeDeformer::update_detail(const SweepAsset& asset, const SweepRig& rig, size_t limb_index,
+                                    std::string* error) {
     if (!sweep_program_) return fail(error, "The GPU deformer was made without a sweep rig.");
     if (limb_index >= limb_count_ || asset.limbs.size() != limb_count_ ||
         rig.detail_weights.size() != limb_count_ ||
@@ -389,16 +391,48 @@ bool Deformer::update_detail(const SweepAsset& asset, const SweepRig& rig, size_
     return true;
 }
 
-size_t Deformer::first_vertex(size_t instance, size_t primitive) const {
+size_t ComputeDeformer::first_vertex(size_t instance, size_t primitive) const {
     return primitive_first_[first_primitive_[instance] + primitive];
 }
 
-bool Deformer::update(const ScenePose& pose, Skinning skinning) {
-    return skin(pose, skinning, nullptr);
+bool ComputeDeformer::update(const Character& character, const SweepState* frame) {
+    if (character.deformer != Deformer::sweep)
+        return skin(character.pose, character.deformer == Deformer::dqs, nullptr);
+    if (!frame) return false;
+    const ScenePose& pose = character.pose;
+    const SweepState& state = *frame;
+    if (!sweep_program_ || state.limbs.size() != limb_count_ ||
+        state.sections.size() != section_count_ ||
+        state.skin_offsets.size() != skin_joint_counts_.size())
+        return false;
+    for (size_t s = 0; s < skin_joint_counts_.size(); ++s)  // each skin's twisted bones
+        if (state.skin_offsets[s] + skin_joint_counts_[s] + limb_count_ >
+            state.skin_matrices.size())
+            return false;
+    // The sweep reads the skinning at the seams: skin()'s barrier orders the two kernels.
+    if (!skin(pose, false, &state)) return false;
+    if (sweep_vertex_count_ == 0) return true;
+
+    // Orphaned first, so that a frame still reading last frame's table never stalls this one.
+    const GLsizeiptr bytes = GLsizeiptr(state.sections.size() * sizeof(SectionTransform));
+    glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kSections]);
+    glBufferData(GL_COPY_WRITE_BUFFER, bytes, nullptr, GL_STREAM_DRAW);
+    glBufferSubData(GL_COPY_WRITE_BUFFER, 0, bytes, state.sections.data());
+    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
+
+    glUseProgram(sweep_program_);
+    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kSections], buffers_[kOut],
+                               buffers_[kDisplacements], buffers_[kResidualWeights]};
+    for (GLuint b = 0; b < 5; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
+    glUniform1ui(0, GLuint(sweep_vertex_count_));
+    glUniform1ui(1, GLuint(kSectionsPerLimb));
+    glUniform1ui(2, GLuint(limb_count_));
+    dispatch(sweep_vertex_count_);
+    finish_dispatch();
+    return true;
 }
 
-bool Deformer::skin(const ScenePose& pose, Skinning skinning, const SweepState* sweep) {
-    const bool dual_quaternions = skinning == Skinning::dual_quaternion;
+bool ComputeDeformer::skin(const ScenePose& pose, bool dual_quaternions, const SweepState* sweep) {
     if (!skin_program_ || pose.skin_matrices.size() != skin_matrix_count_ ||
         pose.models.size() != model_count_ || pose.weights.size() != weight_count_)
         return false;
@@ -443,41 +477,8 @@ bool Deformer::skin(const ScenePose& pose, Skinning skinning, const SweepState* 
     return true;
 }
 
-bool Deformer::update(const ScenePose& pose, const SweepState& state, Mode mode) {
-    if (mode != Mode::sweep)
-        return update(pose, mode == Mode::dqs ? Skinning::dual_quaternion : Skinning::linear);
-    if (!sweep_program_ || state.limbs.size() != limb_count_ ||
-        state.sections.size() != section_count_ ||
-        state.skin_offsets.size() != skin_joint_counts_.size())
-        return false;
-    for (size_t s = 0; s < skin_joint_counts_.size(); ++s)  // each skin's twisted bones
-        if (state.skin_offsets[s] + skin_joint_counts_[s] + limb_count_ >
-            state.skin_matrices.size())
-            return false;
-    // The sweep reads the skinning at the seams: skin()'s barrier orders the two kernels.
-    if (!skin(pose, Skinning::linear, &state)) return false;
-    if (sweep_vertex_count_ == 0) return true;
-
-    // Orphaned first, so that a frame still reading last frame's table never stalls this one.
-    const GLsizeiptr bytes = GLsizeiptr(state.sections.size() * sizeof(SectionTransform));
-    glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kSections]);
-    glBufferData(GL_COPY_WRITE_BUFFER, bytes, nullptr, GL_STREAM_DRAW);
-    glBufferSubData(GL_COPY_WRITE_BUFFER, 0, bytes, state.sections.data());
-    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
-
-    glUseProgram(sweep_program_);
-    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kSections], buffers_[kOut],
-                               buffers_[kDisplacements], buffers_[kResidualWeights]};
-    for (GLuint b = 0; b < 5; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
-    glUniform1ui(0, GLuint(sweep_vertex_count_));
-    glUniform1ui(1, GLuint(kSectionsPerLimb));
-    glUniform1ui(2, GLuint(limb_count_));
-    dispatch(sweep_vertex_count_);
-    finish_dispatch();
-    return true;
-}
-
-bool Deformer::read_back(std::vector<glm::vec3>* positions, std::vector<glm::vec3>* normals) const {
+bool ComputeDeformer::read_back(std::vector<glm::vec3>* positions,
+                                std::vector<glm::vec3>* normals) const {
     if (!buffers_[kOut]) return false;
     positions->resize(vertex_count_);
     normals->resize(vertex_count_);

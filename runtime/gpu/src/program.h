@@ -1,4 +1,6 @@
-// Compute programs from the kernels embedded at build time (cmake/embed_shader.cmake).
+// Shader programs from sources embedded at build time (cmake/embed_shaders.cmake): this library's
+// compute kernels, and through sweepskin_gpu_internal sweepskin::render's draw programs, so the
+// two share one way of compiling and reporting a driver's errors.
 #pragma once
 
 #include <string>
@@ -10,12 +12,6 @@ namespace sweepskin::gpu {
 namespace shaders {
 extern const char* const kSkinKernel;
 extern const char* const kSweepKernel;
-extern const char* const kMeshVertex;
-extern const char* const kMeshFragment;
-extern const char* const kBackdropVertex;
-extern const char* const kBackdropFragment;
-extern const char* const kTextVertex;
-extern const char* const kTextFragment;
 }  // namespace shaders
 
 // Compiles and links one compute shader. `defines` ("#define NAME VALUE\n" lines) go after the

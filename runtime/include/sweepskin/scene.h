@@ -80,19 +80,26 @@ float skin_bind_disagreement(const Scene& scene);
 // editing locals).
 void update_matrices(const Scene& scene, ScenePose& pose);
 
-// How skinned instances blend their joints; rigid instances follow their node either way.
-enum class Skinning {
-    linear,          // SkinningJob, the glTF 2.0 definition
-    dual_quaternion  // DualQuaternionSkinningJob (Kavan et al. 2008)
+// How a character's vertices move: by one of the two skinning baselines, or with its limbs on the
+// ellipsoidal sweep, which needs a baked asset's rig (character.h). Rigid instances follow their
+// node either way.
+enum class Deformer : uint8_t {
+    lbs,    // linear blend skinning (SkinningJob), the glTF 2.0 definition
+    dqs,    // dual quaternion skinning (DualQuaternionSkinningJob, Kavan et al. 2008)
+    sweep,  // the sweep of the limbs, linear blend skinning elsewhere
 };
+// "lbs", "dqs" or "sweep"; and back, false for any other name.
+const char* deformer_name(Deformer deformer);
+bool parse_deformer(const std::string& name, Deformer* out);
 
-// World-space positions and normals of one instance's primitive under `pose`, written to
-// caller-owned streams with primitive.positions.size() entries. Morph targets are applied into
-// the caller's scratch spans (same size; unused when the primitive has no targets). Dual
-// quaternion skinning needs pose.dual_quaternions set before update_matrices (else false).
+// World-space positions and normals of one instance's primitive under `pose` by linear blend or
+// dual quaternion skinning, written to caller-owned streams with primitive.positions.size()
+// entries. Morph targets are applied into the caller's scratch spans (same size; unused when the
+// primitive has no targets). Dual quaternion skinning needs pose.dual_quaternions set before
+// update_matrices; false for it without them, and for Deformer::sweep (CharacterJob draws it).
 bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance, size_t primitive,
                       Span<glm::vec3> scratch_positions, Span<glm::vec3> scratch_normals,
                       VertexOutput out_positions, VertexOutput out_normals,
-                      Skinning skinning = Skinning::linear);
+                      Deformer deformer = Deformer::lbs);
 
 }  // namespace sweepskin

@@ -1,16 +1,16 @@
-// The GL 4.3 compute backend of the runtime: the same contract as deform_primitive (glTF linear
-// blend skinning or dual quaternion skinning, with morph targets) and deform_primitive_sweep (the
-// ellipsoidal sweep of the limbs with its seam bands), for every vertex of a character at once,
+// The GL 4.3 compute backend of the runtime: a whole character deformed as a CharacterJob
+// deforms it on the CPU (character.h: linear blend or dual quaternion skinning with morph
+// targets, or the ellipsoidal sweep of the limbs with its seam bands), every vertex at once,
 // written into one GL buffer that draws as a vertex buffer without a copy.
 //
 // Static data (rest mesh, skin weights, morph targets, the sweep rig's per-vertex data: each limb
 // vertex's point on the sweep as a function of its displacement) is uploaded once by create(),
 // which also evaluates the displacement lattices on the GPU (update_detail); update() uploads only
 // what the pose changes — the skin matrices (or, for dual quaternion skinning, the skins' dual
-// quaternions instead), node matrices and morph weights of the ScenePose, and for the sweep the
-// SweepState's section table (controls and volume included) and the lower bones twisted with the
-// end joints (SweepState::skin_matrices) — then dispatches one kernel over all vertices (skinning)
-// and, in sweep mode, one over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
+// quaternions instead), node matrices and morph weights of the character's pose, and for the
+// sweep the frame's section table (controls and volume included) and the lower bones twisted
+// with the end joints — then dispatches one kernel over all vertices (skinning) and, for the
+// sweep, one over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
 // current on the calling thread. update() binds its buffers to shader storage bindings 0..7 and
@@ -27,6 +27,7 @@
 #include <glm/vec3.hpp>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gpu/lattice_evaluator.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
@@ -35,7 +36,8 @@ namespace sweepskin::gpu {
 
 // Output layout: one interleaved record per vertex of the character, in the asset's vertex order
 // (instance by instance, primitive by primitive, as sweepskin::vertex_count counts them):
-// position xyz at byte 0, normal xyz at byte 12, stride 24, all GL_FLOAT. For drawing:
+// position xyz at byte 0, normal xyz at byte 12, stride 24, all GL_FLOAT (interleaved_layout's
+// default on the CPU). For drawing:
 //   glBindBuffer(GL_ARRAY_BUFFER, deformer.output_buffer());
 //   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kOutputStride, (void*)kPositionOffset);
 //   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kOutputStride, (void*)kNormalOffset);
@@ -44,27 +46,21 @@ constexpr size_t kOutputStride = 24;
 constexpr size_t kPositionOffset = 0;
 constexpr size_t kNormalOffset = 12;
 
-enum class Mode : uint8_t {
-    lbs,    // linear blend skinning of every vertex (deform_primitive)
-    dqs,    // dual quaternion skinning of every vertex (Skinning::dual_quaternion)
-    sweep,  // linear blend skinning, then the limb vertices ride the sweep (deform_primitive_sweep)
-};
-
-class Deformer {
+class ComputeDeformer {
   public:
-    Deformer() = default;
-    Deformer(Deformer&& other) noexcept;
-    Deformer& operator=(Deformer&& other) noexcept;
-    Deformer(const Deformer&) = delete;
-    Deformer& operator=(const Deformer&) = delete;
-    ~Deformer();
+    ComputeDeformer() = default;
+    ComputeDeformer(ComputeDeformer&& other) noexcept;
+    ComputeDeformer& operator=(ComputeDeformer&& other) noexcept;
+    ComputeDeformer(const ComputeDeformer&) = delete;
+    ComputeDeformer& operator=(const ComputeDeformer&) = delete;
+    ~ComputeDeformer();
 
-    // Skinning of `scene` (Mode::lbs and Mode::dqs). On failure (no GL 4.3 context current, a
-    // joint index outside its skin, morph weights that do not match the targets, out of GPU
-    // memory) returns false with one sentence in `error`.
-    static bool create(const Scene& scene, Deformer* out, std::string* error);
-    // Both modes for a baked character; `rig` is make_sweep_rig(asset).
-    static bool create(const SweepAsset& asset, const SweepRig& rig, Deformer* out,
+    // Skinning of `scene` (Deformer::lbs and dqs). On failure (no GL 4.3 context current, a joint
+    // index outside its skin, morph weights that do not match the targets, out of GPU memory)
+    // returns false with one sentence in `error`.
+    static bool create(const Scene& scene, ComputeDeformer* out, std::string* error);
+    // Every deformer for a baked character; `rig` is make_sweep_rig(asset).
+    static bool create(const SweepAsset& asset, const SweepRig& rig, ComputeDeformer* out,
                        std::string* error);
 
     // Re-evaluates one limb's displacement lattices on the GPU (Osd::GLComputeEvaluator) under
@@ -75,14 +71,11 @@ class Deformer {
     bool update_detail(const SweepAsset& asset, const SweepRig& rig, size_t limb,
                        std::string* error);
 
-    // Skins every vertex under `pose` (after update_matrices). Returns false, dispatching
-    // nothing, when the pose was not made for this deformer's scene, or for
-    // Skinning::dual_quaternion when pose.dual_quaternions was not set before update_matrices
-    // (its dual quaternions would be stale), as deform_primitive does.
-    bool update(const ScenePose& pose, Skinning skinning = Skinning::linear);
-    // As above in Mode::lbs and Mode::dqs (`state` unused); Mode::sweep also needs `state` after
-    // update_sweep, and a deformer made from a SweepAsset.
-    bool update(const ScenePose& pose, const SweepState& state, Mode mode);
+    // Deforms every vertex of `character` (after update_character) as character.deformer says;
+    // the sweep also reads `frame`. Returns false, dispatching nothing, where the character was
+    // not made for this deformer's scene, for the sweep without a frame or from a deformer made
+    // without a rig, and for dqs when its pose lacks current dual quaternions.
+    bool update(const Character& character, const SweepState* frame);
 
     // The GL buffer name of the output (layout above); valid while the deformer lives.
     uint32_t output_buffer() const { return buffers_[kOut]; }
@@ -107,15 +100,15 @@ class Deformer {
         kDualQuaternions,
         kSweepVertices,
         kSections,
-        kSweepInfluences,  // kInfluences as the sweep skins them (SweepRig::Binding::joints)
+        kSweepInfluences,  // kInfluences as the sweep skins them (with the twisted lower bones)
         kDisplacements,    // per limb vertex: its layer's lattice at it, as update_detail drew it
-        kResidualWeights,  // per limb: SweepRig::DetailWeights::residual
+        kResidualWeights,  // per limb: the residuals' detail weight
         kBufferCount
     };
     bool create_skinning(const Scene& scene, std::string* error);
     bool create_sweep(const SweepAsset& asset, const SweepRig& rig, std::string* error);
-    // update(pose, skinning), or with `sweep` the skinning that the sweep mode reads.
-    bool skin(const ScenePose& pose, Skinning skinning, const SweepState* sweep);
+    // The skinning of every vertex, or with `sweep` the skinning that the sweep reads.
+    bool skin(const ScenePose& pose, bool dual_quaternions, const SweepState* sweep);
     void release();
 
     uint32_t buffers_[kBufferCount] = {};
@@ -123,15 +116,15 @@ class Deformer {
     size_t vertex_count_ = 0, sweep_vertex_count_ = 0;
     // What the poses given to update() must match.
     size_t skin_matrix_count_ = 0, model_count_ = 0, weight_count_ = 0, limb_count_ = 0;
-    size_t section_count_ = 0;  // entries of SweepState::sections
-    // After the node matrices, per skin, per limb: its lower bone twisted with the end joint
-    // (SweepState::skin_matrices), which only kSweepInfluences name.
+    size_t section_count_ = 0;  // entries of the frame's section table
+    // After the node matrices, per skin, per limb: its lower bone twisted with the end joint,
+    // which only kSweepInfluences name.
     size_t twisted_bone_count_ = 0;
     std::vector<uint32_t> skin_joint_counts_;  // per skin
     std::vector<uint32_t> first_primitive_;    // per instance, its first entry in primitive_first_
     std::vector<uint32_t> primitive_first_;    // per (instance, primitive): its first vertex
     // Per limb, per displacement layer: its lattice's evaluator at the layer's bound vertices
-    // (SweepRig::DetailLayer::members), which writes their values into kDisplacements from
+    // (the rig's members of the layer), which writes their values into kDisplacements from
     // `first` on.
     struct DetailLayer {
         LatticeEvaluator evaluator;

@@ -1,7 +1,7 @@
-// The draw side of the GPU backend: shaders/mesh.*, backdrop.* and text.* (embedded at build
+// The renderer's GL side: shaders/mesh.*, backdrop.* and text.* (embedded at build
 // time), a vertex array whose attribute formats match gpu::Deformer's output, and a
 // multisampled offscreen framebuffer for headless pictures.
-#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/render/renderer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "program.h"
+#include "program.h"  // sweepskin::gpu's, through sweepskin_gpu_internal
+#include "shaders.h"
 #include "sweepskin/asset.h"
 #include "sweepskin/gpu/deformer.h"
 #include "sweepskin/lattice.h"
@@ -30,7 +31,7 @@
 #include <stb/stb_image_write.h>
 #pragma GCC diagnostic pop
 
-namespace sweepskin::gpu {
+namespace sweepskin::render {
 namespace {
 
 constexpr int kLit = 0, kHeat = 1, kFlat = 2;
@@ -321,12 +322,14 @@ bool Renderer::create(const Scene& scene, Renderer* out, std::string* error) {
     if (epoxy_gl_version() < 43)
         return fail(error, "No OpenGL 4.3 context is current to draw with.");
     Renderer r;
-    r.mesh_program_ = compile_draw("mesh", shaders::kMeshVertex, shaders::kMeshFragment, error);
+    r.mesh_program_ =
+        gpu::compile_draw("mesh", shaders::kMeshVertex, shaders::kMeshFragment, error);
     if (r.mesh_program_)
-        r.backdrop_program_ =
-            compile_draw("backdrop", shaders::kBackdropVertex, shaders::kBackdropFragment, error);
+        r.backdrop_program_ = gpu::compile_draw("backdrop", shaders::kBackdropVertex,
+                                                shaders::kBackdropFragment, error);
     if (r.backdrop_program_)
-        r.text_program_ = compile_draw("text", shaders::kTextVertex, shaders::kTextFragment, error);
+        r.text_program_ =
+            gpu::compile_draw("text", shaders::kTextVertex, shaders::kTextFragment, error);
     if (!r.text_program_) return false;
 
     // Every primitive's triangles, offset to its first vertex in the Deformer's order; the
@@ -354,8 +357,9 @@ bool Renderer::create(const Scene& scene, Renderer* out, std::string* error) {
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(uint32_t)),
                  indices.data(), GL_STATIC_DRAW);
     glBindBuffer(GL_ARRAY_BUFFER, r.character_vertices_);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(std::max<size_t>(1, r.vertex_count_) * kOutputStride),
-                 nullptr, GL_DYNAMIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER,
+                 GLsizeiptr(std::max<size_t>(1, r.vertex_count_) * gpu::kOutputStride), nullptr,
+                 GL_DYNAMIC_DRAW);
     glBindBuffer(GL_ARRAY_BUFFER, r.heat_);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(std::max<size_t>(1, r.vertex_count_) * sizeof(float)),
                  nullptr, GL_STATIC_DRAW);
@@ -368,8 +372,8 @@ bool Renderer::create(const Scene& scene, Renderer* out, std::string* error) {
     r.vertex_array_ = arrays[0], r.text_vertex_array_ = arrays[1],
     r.empty_vertex_array_ = arrays[2];
     glBindVertexArray(r.vertex_array_);
-    glVertexAttribFormat(0, 3, GL_FLOAT, GL_FALSE, GLuint(kPositionOffset));
-    glVertexAttribFormat(1, 3, GL_FLOAT, GL_FALSE, GLuint(kNormalOffset));
+    glVertexAttribFormat(0, 3, GL_FLOAT, GL_FALSE, GLuint(gpu::kPositionOffset));
+    glVertexAttribFormat(1, 3, GL_FLOAT, GL_FALSE, GLuint(gpu::kNormalOffset));
     glVertexAttribFormat(2, 1, GL_FLOAT, GL_FALSE, 0);
     glVertexAttribBinding(0, 0), glVertexAttribBinding(1, 0), glVertexAttribBinding(2, 1);
     glEnableVertexAttribArray(0), glEnableVertexAttribArray(1);
@@ -458,7 +462,7 @@ void Renderer::draw_triangles(uint32_t vertex_buffer, uint32_t index_buffer, siz
                               const Material& material, bool use_heat, bool points) {
     if (!vertex_buffer || (!index_count && !(points && !point_counts_.empty()))) return;
     glBindVertexArray(vertex_array_);
-    glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(kOutputStride));
+    glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(gpu::kOutputStride));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer);
     if (use_heat) {
         glBindVertexBuffer(1, heat_, 0, sizeof(float));
@@ -502,7 +506,7 @@ void Renderer::draw_shadow(uint32_t vertex_buffer) {
     glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
     blend_keeping_opacity();
     glBindVertexArray(vertex_array_);
-    glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(kOutputStride));
+    glBindVertexBuffer(0, vertex_buffer, 0, GLsizei(gpu::kOutputStride));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, character_indices_);
     glDisableVertexAttribArray(2);
     if (character_index_count_)
@@ -588,4 +592,4 @@ void Renderer::draw_text(float x, float y, const char* text, float scale, const 
     glUseProgram(0);
 }
 
-}  // namespace sweepskin::gpu
+}  // namespace sweepskin::render

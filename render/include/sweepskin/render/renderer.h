@@ -1,13 +1,13 @@
 // Shaded pictures of a character for tools and viewers (GL 4.3 core): a sky and a fading ground
 // plane, the character's shadow on it, the character lit by a key and a fill light, overlays
 // (sweep surfaces, key ellipsoids, bones) and text. The character is drawn straight from a
-// vertex buffer in gpu::Deformer's output layout (deformer.h), so the GPU backend needs no copy;
-// the CPU backend uploads its vertices in that layout with upload_vertices().
+// vertex buffer in gpu::Deformer's output layout (sweepskin/gpu/deformer.h), so the GPU backend
+// needs no copy; the CPU backend uploads its vertices in that layout with upload_vertices().
 //
 // A frame: begin_frame, draw_shadow, opaque draw_mesh / draw_character calls, then translucent
 // ones (opacity < 1: only the front surface is blended over what is drawn), bones on top, text.
 // Everything draws into the framebuffer bound when begin_frame is called (a window's, or an
-// OffscreenTarget's). As for Deformer, every call needs the creating context current, and the
+// OffscreenTarget's). As for gpu::Deformer, every call needs the creating context current, and the
 // GL objects are deleted with the object, so destroy it while the context is current.
 #pragma once
 
@@ -24,7 +24,7 @@
 #include "sweepskin/span.h"
 #include "sweepskin/tessellate.h"
 
-namespace sweepskin::gpu {
+namespace sweepskin::render {
 
 // Where the camera is and what it sees; the ground plane is horizontal (the world's y is up).
 struct View {
@@ -166,4 +166,4 @@ class Renderer {
     uint32_t viewport_width_ = 1, viewport_height_ = 1;
 };
 
-}  // namespace sweepskin::gpu
+}  // namespace sweepskin::render

@@ -1,9 +1,9 @@
-// gpu::Renderer and OffscreenTarget on baked mannequiny: pictures have the requested size, show
+// render::Renderer and OffscreenTarget on baked mannequiny: pictures have the requested size, show
 // the character (pixels that differ from the same frame drawn without it), change with the
 // pose, and do not depend on the backend (the CPU runtime's vertices uploaded, or the GPU
 // Deformer's output drawn as is), also for primitives drawn as points. Without an OpenGL 4.3
 // context every test skips and says why.
-#include "sweepskin/gpu/renderer.h"
+#include "sweepskin/render/renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,7 @@
 
 #include "gl_context.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/gpu/deformer.h"
 
@@ -23,100 +24,92 @@ namespace {
 
 constexpr uint32_t kWidth = 160, kHeight = 240;
 
-// Baked mannequiny, its rig and one walk pose per call to pose_at.
-struct Character {
+// Baked mannequiny and its rig, shared by the tests.
+struct Baked {
     SweepAsset asset;
-    SweepRig rig;
-    ScenePose pose;
-    SweepShape shape;
-    SweepState state;
-
-    void pose_at(float time) {
-        set_rest_pose(asset.scene, pose);
-        sample(asset.scene.clips[0], time, pose.locals, pose.weights);
-        update_matrices(asset.scene, pose);
-        update_sweep(asset, rig, pose, shape, state);
-    }
-    // Every vertex through the CPU backend, 6 floats each (the Deformer layout).
-    std::vector<float> cpu_vertices() const {
-        const Scene& scene = asset.scene;
-        std::vector<float> out(6 * vertex_count(scene));
-        size_t first = 0;
-        for (size_t i = 0; i < scene.instances.size(); ++i)
-            for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
-                const size_t n =
-                    scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
-                EXPECT_TRUE(deform_primitive_sweep(asset, rig, pose, state, i, p,
-                                                   {&out[6 * first], gpu::kOutputStride},
-                                                   {&out[6 * first + 3], gpu::kOutputStride}));
-                first += n;
-            }
-        return out;
-    }
+    std::shared_ptr<SweepRig> rig;
 };
 
-const Character& mannequiny() {
-    static const Character c = [] {
-        Character m;
+const Baked& mannequiny() {
+    static const Baked baked = [] {
+        Baked m;
         Scene scene;
         std::string error;
         EXPECT_TRUE(gltf::load(SWEEPSKIN_TEST_DATA "/mannequiny.glb", &scene, &error)) << error;
         baker::BakeReport report;
         EXPECT_TRUE(baker::bake(scene, {}, &m.asset, &report, &error)) << error;
-        m.rig = make_sweep_rig(m.asset);
-        m.pose = make_pose(m.asset.scene);
-        m.shape = make_sweep_shape(m.asset);
-        m.state = make_sweep_state(m.asset);
+        m.rig = make_sweep_rig(m.asset, &error);
+        EXPECT_TRUE(m.rig) << error;
         return m;
     }();
-    return c;
+    return baked;
 }
 
 class RendererTest : public ::testing::Test {
   protected:
     void SetUp() override {
         SWEEPSKIN_SKIP_WITHOUT_GL();
-        character_ = mannequiny();
+        asset_ = mannequiny().asset;
         std::string error;
-        ASSERT_TRUE(gpu::OffscreenTarget::create(kWidth, kHeight, &target_, &error)) << error;
-        ASSERT_TRUE(gpu::Renderer::create(character_.asset.scene, &renderer_, &error)) << error;
+        ASSERT_TRUE(make_character(asset_, mannequiny().rig, Deformer::sweep, &character_, &error))
+            << error;
+        frame_ = make_sweep_state(asset_);
+        ASSERT_TRUE(render::OffscreenTarget::create(kWidth, kHeight, &target_, &error)) << error;
+        ASSERT_TRUE(render::Renderer::create(asset_.scene, &renderer_, &error)) << error;
         // Framed on the bind pose's box, as `sweepskin render` frames its frames.
-        character_.pose_at(0.0f);
+        pose_at(0.0f);
         glm::vec3 lo(1e30f), hi(-1e30f);
-        const std::vector<float> v = character_.cpu_vertices();
+        const std::vector<float> v = cpu_vertices();
         for (size_t i = 0; i < v.size(); i += 6) {
             const glm::vec3 p(v[i], v[i + 1], v[i + 2]);
             lo = glm::min(lo, p), hi = glm::max(hi, p);
         }
         const float aspect = float(kWidth) / float(kHeight);
-        view_ = gpu::orbit_view(0.5f * (lo + hi), gpu::framing_distance(lo, hi, 20, 8, aspect), 20,
-                                8, aspect, lo.y, glm::length(hi - lo));
+        view_ =
+            render::orbit_view(0.5f * (lo + hi), render::framing_distance(lo, hi, 20, 8, aspect),
+                               20, 8, aspect, lo.y, glm::length(hi - lo));
     }
 
-    gpu::Image draw(uint32_t vertex_buffer) {
+    render::Image draw(uint32_t vertex_buffer) {
         target_.bind();
         renderer_.begin_frame(view_, kWidth, kHeight);
         if (vertex_buffer) {
             renderer_.draw_shadow(vertex_buffer);
             renderer_.draw_character(vertex_buffer, {});
         }
-        gpu::Image image;
+        render::Image image;
         target_.read(&image);
         return image;
     }
-    gpu::Image draw_cpu(float time) {
-        character_.pose_at(time);
-        return draw(renderer_.upload_vertices(character_.cpu_vertices()));
+    // One walk pose.
+    void pose_at(float time) {
+        pose_clip(character_, 0, time);
+        ASSERT_TRUE(update_character(character_, frame_.get()));
+    }
+    // Every vertex through the CPU backend, 6 floats each (the compute deformer's layout).
+    std::vector<float> cpu_vertices() const {
+        std::vector<float> out(6 * vertex_count(asset_.scene));
+        EXPECT_TRUE(deform_character(character_, frame_.get(),
+                                     interleaved_layout(asset_.scene, gpu::kOutputStride,
+                                                        gpu::kPositionOffset, gpu::kNormalOffset),
+                                     out.data(), out.size() * sizeof(float)));
+        return out;
+    }
+    render::Image draw_cpu(float time) {
+        pose_at(time);
+        return draw(renderer_.upload_vertices(cpu_vertices()));
     }
 
+    SweepAsset asset_;
     Character character_;
-    gpu::OffscreenTarget target_;
-    gpu::Renderer renderer_;
-    gpu::View view_;
+    SweepStatePtr frame_;
+    render::OffscreenTarget target_;
+    render::Renderer renderer_;
+    render::View view_;
 };
 
 // Pixels whose colour differs by more than `threshold` in some channel.
-size_t differing_pixels(const gpu::Image& a, const gpu::Image& b, int threshold) {
+size_t differing_pixels(const render::Image& a, const render::Image& b, int threshold) {
     size_t count = 0;
     for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
         for (size_t c = 0; c < 3; ++c)
@@ -128,8 +121,8 @@ size_t differing_pixels(const gpu::Image& a, const gpu::Image& b, int threshold)
 }
 
 TEST_F(RendererTest, PictureHasTheSizeAndShowsTheCharacter) {
-    const gpu::Image backdrop = draw(0);
-    const gpu::Image frame = draw_cpu(0.3f);
+    const render::Image backdrop = draw(0);
+    const render::Image frame = draw_cpu(0.3f);
     ASSERT_EQ(frame.width, kWidth);
     ASSERT_EQ(frame.height, kHeight);
     ASSERT_EQ(frame.rgba.size(), size_t(4) * kWidth * kHeight);
@@ -143,19 +136,18 @@ TEST_F(RendererTest, PictureHasTheSizeAndShowsTheCharacter) {
 }
 
 TEST_F(RendererTest, PosesGiveDifferentPictures) {
-    const gpu::Image a = draw_cpu(0.1f), b = draw_cpu(0.6f);
+    const render::Image a = draw_cpu(0.1f), b = draw_cpu(0.6f);
     EXPECT_GT(differing_pixels(a, b, 8), size_t(kWidth * kHeight) / 50);
 }
 
 TEST_F(RendererTest, CpuAndGpuBackendsDrawTheSamePicture) {
-    gpu::Deformer deformer;
+    gpu::ComputeDeformer deformer;
     std::string error;
-    ASSERT_TRUE(gpu::Deformer::create(character_.asset, character_.rig, &deformer, &error))
-        << error;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset_, *character_.rig, &deformer, &error)) << error;
     for (const float time : {0.1f, 0.45f, 0.8f}) {
-        const gpu::Image cpu = draw_cpu(time);
-        ASSERT_TRUE(deformer.update(character_.pose, character_.state, gpu::Mode::sweep));
-        const gpu::Image gpu = draw(deformer.output_buffer());
+        const render::Image cpu = draw_cpu(time);
+        ASSERT_TRUE(deformer.update(character_, frame_.get()));
+        const render::Image gpu = draw(deformer.output_buffer());
         // Positions agree to about 1e-7 of the height, so at most a few edge pixels may round
         // the other way.
         const size_t differing = differing_pixels(cpu, gpu, 2);
@@ -168,30 +160,30 @@ TEST_F(RendererTest, CpuAndGpuBackendsDrawTheSamePicture) {
 TEST_F(RendererTest, PrimitivesWithoutTrianglesAreDrawnAsPoints) {
     // mannequiny's vertices without its triangles: a point cloud sampled on its surface, as a
     // point-cloud bake's torso is. Without the dots the picture would be the backdrop alone.
-    for (Mesh& mesh : character_.asset.scene.meshes)
+    for (Mesh& mesh : asset_.scene.meshes)
         for (Primitive& primitive : mesh.primitives) primitive.indices.clear();
     std::string error;
-    ASSERT_TRUE(gpu::Renderer::create(character_.asset.scene, &renderer_, &error)) << error;
-    gpu::Deformer deformer;
-    ASSERT_TRUE(gpu::Deformer::create(character_.asset, character_.rig, &deformer, &error))
-        << error;
-    const gpu::Image backdrop = draw(0), cpu = draw_cpu(0.3f);
+    ASSERT_TRUE(render::Renderer::create(asset_.scene, &renderer_, &error)) << error;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset_, *character_.rig, &deformer, &error)) << error;
+    const render::Image backdrop = draw(0), cpu = draw_cpu(0.3f);
     const size_t shown = differing_pixels(cpu, backdrop, 8);
     std::printf("points (and their shadow) cover %zu of %u pixels\n", shown, kWidth * kHeight);
     EXPECT_GT(shown, size_t(kWidth * kHeight) / 20);
-    ASSERT_TRUE(deformer.update(character_.pose, character_.state, gpu::Mode::sweep));
+    ASSERT_TRUE(deformer.update(character_, frame_.get()));
     const size_t differing = differing_pixels(cpu, draw(deformer.output_buffer()), 2);
     std::printf("CPU and GPU points: %zu pixels differ by more than 2/255\n", differing);
     EXPECT_LE(differing, size_t(kWidth * kHeight) / 1000);
 }
 
 TEST(Image, TilesArePastedClippedAndEncoded) {
-    gpu::Image tile{2, 2, std::vector<uint8_t>(16, 200)}, sheet{3, 3, std::vector<uint8_t>(36, 0)};
-    gpu::paste(tile, 2, 1, sheet);  // one column fits
+    render::Image tile{2, 2, std::vector<uint8_t>(16, 200)},
+        sheet{3, 3, std::vector<uint8_t>(36, 0)};
+    render::paste(tile, 2, 1, sheet);  // one column fits
     for (uint32_t y = 0; y < 3; ++y)
         for (uint32_t x = 0; x < 3; ++x)
             EXPECT_EQ(sheet.rgba[4 * (y * 3 + x)], x == 2 && y >= 1 ? 200 : 0) << x << "," << y;
-    EXPECT_EQ(gpu::encode_png(sheet).substr(1, 3), "PNG");
+    EXPECT_EQ(render::encode_png(sheet).substr(1, 3), "PNG");
 }
 
 TEST(Camera, FramingDistanceFitsTheBoxTightly) {
@@ -200,9 +192,9 @@ TEST(Camera, FramingDistanceFitsTheBoxTightly) {
         for (const float pitch : {-20.0f, 0.0f, 8.0f, 60.0f})
             for (const float aspect : {0.5f, 1.0f, 2.0f}) {
                 const glm::vec3 center = 0.5f * (lo + hi);
-                const gpu::View v =
-                    gpu::orbit_view(center, gpu::framing_distance(lo, hi, yaw, pitch, aspect), yaw,
-                                    pitch, aspect, lo.y, 1.0f);
+                const render::View v =
+                    render::orbit_view(center, render::framing_distance(lo, hi, yaw, pitch, aspect),
+                                       yaw, pitch, aspect, lo.y, 1.0f);
                 float widest = 0.0f;
                 for (int corner = 0; corner < 8; ++corner) {
                     const glm::vec4 clip =
@@ -222,20 +214,20 @@ TEST(Camera, FramingDistanceFitsTheBoxTightly) {
 TEST(Camera, UpRotationTurnsTheUpAxisOntoY) {
     for (const glm::vec3 up : {glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(0, 0, -1),
                                glm::vec3(1, 0, 0), glm::vec3(0, -1, 0)}) {
-        const glm::mat4 r = gpu::up_rotation(up);
+        const glm::mat4 r = render::up_rotation(up);
         EXPECT_LT(glm::length(glm::vec3(r * glm::vec4(up, 0.0f)) - glm::vec3(0, 1, 0)), 1e-6f)
             << up.x << " " << up.y << " " << up.z;
     }
     // A z-up scan facing -y (Blender's front) faces +z, glTF's front, after it.
-    const glm::vec3 front(gpu::up_rotation(glm::vec3(0, 0, 1)) * glm::vec4(0, -1, 0, 0));
+    const glm::vec3 front(render::up_rotation(glm::vec3(0, 0, 1)) * glm::vec4(0, -1, 0, 0));
     EXPECT_LT(glm::length(front - glm::vec3(0, 0, 1)), 1e-6f);
 }
 
 TEST(OffscreenTarget, RefusesSizesOutOfRange) {
     SWEEPSKIN_SKIP_WITHOUT_GL();
-    gpu::OffscreenTarget target;
+    render::OffscreenTarget target;
     std::string error;
-    EXPECT_FALSE(gpu::OffscreenTarget::create(0, 10, &target, &error));
+    EXPECT_FALSE(render::OffscreenTarget::create(0, 10, &target, &error));
     EXPECT_NE(error.find("0x10"), std::string::npos) << error;
 }
 
