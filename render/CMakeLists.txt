@@ -3,7 +3,8 @@
 # draws the character straight from sweepskin::gpu's output buffer, so it builds on that library
 # (and shares its shader compile helpers through sweepskin_gpu_internal); its draw shaders
 # (shaders/mesh.*, backdrop.*, text.*) are compiled into it as strings.
-add_library(sweepskin_render STATIC src/renderer.cpp)
+add_library(sweepskin_render STATIC src/character_drawing.cpp src/deformed_character.cpp
+                                    src/renderer.cpp)
 add_library(sweepskin::render ALIAS sweepskin_render)
 # Each shader file and the name of its string in sweepskin::render::shaders (src/shaders.h).
 sweepskin_embed_shaders(sweepskin_render NAMESPACE sweepskin::render::shaders SHADERS

@@ -11,9 +11,11 @@ add_library(sweepskin_runtime STATIC
   src/clip.cpp
   src/closed_surface.cpp
   src/dual_quaternion_skinning.cpp
+  src/file_output.cpp
   src/lattice.cpp
   src/lattice_evaluator.cpp
   src/limb.cpp
+  src/limb_motion.cpp
   src/morph.cpp
   src/scene.cpp
   src/skeleton.cpp

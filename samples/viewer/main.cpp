@@ -1,50 +1,63 @@
 // sweepskin-viewer: plays a character's clips in a window (GLFW) with the sweep, linear blend or
 // dual quaternion deformer on the CPU or the GPU, overlays of the sweep model and per-limb shape
-// controls, drawn by the library's render::Renderer as `sweepskin render` draws its pictures. Keys
-// and mouse are listed in the window; `--screenshot FILE.png --frames N` draws N frames, saves
-// the last and exits (for tests and docs).
+// controls, drawn by the libraries as `sweepskin render` draws its pictures (sweepskin::render's
+// DeformedCharacter and CharacterDrawing over the runtime's Character). Keys and mouse are listed
+// in the window; `--screenshot FILE.png --frames N` draws N frames, saves the last and exits (for
+// tests and docs).
 #include <epoxy/gl.h>  // before GLFW, which then includes no GL header of its own
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "character_drawing.h"
-#include "commands.h"
-#include "output_file.h"
-#include "posed_character.h"
 #include "sweepskin/asset.h"
+#include "sweepskin/file_output.h"
+#include "sweepskin/gltf/load.h"
+#include "sweepskin/limb_motion.h"
+#include "sweepskin/render/character_drawing.h"
+#include "sweepskin/render/deformed_character.h"
 #include "sweepskin/render/renderer.h"
 
 namespace sweepskin::viewer {
 namespace {
 
-using cli::CommandError;
+// One sentence for the status line, or for stderr before the window opens.
+struct ViewerError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 constexpr float kScrubSeconds = 1.0f / 30.0f;
-constexpr float kScaleStep = 0.1f, kMuscleStep = 0.1f, kTwistStep = 30.0f, kDetailStep = 0.25f;
+constexpr float kScaleStep = 0.1f, kMuscleStep = 0.1f, kTwistStep = 30.0f, kBendStep = 15.0f,
+                kDetailStep = 0.25f;
 constexpr float kGlyphWidth = 6.0f;  // stb_easy_font's advance at scale 1, about
 const char* const kHelp[] = {
     "space play  left/right scrub  [ ] speed  C clip  1 2 3 sweep/lbs/dqs  G cpu/gpu  "
     "drag orbit  wheel zoom",
     "K bones  E ellipsoids  B base  H heat  V volume  Tab limb  F/T fat/thin  U/J muscle  "
-    "W/S twist",
+    "N/M bend  W/S twist",
     "L detail level  -/= its weight  X lattice-only/exact  R reset  Esc quit",
 };
 constexpr size_t kHelpLines = sizeof(kHelp) / sizeof(kHelp[0]);
 
 struct Args {
     std::string input;
-    cli::PoseOptions pose;
+    std::string clip;  // name or index; empty: the first clip, if any
+    bool bind = false;
+    std::string mode = "sweep";
+    std::string backend = "cpu";
+    bool no_volume = false;
     std::string size = "1024x768";
     std::vector<std::string> overlays;
     std::string keys;  // pressed before the first frame
@@ -61,24 +74,45 @@ int scripted_key(char c) {
 
 class Viewer {
   public:
-    Viewer(const Args& args, cli::CharacterFile&& character, GLFWwindow* window)
-        : args_(args), options_(args.pose), window_(window), character_(std::move(character)) {
+    Viewer(const Args& args, SweepAsset&& asset, bool baked, GLFWwindow* window)
+        : args_(args), window_(window), asset_(std::move(asset)), baked_(baked) {
         std::string error;
-        if (!render::Renderer::create(character_.asset.scene, &renderer_, &error))
-            throw CommandError("The viewer cannot draw: " + error);
-        overlays_ = cli::parse_overlays(args.overlays, character_.baked, args.input);
-        make_posed(options_);
-        options_.scales.clear();  // applied once; the controls carry them from now on
-        twist_degrees_.assign(character_.asset.limbs.size(), 0.0f);
+        if (!render::Renderer::create(asset_.scene, &renderer_, &error))
+            throw ViewerError("The viewer cannot draw: " + error);
+        std::string unknown;
+        if (!render::parse_overlays(args.overlays, &overlays_, &unknown))
+            throw ViewerError("--overlay '" + unknown +
+                              "' is none of skeleton, ellipsoids, base and heat.");
+        if (overlays_.of_sweep() && !baked_)
+            throw ViewerError(args.input +
+                              ": --overlay ellipsoids, base and heat show the sweep "
+                              "model, which needs a baked .sweep asset.");
+        if (!args.clip.empty()) {
+            clip_ = asset_.scene.find_clip(args.clip);
+            if (clip_ < 0)
+                throw ViewerError(args.input + ": has no clip named or numbered '" + args.clip +
+                                  "'.");
+        }
+        Deformer mode = Deformer::lbs;
+        parse_deformer(args.mode, &mode);  // CLI11 admits only the deformers' names
+        if (mode == Deformer::sweep && !baked_)
+            throw ViewerError(args.input + ": --mode sweep needs a baked .sweep asset.");
+        if (baked_) {
+            rig_ = make_sweep_rig(asset_, &error);
+            if (!rig_) throw ViewerError(args.input + ": cannot draw its sweep: " + error + ".");
+        }
+        make_drawn(mode, args.backend == "gpu" ? render::Backend::gpu : render::Backend::cpu);
+        shape().keep_volume = !args.no_volume;
+        bend_degrees_.assign(asset_.limbs.size(), 0.0f);
+        twist_degrees_.assign(asset_.limbs.size(), 0.0f);
         // Per limb: each lattice level's detail weight, coarse first, then the residuals'.
-        for (const Limb& limb : character_.asset.limbs) {
+        for (const Limb& limb : asset_.limbs) {
             size_t levels = 0;
             for (const DisplacementLayer& layer : limb.layers)
                 levels = std::max(levels, layer.levels.size());
             detail_.emplace_back(levels + 1, 1.0f);
         }
-        time_ =
-            posed_->clip() >= 0 ? character_.asset.scene.clips[size_t(posed_->clip())].start : 0.0f;
+        time_ = clip_ >= 0 ? asset_.scene.clips[size_t(clip_)].start : 0.0f;
         frame_camera();
     }
 
@@ -108,7 +142,7 @@ class Viewer {
         message_.clear();
         try {
             handle_key(key);
-        } catch (const CommandError& e) {
+        } catch (const ViewerError& e) {
             message_ = e.what();
         }
     }
@@ -126,16 +160,44 @@ class Viewer {
     void on_scroll(double y) { distance_ *= std::pow(0.9f, float(y)); }
 
   private:
-    void make_posed(const cli::PoseOptions& options) {
-        posed_ = std::make_unique<cli::PosedCharacter>(character_, args_.input, options);
-        drawing_ = std::make_unique<cli::CharacterDrawing>(renderer_, *posed_);
+    SweepShape& shape() { return drawn_->character().shape; }
+
+    // The character deformed by `mode` on `backend`, and its drawing.
+    void make_drawn(Deformer mode, render::Backend backend) {
+        auto drawn = std::make_unique<render::DeformedCharacter>();
+        std::string error;
+        if (!render::DeformedCharacter::create(asset_, rig_, mode, backend, drawn.get(), &error))
+            throw ViewerError(args_.input + ": " + error + ".");
+        drawn_ = std::move(drawn);
+        drawing_ = std::make_unique<render::CharacterDrawing>(renderer_, *drawn_);
+    }
+
+    // The character at time_ on its clip (or its stored or bind pose), with the limbs' bends and
+    // twists, deformed.
+    void pose() {
+        Character& c = drawn_->character();
+        if (args_.bind) {
+            set_bind_pose_per_skin(asset_.scene, c.pose);
+            if (clip_ >= 0)
+                sample(asset_.scene.clips[size_t(clip_)], time_, c.pose.locals, c.pose.weights);
+        } else {
+            pose_clip(c, clip_, time_);
+        }
+        for (size_t l = 0; l < asset_.limbs.size(); ++l) {
+            if (bend_degrees_[l] != 0.0f)
+                apply_limb_motion(asset_, l, LimbMotion::bend, bend_degrees_[l], c.pose);
+            if (twist_degrees_[l] != 0.0f)
+                apply_limb_motion(asset_, l, LimbMotion::twist, twist_degrees_[l], c.pose);
+        }
+        std::string error;
+        if (!drawn_->deform(&error)) throw ViewerError(error);
     }
 
     // The camera on the character's box in its first pose.
     void frame_camera() {
-        posed_->pose_at(time_);
+        pose();
         glm::vec3 lo(1e30f), hi(-1e30f);
-        posed_->extend_bounds(lo, hi);
+        drawn_->extend_bounds(lo, hi);
         if (!(lo.x <= hi.x)) lo = hi = glm::vec3(0.0f);
         int width, height;
         glfwGetFramebufferSize(window_, &width, &height);
@@ -147,9 +209,8 @@ class Viewer {
     }
 
     void advance(float seconds) {
-        const int32_t clip = posed_->clip();
-        if (!playing_ || clip < 0) return;
-        const Clip& c = character_.asset.scene.clips[size_t(clip)];
+        if (!playing_ || clip_ < 0) return;
+        const Clip& c = asset_.scene.clips[size_t(clip_)];
         time_ += seconds * speed_;
         if (c.duration > 0.0f)
             time_ = c.start +
@@ -161,15 +222,15 @@ class Viewer {
         glfwGetFramebufferSize(window_, &width, &height);
         if (width <= 0 || height <= 0) return;
         try {
-            posed_->pose_at(time_);
-        } catch (const CommandError& e) {
+            pose();
+        } catch (const ViewerError& e) {
             message_ = e.what();
         }
         const render::View view =
             render::orbit_view(target_, distance_, yaw_, pitch_, float(width) / float(height),
                                ground_, ground_radius_);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        drawing_->draw(*posed_, overlays_, view, uint32_t(width), uint32_t(height));
+        drawing_->draw(*drawn_, overlays_, view, uint32_t(width), uint32_t(height));
         // Text as large as the help lines fit the window's width.
         const float scale = std::clamp(float(width - 16) / (kGlyphWidth * 100.0f), 1.0f, 2.0f);
         const float line = 7.0f * scale + 6.0f;
@@ -181,76 +242,68 @@ class Viewer {
 
     // The status line: file, clip and time, deformer and backend, the selected limb's controls.
     const char* status() {
-        const Scene& scene = character_.asset.scene;
-        const int32_t clip = posed_->clip();
-        const std::string& clip_name = clip >= 0 ? scene.clips[size_t(clip)].name : no_clip_;
+        const Scene& scene = asset_.scene;
+        const std::string& clip_name = clip_ >= 0 ? scene.clips[size_t(clip_)].name : no_clip_;
         int n = std::snprintf(status_, sizeof status_, "%s   clip %s %.2f s x%.2g %s   %s %s",
                               file_name_.c_str(), clip_name.c_str(), double(time_), double(speed_),
-                              playing_ ? "playing" : "paused", deformer_name(posed_->mode()),
-                              posed_->backend() == cli::Backend::gpu ? "GPU" : "CPU");
-        if (!character_.asset.limbs.empty() && n > 0 && size_t(n) < sizeof status_) {
-            const LimbControls& c = posed_->shape().controls[limb_];
+                              playing_ ? "playing" : "paused",
+                              deformer_name(drawn_->character().deformer),
+                              drawn_->backend() == render::Backend::gpu ? "GPU" : "CPU");
+        if (!asset_.limbs.empty() && n > 0 && size_t(n) < sizeof status_) {
+            const LimbControls& c = shape().controls[limb_];
             const std::vector<float>& detail = detail_[limb_];
             const std::string level = level_ + 1 == detail.size()
                                           ? std::string("residual")
                                           : "level " + std::to_string(level_);
             n += std::snprintf(status_ + n, sizeof status_ - size_t(n),
-                               "   %s   %s: scale %.1f muscle %.1f twist %.0f %s detail %.2f",
-                               posed_->shape().keep_volume ? "volume kept" : "volume free",
-                               character_.asset.limbs[limb_].name.c_str(), double(c.scale),
-                               double(c.muscle), double(twist_degrees_[limb_]), level.c_str(),
-                               double(detail[level_]));
+                               "   %s   %s: scale %.1f muscle %.1f bend %.0f twist %.0f %s detail "
+                               "%.2f",
+                               shape().keep_volume ? "volume kept" : "volume free",
+                               asset_.limbs[limb_].name.c_str(), double(c.scale), double(c.muscle),
+                               double(bend_degrees_[limb_]), double(twist_degrees_[limb_]),
+                               level.c_str(), double(detail[level_]));
         }
         if (!message_.empty() && n > 0 && size_t(n) < sizeof status_)
             std::snprintf(status_ + n, sizeof status_ - size_t(n), "   | %s", message_.c_str());
         return status_;
     }
 
+    // The other backend, with the same deformer, shape and detail.
     void toggle_backend() {
-        const bool to_gpu = posed_->backend() == cli::Backend::cpu;
-        cli::PoseOptions options = options_;
-        options.backend = to_gpu ? "gpu" : "cpu";
-        options.mode = deformer_name(posed_->mode());
-        options.clip.clear();
-        const std::vector<LimbControls> controls = posed_->shape().controls;
-        const bool keep_volume = posed_->shape().keep_volume;
-        const int32_t clip = posed_->clip();
-        const auto motions = posed_->extra_motions;
-        make_posed(options);
+        const render::Backend backend =
+            drawn_->backend() == render::Backend::cpu ? render::Backend::gpu : render::Backend::cpu;
+        const Character kept = drawn_->character();
+        make_drawn(kept.deformer, backend);
+        drawn_->character().shape = kept.shape;
         for (size_t l = 0; l < detail_.size(); ++l) apply_detail(l);
-        posed_->shape().controls = controls;
-        posed_->shape().keep_volume = keep_volume;
-        posed_->set_clip(clip);
-        posed_->extra_motions = motions;
     }
 
     void toggle_overlay(bool* flag, bool needs_sweep) {
-        if (needs_sweep && !character_.baked)
-            throw CommandError("this overlay shows the sweep model: open a baked .sweep asset");
+        if (needs_sweep && !baked_)
+            throw ViewerError("this overlay shows the sweep model: open a baked .sweep asset");
         *flag = !*flag;
     }
 
     // A limb's detail weights (detail_) drawn: its lattices re-evaluated through OpenSubdiv.
     void apply_detail(size_t limb) {
         const std::vector<float>& w = detail_[limb];
-        posed_->set_detail(limb, std::vector<float>(w.begin(), w.end() - 1), w.back());
+        std::string error;
+        if (!drawn_->set_detail(limb, Span<const float>(w.data(), w.size() - 1), w.back(), &error))
+            throw ViewerError(args_.input + ": " + error + ".");
     }
 
-    // The twist controls as extra motions: each limb's wrist or ankle about its lower bone.
-    void update_twists() {
-        posed_->extra_motions.clear();
-        for (size_t l = 0; l < twist_degrees_.size(); ++l)
-            if (twist_degrees_[l] != 0.0f)
-                posed_->extra_motions.push_back({l, cli::LimbMotion::twist, twist_degrees_[l]});
+    // Switches the deformer; the sweep needs a baked asset.
+    void set_mode(Deformer mode) {
+        if (!set_deformer(drawn_->character(), mode))
+            throw ViewerError("the sweep deformer needs a baked .sweep asset");
     }
 
     void handle_key(int key) {
-        const Scene& scene = character_.asset.scene;
-        LimbControls* controls =
-            character_.asset.limbs.empty() ? nullptr : &posed_->shape().controls[limb_];
+        const Scene& scene = asset_.scene;
+        LimbControls* controls = asset_.limbs.empty() ? nullptr : &shape().controls[limb_];
         const auto need_limbs = [&] {
-            if (!controls || !character_.baked)
-                throw CommandError("shape controls act on sweep limbs: open a baked .sweep asset");
+            if (!controls || !baked_)
+                throw ViewerError("shape controls act on sweep limbs: open a baked .sweep asset");
         };
         switch (key) {
             case GLFW_KEY_ESCAPE:
@@ -274,19 +327,19 @@ class Viewer {
                 break;
             case GLFW_KEY_C: {
                 // Every clip in turn, then none (the stored pose).
-                const int32_t next = posed_->clip() + 1;
-                posed_->set_clip(next < int32_t(scene.clips.size()) ? next : -1);
-                time_ = posed_->clip() >= 0 ? scene.clips[size_t(posed_->clip())].start : 0.0f;
+                const int32_t next = clip_ + 1;
+                clip_ = next < int32_t(scene.clips.size()) ? next : -1;
+                time_ = clip_ >= 0 ? scene.clips[size_t(clip_)].start : 0.0f;
                 break;
             }
             case GLFW_KEY_1:
-                posed_->set_mode(Deformer::sweep);
+                set_mode(Deformer::sweep);
                 break;
             case GLFW_KEY_2:
-                posed_->set_mode(Deformer::lbs);
+                set_mode(Deformer::lbs);
                 break;
             case GLFW_KEY_3:
-                posed_->set_mode(Deformer::dqs);
+                set_mode(Deformer::dqs);
                 break;
             case GLFW_KEY_G:
                 toggle_backend();
@@ -305,11 +358,11 @@ class Viewer {
                 break;
             case GLFW_KEY_V:  // the sweep's volume keeping off, or back on
                 need_limbs();
-                posed_->shape().keep_volume = !posed_->shape().keep_volume;
+                shape().keep_volume = !shape().keep_volume;
                 break;
             case GLFW_KEY_TAB:
                 need_limbs();
-                limb_ = (limb_ + 1) % character_.asset.limbs.size();
+                limb_ = (limb_ + 1) % asset_.limbs.size();
                 level_ = std::min(level_, detail_[limb_].size() - 1);
                 break;
             case GLFW_KEY_L:
@@ -351,13 +404,16 @@ class Viewer {
             case GLFW_KEY_S:
                 need_limbs();
                 twist_degrees_[limb_] += key == GLFW_KEY_W ? kTwistStep : -kTwistStep;
-                update_twists();
+                break;
+            case GLFW_KEY_N:
+            case GLFW_KEY_M:
+                need_limbs();
+                bend_degrees_[limb_] += key == GLFW_KEY_N ? kBendStep : -kBendStep;
                 break;
             case GLFW_KEY_R:
                 need_limbs();
                 *controls = LimbControls();
-                twist_degrees_[limb_] = 0.0f;
-                update_twists();
+                bend_degrees_[limb_] = twist_degrees_[limb_] = 0.0f;
                 std::fill(detail_[limb_].begin(), detail_[limb_].end(), 1.0f);
                 apply_detail(limb_);
                 break;
@@ -373,21 +429,23 @@ class Viewer {
         render::Image image;
         render::read_framebuffer(uint32_t(width), uint32_t(height), &image);
         std::string error;
-        if (!cli::write_file_atomically(args_.screenshot, render::encode_png(image), &error))
-            throw CommandError(error);
+        if (!write_file_atomically(args_.screenshot, render::encode_png(image), &error))
+            throw ViewerError(error);
         std::printf("wrote %s (%dx%d, frame %d)\n", args_.screenshot.c_str(), width, height,
                     args_.frames);
         return 0;
     }
 
     const Args& args_;
-    cli::PoseOptions options_;
     GLFWwindow* window_;
-    cli::CharacterFile character_;
+    SweepAsset asset_;
+    bool baked_ = false;
+    std::shared_ptr<SweepRig> rig_;  // baked assets only
     render::Renderer renderer_;
-    std::unique_ptr<cli::PosedCharacter> posed_;
-    std::unique_ptr<cli::CharacterDrawing> drawing_;
-    cli::Overlays overlays_;
+    std::unique_ptr<render::DeformedCharacter> drawn_;
+    std::unique_ptr<render::CharacterDrawing> drawing_;
+    render::Overlays overlays_;
+    int32_t clip_ = -1;
     float time_ = 0.0f, speed_ = 1.0f;
     bool playing_ = true;
     float yaw_ = 20.0f, pitch_ = 8.0f, distance_ = 1.0f, ground_ = 0.0f, ground_radius_ = 1.0f;
@@ -395,7 +453,7 @@ class Viewer {
     bool dragging_ = false;
     double cursor_x_ = 0.0, cursor_y_ = 0.0;
     size_t limb_ = 0;
-    std::vector<float> twist_degrees_;        // per limb
+    std::vector<float> bend_degrees_, twist_degrees_;  // per limb
     std::vector<std::vector<float>> detail_;  // per limb: level weights, then the residuals'
     size_t level_ = 0;                        // the selected entry of detail_[limb_]
     std::string message_;
@@ -413,15 +471,21 @@ int run(Args args, bool mode_given) {
     char tail;
     if (std::sscanf(args.size.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 64 ||
         height < 64 || width > 8192 || height > 8192)
-        throw CommandError("--size '" + args.size +
-                           "' is not of the form WIDTHxHEIGHT with each from 64 to 8192.");
-    if (args.frames < 1) throw CommandError("--frames must be at least 1.");
+        throw ViewerError("--size '" + args.size +
+                          "' is not of the form WIDTHxHEIGHT with each from 64 to 8192.");
+    if (args.frames < 1) throw ViewerError("--frames must be at least 1.");
     if (!args.screenshot.empty() && args.screenshot.size() < 4)
-        throw CommandError("--screenshot " + args.screenshot + " must name a .png file.");
-    cli::CharacterFile character = cli::load_character(args.input);
+        throw ViewerError("--screenshot " + args.screenshot + " must name a .png file.");
+    SweepAsset asset;
+    bool baked = false;
+    std::string error;
+    std::vector<std::string> warnings;
+    if (!gltf::load_character(args.input, &asset, &baked, &error, &warnings))
+        throw ViewerError(error);
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     // A glTF character opens with skinning unless told otherwise: the sweep needs a baked asset.
-    if (!mode_given && !character.baked) args.pose.mode = "lbs";
-    if (!glfwInit()) throw CommandError("GLFW cannot start: is there a display (DISPLAY)?");
+    if (!mode_given && !baked) args.mode = "lbs";
+    if (!glfwInit()) throw ViewerError("GLFW cannot start: is there a display (DISPLAY)?");
     struct Terminate {
         ~Terminate() { glfwTerminate(); }
     } terminate;
@@ -434,13 +498,13 @@ int run(Args args, bool mode_given) {
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
     GLFWwindow* window = glfwCreateWindow(
         int(width), int(height), ("sweepskin viewer: " + args.input).c_str(), nullptr, nullptr);
-    if (!window) throw CommandError("The display cannot open a window with OpenGL 4.3 core.");
+    if (!window) throw ViewerError("The display cannot open a window with OpenGL 4.3 core.");
     glfwMakeContextCurrent(window);
     glfwSwapInterval(args.screenshot.empty() ? 1 : 0);
     int code = 0;
     {
-        Viewer viewer(args, std::move(character),
-                      window);  // its GL objects go before the window and its context
+        // Its GL objects go before the window and its context.
+        Viewer viewer(args, std::move(asset), baked, window);
         glfwSetWindowUserPointer(window, &viewer);
         glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
             viewer_of(w)->on_key(key, action);
@@ -465,10 +529,20 @@ int main(int argc, char** argv) {
     using namespace sweepskin;
     CLI::App app{"sweepskin-viewer: play a character's clips with the sweep, LBS or DQS deformer"};
     viewer::Args args;
-    args.pose.mode = "sweep";
     app.add_option("input", args.input, "character file (.glb, .gltf) or baked .sweep asset")
         ->required();
-    cli::add_pose_options(&app, args.pose);
+    app.add_option("--clip", args.clip, "clip name or index (default: the stored node pose)");
+    app.add_flag("--bind", args.bind,
+                 "start from the bind pose given by the inverse bind matrices");
+    app.add_option("--mode", args.mode,
+                   "deformer: sweep (a .sweep asset's default), lbs or dqs (keys 1 2 3)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"lbs", "dqs", "sweep"}));
+    app.add_option("--backend", args.backend, "cpu or gpu (key G)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"cpu", "gpu"}));
+    app.add_flag("--no-volume", args.no_volume,
+                 "the plain sweep, without keeping each limb's volume (key V)");
     app.add_option("--overlay", args.overlays,
                    "skeleton, ellipsoids, base, heat at start (keys K E B H toggle them)")
         ->expected(1)
@@ -486,7 +560,7 @@ int main(int argc, char** argv) {
         return viewer::run(args, app.count("--mode") > 0);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
-    } catch (const cli::CommandError& e) {
+    } catch (const viewer::ViewerError& e) {
         std::fprintf(stderr, "sweepskin-viewer: %s\n", e.what());
         return 1;
     }

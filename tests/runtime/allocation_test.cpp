@@ -128,8 +128,9 @@ TEST(Allocation, CharacterFrameDoesNotAllocate) {
             ASSERT_TRUE(deform_character(character, frame.get(), layout, vertices.data(),
                                          vertices.size() * sizeof(float)));
         }
-        if (deformer == Deformer::sweep)  // the elbow was bent and the volume option did work
-            EXPECT_GT(frame->bulge[0], 0.0f);
+        if (deformer == Deformer::sweep) {
+            EXPECT_GT(frame->bulge[0], 0.0f);  // the elbow was bent and the volume option worked
+        }
     }
     EXPECT_EQ(g_allocations.load(), before);
 }

@@ -104,7 +104,8 @@ TEST_F(Viewer, DetailKeysRedrawTheLimbsLattices) {
 // V turns the sweep's volume keeping (on by default) off and back on: a knee bent 120 degrees
 // loses its bulge and gets it back.
 TEST_F(Viewer, VolumeKeyTogglesVolumeKeeping) {
-    const std::string bent = "--bind --flex leg_left=120 --flex leg_right=120 --keys 1";
+    // Tab twice selects mannequiny's left leg; eight N bend its knee 120 degrees.
+    const std::string bent = "--bind --keys 1++NNNNNNNN";
     const Picture kept = screenshot(asset_, bent);
     if (!skipped_.empty()) GTEST_SKIP() << "no OpenGL 4.3 under Xvfb: " << skipped_;
     const Picture free = screenshot(asset_, bent + "V");

@@ -5,10 +5,10 @@
 #include <unistd.h>
 
 #include "commands.h"
-#include "output_file.h"
 #include "scan_file.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/baker/retarget.h"
+#include "sweepskin/file_output.h"
 #include "sweepskin/gltf/load.h"
 
 namespace sweepskin::cli {

@@ -5,8 +5,8 @@
 #include <utility>
 
 #include "commands.h"
-#include "output_file.h"
 #include "sweepskin/asset.h"
+#include "sweepskin/file_output.h"
 #include "sweepskin/gltf/save.h"
 #include "sweepskin/tessellate.h"
 

@@ -5,8 +5,8 @@
 
 #include "character_file.h"
 #include "commands.h"
-#include "output_file.h"
 #include "posed_character.h"
+#include "sweepskin/file_output.h"
 #include "sweepskin/gltf/save.h"
 #include "sweepskin/gpu/context.h"
 #include "sweepskin/scene.h"

@@ -5,8 +5,6 @@
 #include <cstdlib>
 #include <cstring>
 
-#include <glm/common.hpp>
-
 #include "commands.h"
 #include "sweepskin/asset.h"
 
@@ -140,13 +138,14 @@ void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& ri
 
 PosedCharacter::PosedCharacter(const CharacterFile& file, const std::string& input,
                                const PoseOptions& options)
-    : file_(file), input_(input), bind_(options.bind) {
+    : input_(input), bind_(options.bind) {
     const SweepAsset& asset = file.asset;
     const Scene& scene = asset.scene;
     Deformer mode = Deformer::lbs;
     parse_deformer(options.mode, &mode);  // CLI11 admits only the deformers' names
-    backend_ = options.backend == "gpu" ? Backend::gpu : Backend::cpu;
-    check_mode(mode);
+    if (mode == Deformer::sweep && !file.baked)
+        throw CommandError(
+            input + ": --mode sweep needs a baked .sweep asset (run `sweepskin bake` first).");
     if (mode != Deformer::sweep &&
         (!options.scales.empty() || !options.details.empty() || options.volume != 0))
         throw CommandError(
@@ -160,18 +159,19 @@ PosedCharacter::PosedCharacter(const CharacterFile& file, const std::string& inp
                                " clips; see `sweepskin inspect`).");
     }
     std::string error;
+    std::shared_ptr<SweepRig> rig;
     if (file.baked) {
-        rig_ = make_sweep_rig(asset, &error);
-        if (!rig_) throw CommandError(input + ": cannot draw its sweep: " + error + ".");
-        frame_ = make_sweep_state(asset);
+        rig = make_sweep_rig(asset, &error);
+        if (!rig) throw CommandError(input + ": cannot draw its sweep: " + error + ".");
+        for (const std::string& spec : options.details) apply_detail(asset, spec, *rig);
     }
-    if (!make_character(asset, rig_, mode, &character_, &error))
+    const render::Backend backend =
+        options.backend == "gpu" ? render::Backend::gpu : render::Backend::cpu;
+    if (!render::DeformedCharacter::create(asset, rig, mode, backend, &drawn_, &error))
         throw CommandError(input + ": " + error + ".");
-    if (file.baked) {
-        character_.shape.keep_volume = options.volume >= 0;
-        for (const std::string& spec : options.scales) apply_scale(asset, spec, character_.shape);
-        for (const std::string& spec : options.details) apply_detail(asset, spec, *rig_);
-    }
+    SweepShape& shape = drawn_.character().shape;
+    shape.keep_volume = options.volume >= 0;
+    for (const std::string& spec : options.scales) apply_scale(asset, spec, shape);
     if (!options.pose_file.empty()) rotations_ = read_pose_file(scene, options.pose_file);
     for (const std::string& r : options.rotations) rotations_.push_back(parse_rotation(scene, r));
     for (const std::string& b : options.bends)
@@ -180,81 +180,30 @@ PosedCharacter::PosedCharacter(const CharacterFile& file, const std::string& inp
         motions_.push_back(parse_limb_motion(asset, f, LimbMotion::flex));
     for (const std::string& t : options.twists)
         motions_.push_back(parse_limb_motion(asset, t, LimbMotion::twist));
-    if (backend_ == Backend::gpu &&
-        !(file.baked ? gpu::ComputeDeformer::create(asset, *rig_, &compute_, &error)
-                     : gpu::ComputeDeformer::create(scene, &compute_, &error)))
-        throw CommandError(input + ": the GPU backend cannot be set up: " + error);
-    layout_ =
-        interleaved_layout(scene, gpu::kOutputStride, gpu::kPositionOffset, gpu::kNormalOffset);
-    cpu_vertices_.resize(6 * vertex_count(scene));
-}
-
-void PosedCharacter::set_detail(size_t limb, const std::vector<float>& level_weights,
-                                float residual_weight) {
-    std::string error;
-    if (!sweepskin::set_detail(file_.asset, *rig_, limb, level_weights, residual_weight, &error) ||
-        (backend_ == Backend::gpu && !compute_.update_detail(file_.asset, *rig_, limb, &error)))
-        throw CommandError(input_ + ": " + error + ".");
-}
-
-void PosedCharacter::check_mode(Deformer mode) const {
-    if (mode == Deformer::sweep && !file_.baked)
-        throw CommandError(
-            input_ + ": --mode sweep needs a baked .sweep asset (run `sweepskin bake` first).");
-}
-
-void PosedCharacter::set_mode(Deformer mode) {
-    check_mode(mode);
-    set_deformer(character_, mode);
 }
 
 void PosedCharacter::pose_at(float time) {
-    const SweepAsset& asset = file_.asset;
+    Character& character = drawn_.character();
+    const SweepAsset& asset = *character.asset;
     if (!std::isfinite(time)) throw CommandError("--time must be a finite number of seconds.");
-    ScenePose& pose = character_.pose;
+    ScenePose& pose = character.pose;
     if (bind_) {
         set_bind_pose_per_skin(asset.scene, pose);
         if (clip_ >= 0) sample(asset.scene.clips[size_t(clip_)], time, pose.locals, pose.weights);
     } else {
-        pose_clip(character_, clip_, time);
+        pose_clip(character, clip_, time);
     }
     for (const JointRotation& r : rotations_) apply_rotation(r, pose);
     for (const LimbMotionSpec& m : motions_) apply_limb_motion(asset, m, pose);
-    for (const LimbMotionSpec& m : extra_motions) apply_limb_motion(asset, m, pose);
-    update_character(character_, frame_.get());
-    deform();
-}
-
-void PosedCharacter::deform() {
-    const bool ok = backend_ == Backend::gpu
-                        ? compute_.update(character_, frame_.get())
-                        : deform_character(character_, frame_.get(), layout_, cpu_vertices_.data(),
-                                           cpu_vertices_.size() * sizeof(float));
-    if (!ok)
-        throw CommandError(input_ + ": the " +
-                           std::string(backend_ == Backend::gpu ? "GPU" : "CPU") +
-                           " backend cannot deform this pose (inconsistent skin data).");
+    std::string error;
+    if (!drawn_.deform(&error)) throw CommandError(input_ + ": " + error + ".");
 }
 
 const std::vector<float>& PosedCharacter::vertices() {
-    if (backend_ == Backend::gpu) {
-        std::vector<glm::vec3> positions, normals;
-        if (!compute_.read_back(&positions, &normals))
-            throw CommandError(input_ + ": the GPU backend's output cannot be read back.");
-        for (size_t v = 0; v < positions.size(); ++v) {
-            std::memcpy(&cpu_vertices_[6 * v], &positions[v], sizeof(glm::vec3));
-            std::memcpy(&cpu_vertices_[6 * v + 3], &normals[v], sizeof(glm::vec3));
-        }
-    }
-    return cpu_vertices_;
-}
-
-void PosedCharacter::extend_bounds(glm::vec3& lo, glm::vec3& hi) {
-    const std::vector<float>& v = vertices();
-    for (size_t i = 0; i + 5 < v.size(); i += 6) {
-        const glm::vec3 p(v[i], v[i + 1], v[i + 2]);
-        lo = glm::min(lo, p), hi = glm::max(hi, p);
-    }
+    const std::vector<float>& v = drawn_.vertices();
+    if (v.empty() && drawn_.backend() == render::Backend::gpu)
+        throw CommandError(input_ + ": the GPU backend's output cannot be read back.");
+    return v;
 }
 
 }  // namespace sweepskin::cli

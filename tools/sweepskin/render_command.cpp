@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "character_drawing.h"
 #include "commands.h"
-#include "output_file.h"
 #include "posed_character.h"
+#include "sweepskin/file_output.h"
 #include "sweepskin/gpu/context.h"
+#include "sweepskin/render/character_drawing.h"
 #include "sweepskin/render/renderer.h"
 
 namespace sweepskin::cli {
@@ -131,7 +131,15 @@ void run_render(const RenderArgs& args) {
     uint32_t width, height;
     parse_size(args.size, &width, &height);
     const Camera camera = parse_camera(args.camera);
-    const Overlays overlays = parse_overlays(args.overlays, character.baked, args.input);
+    render::Overlays overlays;
+    std::string unknown;
+    if (!render::parse_overlays(args.overlays, &overlays, &unknown))
+        throw CommandError("--overlay '" + unknown +
+                           "' is none of skeleton, ellipsoids, base and heat.");
+    if (overlays.of_sweep() && !character.baked)
+        throw CommandError(args.input +
+                           ": --overlay ellipsoids, base and heat show the sweep model, which "
+                           "needs a baked .sweep asset.");
     if (args.out.empty() && args.contact_sheet.empty())
         throw CommandError("Nothing to write: give -o OUT.png|DIR or --contact-sheet FILE.png.");
     const bool single_file = ends_with_png(args.out);
@@ -183,7 +191,7 @@ void run_render(const RenderArgs& args) {
     if (!render::OffscreenTarget::create(width, height, &offscreen, &error) ||
         !render::Renderer::create(scene, &renderer, &error))
         throw CommandError("render cannot draw: " + error);
-    CharacterDrawing drawing(renderer, posed);
+    render::CharacterDrawing drawing(renderer, posed.drawn());
 
     if (!single_file && !args.out.empty()) {
         std::error_code ec;
@@ -202,7 +210,7 @@ void run_render(const RenderArgs& args) {
     for (size_t k = 0; k < times.size(); ++k) {
         posed.pose_at(times[k]);
         offscreen.bind();
-        drawing.draw(posed, overlays, view, width, height);
+        drawing.draw(posed.drawn(), overlays, view, width, height);
         offscreen.read(&frame);
         if (!args.out.empty()) {
             char name[32];

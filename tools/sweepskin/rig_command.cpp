@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "output_file.h"
 #include "scan_file.h"
+#include "sweepskin/file_output.h"
 
 namespace sweepskin::cli {
 namespace {

@@ -23,32 +23,6 @@ int32_t find_joint(const Skeleton& skeleton, const std::string& joint) {
     return *end == '\0' && index >= 0 && size_t(index) < skeleton.size() ? int32_t(index) : -1;
 }
 
-glm::vec3 position(const ScenePose& pose, int32_t node) {
-    return glm::vec3(pose.models[node][3]);
-}
-
-// The body's left and up axes in model space under `pose`, from the limbs' root joints and legs.
-void body_axes(const SweepAsset& asset, const ScenePose& pose, glm::vec3* left, glm::vec3* up) {
-    glm::vec3 sides[2][2] = {};  // [arm, leg][left, right] root positions
-    bool found[2][2] = {};
-    glm::vec3 down(0.0f);
-    for (const Limb& limb : asset.limbs) {
-        const int kind = limb.kind == LimbKind::leg, side = limb.side == Side::right;
-        sides[kind][side] = position(pose, limb.joints[0]), found[kind][side] = true;
-        if (limb.kind == LimbKind::leg)
-            down += position(pose, limb.joints[2]) - position(pose, limb.joints[0]);
-    }
-    *left = glm::vec3(1, 0, 0);
-    for (int kind : {1, 0})
-        if (found[kind][0] && found[kind][1] && sides[kind][0] != sides[kind][1]) {
-            *left = glm::normalize(sides[kind][0] - sides[kind][1]);
-            break;
-        }
-    glm::vec3 u = glm::length(down) > 0.0f ? -glm::normalize(down) : glm::vec3(0, 1, 0);
-    u -= glm::dot(u, *left) * *left;
-    *up = glm::length(u) > 1e-6f ? glm::normalize(u) : glm::vec3(0, 1, 0);
-}
-
 // The rotation of `joint` by `deg` about `axis` of its frame; `what` names it in messages (the
 // --rotate spec or the pose file's entry).
 JointRotation joint_rotation(const Scene& scene, const std::string& joint, const glm::vec3& axis,
@@ -58,15 +32,6 @@ JointRotation joint_rotation(const Scene& scene, const std::string& joint, const
     if (!(glm::length(axis) > 0.0f) || !std::isfinite(glm::length(axis)) || !std::isfinite(deg))
         throw CommandError(what + " needs a non-zero axis and a finite angle.");
     return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
-}
-
-// The angle between the limb's two bones under `pose`, in degrees (update_matrices first).
-float angle_between_bones(const Scene& scene, const Limb& limb, ScenePose& pose) {
-    update_matrices(scene, pose);
-    const glm::vec3 root = position(pose, limb.joints[0]), middle = position(pose, limb.joints[1]),
-                    end = position(pose, limb.joints[2]);
-    const float c = glm::dot(glm::normalize(middle - root), glm::normalize(end - middle));
-    return glm::degrees(std::acos(std::clamp(c, -1.0f, 1.0f)));
 }
 
 }  // namespace
@@ -97,44 +62,11 @@ LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spe
 }
 
 void apply_limb_motion(const SweepAsset& asset, const LimbMotionSpec& motion, ScenePose& pose) {
-    const Limb* limb = &asset.limbs[motion.limb];
-    if (motion.motion == LimbMotion::flex) {
-        // Bends by what is missing, then again: once where the bind pose bends in the same
-        // plane, a few times where it bends sideways.
-        for (int step = 0; step < 16; ++step) {
-            const float missing = motion.degrees - angle_between_bones(asset.scene, *limb, pose);
-            if (std::abs(missing) < 1e-3f) return;
-            apply_limb_motion(asset, {motion.limb, LimbMotion::bend, missing}, pose);
-        }
-        char angle[32];
-        std::snprintf(angle, sizeof angle, "%g", double(motion.degrees));
-        throw CommandError("--flex '" + limb->name + "=" + angle +
-                           "': bending the middle joint does not bring its bones to that angle.");
-    }
-    update_matrices(asset.scene, pose);
-    const glm::vec3 root = position(pose, limb->joints[0]),
-                    middle = position(pose, limb->joints[1]), end = position(pose, limb->joints[2]);
-    glm::vec3 axis;
-    int32_t joint;
-    if (motion.motion == LimbMotion::bend) {
-        glm::vec3 left, up;
-        body_axes(asset, pose, &left, &up);
-        // Rotating the upper bone's direction d about d x t turns it toward t.
-        const glm::vec3 toward =
-            glm::cross(left, up) * (limb->kind == LimbKind::arm ? 1.0f : -1.0f);
-        const glm::vec3 across = glm::cross(middle - root, toward);
-        axis = glm::length(across) > 1e-9f ? glm::normalize(across) : left;
-        joint = limb->joints[1];
-    } else {
-        axis = glm::length(end - middle) > 0.0f ? glm::normalize(end - middle) : glm::vec3(0, 1, 0);
-        joint = limb->joints[2];
-    }
-    // The world axis in the joint's own frame, where a right-multiplied rotation acts.
-    const glm::mat3 frame(pose.models[joint]);
-    const glm::vec3 local_axis = glm::normalize(glm::inverse(frame) * axis);
-    Transform& local = pose.locals[joint];
-    local.rotation =
-        glm::normalize(local.rotation * glm::angleAxis(glm::radians(motion.degrees), local_axis));
+    if (apply_limb_motion(asset, motion.limb, motion.motion, motion.degrees, pose)) return;
+    char angle[32];
+    std::snprintf(angle, sizeof angle, "%g", double(motion.degrees));
+    throw CommandError("--flex '" + asset.limbs[motion.limb].name + "=" + angle +
+                       "': bending the middle joint does not bring its bones to that angle.");
 }
 
 void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,

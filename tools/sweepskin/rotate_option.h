@@ -10,6 +10,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/limb_motion.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::cli {
@@ -34,12 +35,6 @@ void apply_rotation(const Scene& scene, const std::string& spec, ScenePose& pose
 // each entry to be applied in order as one --rotate. Throws CommandError naming the file and entry.
 std::vector<JointRotation> read_pose_file(const Scene& scene, const std::string& path);
 
-enum class LimbMotion {
-    bend,   // the middle joint flexes by the angle: an elbow bends forward, a knee backward
-    flex,   // the same until the angle lies between the two bones (0 to 180)
-    twist,  // the end joint (wrist, ankle) turns about the lower bone, right-handed
-};
-
 // A motion of one of the asset's limbs by an angle.
 struct LimbMotionSpec {
     size_t limb = 0;  // index in asset.limbs
@@ -51,10 +46,7 @@ struct LimbMotionSpec {
 // CommandError for a malformed spec, an unknown limb or a non-finite angle.
 LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spec,
                                  LimbMotion motion);
-// Applies the motion to the joint's local rotation under the current pose. The body's axes come
-// from the skeleton: left from the right hip (or shoulder) to the left one, up against the legs,
-// forward = left x up (glTF characters face +z with their left at +x). Calls update_matrices
-// first.
+// sweepskin::apply_limb_motion (limb_motion.h); throws CommandError for a flex it cannot reach.
 void apply_limb_motion(const SweepAsset& asset, const LimbMotionSpec& motion, ScenePose& pose);
 // Both of the above.
 void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMotion motion,

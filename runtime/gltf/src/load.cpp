@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -460,6 +461,18 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
         name_new_warnings();
         return false;
     }
+}
+
+bool load_character(const std::string& path, SweepAsset* asset, bool* baked, std::string* error,
+                    std::vector<std::string>* warnings) {
+    char magic[8] = {};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    const bool sweep =
+        f && std::fread(magic, 1, 8, f) == 8 && std::memcmp(magic, "SWEEPSK", 8) == 0;
+    if (f) std::fclose(f);
+    *baked = sweep;
+    *asset = SweepAsset();
+    return sweep ? load_asset(path, asset, error) : load(path, &asset->scene, error, warnings);
 }
 
 }  // namespace sweepskin::gltf

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sweepskin/asset.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::gltf {
@@ -26,5 +27,11 @@ bool load(const std::string& path, Scene* scene, std::string* error,
 bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name,
                       const std::string& base_dir, Scene* scene, std::string* error,
                       std::vector<std::string>* warnings = nullptr);
+
+// A character from either kind of file a tool or a viewer opens, told apart by the first bytes:
+// a baked .sweep asset (`*baked` true) or a glTF character (the asset's scene only, no limbs).
+// Errors and warnings as load's.
+bool load_character(const std::string& path, SweepAsset* asset, bool* baked, std::string* error,
+                    std::vector<std::string>* warnings = nullptr);
 
 }  // namespace sweepskin::gltf

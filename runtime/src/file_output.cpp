@@ -1,4 +1,4 @@
-#include "output_file.h"
+#include "sweepskin/file_output.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace sweepskin::cli {
+namespace sweepskin {
 
 bool write_file_atomically(const std::string& path, const std::string& contents,
                            std::string* error) {
@@ -45,4 +45,4 @@ bool write_file_atomically(const std::string& path, const std::string& contents,
     return true;
 }
 
-}  // namespace sweepskin::cli
+}  // namespace sweepskin

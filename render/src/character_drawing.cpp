@@ -1,10 +1,8 @@
-#include "character_drawing.h"
+#include "sweepskin/render/character_drawing.h"
 
 #include <algorithm>
 
-#include "commands.h"
-
-namespace sweepskin::cli {
+namespace sweepskin::render {
 namespace {
 
 const glm::vec3 kBaseColor(0.36f, 0.61f, 0.84f);
@@ -16,55 +14,48 @@ constexpr uint32_t kEllipsoidRows = 12, kEllipsoidColumns = 24;
 
 }  // namespace
 
-Overlays parse_overlays(const std::vector<std::string>& lists, bool baked,
-                        const std::string& input) {
-    Overlays o;
+bool parse_overlays(const std::vector<std::string>& lists, Overlays* out, std::string* unknown) {
     for (const std::string& list : lists) {
         size_t begin = 0;
         while (begin <= list.size()) {
             const size_t end = std::min(list.find(',', begin), list.size());
             const std::string name = list.substr(begin, end - begin);
             begin = end + 1;
-            if (name == "skeleton") {
-                o.skeleton = true;
-                continue;
+            bool* flag = name == "skeleton"     ? &out->skeleton
+                         : name == "ellipsoids" ? &out->ellipsoids
+                         : name == "base"       ? &out->base
+                         : name == "heat"       ? &out->heat
+                                                : nullptr;
+            if (!flag) {
+                *unknown = name;
+                return false;
             }
-            bool* flag = name == "ellipsoids" ? &o.ellipsoids
-                         : name == "base"     ? &o.base
-                         : name == "heat"     ? &o.heat
-                                              : nullptr;
-            if (!flag)
-                throw CommandError("--overlay '" + name +
-                                   "' is none of skeleton, ellipsoids, base and heat.");
-            if (!baked)
-                throw CommandError(input + ": --overlay " + name +
-                                   " shows the sweep model, which needs a baked .sweep asset.");
             *flag = true;
         }
     }
-    return o;
+    return true;
 }
 
-CharacterDrawing::CharacterDrawing(render::Renderer& renderer, const PosedCharacter& character)
+CharacterDrawing::CharacterDrawing(Renderer& renderer, const DeformedCharacter& character)
     : renderer_(renderer) {
-    if (character.baked()) renderer_.set_heat(render::displacement_heat(character.asset()));
+    if (character.rig()) renderer_.set_heat(displacement_heat(*character.character().asset));
 }
 
-void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& overlays,
-                            const render::View& view, uint32_t width, uint32_t height) {
-    const SweepAsset& asset = character.asset();
+void CharacterDrawing::draw(const DeformedCharacter& character, const Overlays& overlays,
+                            const View& view, uint32_t width, uint32_t height) {
+    const SweepAsset& asset = *character.character().asset;
     const uint32_t vertices = character.vertex_buffer(renderer_);
     renderer_.begin_frame(view, width, height);
     renderer_.draw_shadow(vertices);
-    const SweepState& state = character.state();
-    if (overlays.base || overlays.ellipsoids) {
+    if (character.frame() && (overlays.base || overlays.ellipsoids)) {
+        const SweepState& state = *character.frame();
         for (const bool base : {true, false}) {
             if (base ? !overlays.base : !overlays.ellipsoids) continue;
             mesh_.clear();
             for (size_t l = 0; l < asset.limbs.size(); ++l) {
                 const Limb& limb = asset.limbs[l];
                 if (base) {  // as the sweep poses it: controls and the contact plane included
-                    tessellate_posed_base(asset, character.rig(), state, l, kSurfaceRows,
+                    tessellate_posed_base(asset, *character.rig(), state, l, kSurfaceRows,
                                           kSurfaceColumns, mesh_);
                     continue;
                 }
@@ -75,15 +66,15 @@ void CharacterDrawing::draw(const PosedCharacter& character, const Overlays& ove
             renderer_.draw_mesh(mesh_, {base ? kBaseColor : kEllipsoidColor, 1.0f, false});
         }
     }
-    render::Material skin;
+    Material skin;
     skin.heat = overlays.heat;
     if (overlays.base || overlays.ellipsoids) skin.opacity = kGhostOpacity;
     renderer_.draw_character(vertices, skin);
     if (overlays.skeleton) {
         mesh_.clear();
-        tessellate_skeleton(asset.scene, character.pose().models, {}, mesh_);
+        tessellate_skeleton(asset.scene, character.character().pose.models, {}, mesh_);
         renderer_.draw_mesh(mesh_, {kBoneColor, 1.0f, false}, true);
     }
 }
 
-}  // namespace sweepskin::cli
+}  // namespace sweepskin::render
