@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "frame_pool.h"
+#include "sweepskin/character.h"
 #include "sweepskin/gltf/load.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
@@ -122,23 +123,21 @@ void BM_MannequinyWalkFrame(benchmark::State& state) {
         state.SkipWithError(error.c_str());
         return;
     }
-    sweepskin::ScenePose pose = sweepskin::make_pose(scene);
-    const sweepskin::Clip& walk = scene.clips[size_t(scene.find_clip("walk"))];
-    std::vector<glm::vec3> scratch_p(20000), scratch_n(20000), out_p(20000), out_n(20000);
-    size_t vertices = 0;
+    sweepskin::SweepAsset skinned;
+    skinned.scene = std::move(scene);
+    sweepskin::Character character;
+    sweepskin::make_character(skinned, nullptr, sweepskin::Deformer::lbs, &character, &error);
+    const int32_t walk_clip = skinned.scene.find_clip("walk");
+    const sweepskin::Clip& walk = skinned.scene.clips[size_t(walk_clip)];
+    const std::vector<sweepskin::OutputPrimitive> layout = sweepskin::planar_layout(skinned.scene);
+    const size_t vertices = sweepskin::vertex_count(skinned.scene);
+    std::vector<glm::vec3> out(2 * vertices);
     float t = 0.0f;
     for (auto _ : state) {
-        sweepskin::sample(walk, t, pose.locals, pose.weights);
-        sweepskin::update_matrices(scene, pose);
-        vertices = 0;
-        for (size_t i = 0; i < scene.instances.size(); ++i)
-            for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
-                const size_t n =
-                    scene.meshes[scene.instances[i].mesh].primitives[p].positions.size();
-                sweepskin::deform_primitive(scene, pose, i, p, {scratch_p.data(), n},
-                                            {scratch_n.data(), n}, {&out_p[0].x}, {&out_n[0].x});
-                vertices += n;
-            }
+        sweepskin::sample(walk, t, character.pose.locals, character.pose.weights);
+        sweepskin::update_character(character, nullptr);
+        sweepskin::deform_character(character, nullptr, layout, out.data(),
+                                    out.size() * sizeof(glm::vec3));
         t += 1.0f / 60.0f;
         if (t > walk.start + walk.duration) t = walk.start;
         benchmark::ClobberMemory();

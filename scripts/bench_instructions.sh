@@ -33,7 +33,7 @@ parts=(
   "seam bands|blend_seam"
   "section table|fill_table"
   "limb poses|pose_limb|plane_basis|delta_rotation|update_sweep|update_skin_matrices|table_limb"
-  "volume pass|surface_points|enclosed_volume|solve_gain|interpolate_section|point_on"
+  "volume pass|keep_volume|surface_positions|surface_motions|affine_volume|enclosed_volume|gain_for|interpolate_section"
 )
 count() {  # mode repetitions -> "total part1 part2 ..." instructions
   valgrind --tool=callgrind --callgrind-out-file="$work/$1.$2" build/bench/sweepskin_bench \

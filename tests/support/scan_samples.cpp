@@ -1,10 +1,14 @@
 #include "scan_samples.h"
 
+#include <string>
+
 #include <fstream>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+
+#include "sweepskin/character.h"
 
 namespace sweepskin::testing {
 
@@ -42,19 +46,25 @@ baker::ScanGeometry point_cloud(const baker::ScanGeometry& mesh, size_t count) {
 baker::ScanGeometry posed_scan(const Scene& scene, const ScenePose& pose) {
     baker::ScanGeometry scan;
     scan.source = scene.source + " (posed)";
-    std::vector<glm::vec3> scratch_positions, scratch_normals;
-    for (size_t i = 0; i < scene.instances.size(); ++i)
-        for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
-            const Primitive& prim = scene.meshes[scene.instances[i].mesh].primitives[p];
-            const size_t first = scan.positions.size(), n = prim.positions.size();
-            scan.positions.resize(first + n), scan.normals.resize(first + n);
-            scratch_positions.resize(n), scratch_normals.resize(n);
-            deform_primitive(scene, pose, i, p, scratch_positions, scratch_normals,
-                             {&scan.positions[first].x}, {&scan.normals[first].x});
+    SweepAsset skinned;
+    skinned.scene = scene;
+    Character character;
+    std::string error;
+    make_character(skinned, nullptr, Deformer::lbs, &character, &error);
+    character.pose = pose;
+    const size_t n = vertex_count(scene);
+    std::vector<glm::vec3> both(2 * n);
+    deform_character(character, nullptr, planar_layout(scene), both.data(),
+                     both.size() * sizeof(glm::vec3));
+    scan.positions.assign(both.begin(), both.begin() + ptrdiff_t(n));
+    scan.normals.assign(both.begin() + ptrdiff_t(n), both.end());
+    uint32_t first = 0;
+    for (const MeshInstance& inst : scene.instances)
+        for (const Primitive& prim : scene.meshes[inst.mesh].primitives) {
             for (size_t t = 0; t + 2 < prim.indices.size(); t += 3)
-                scan.faces.push_back({uint32_t(first + prim.indices[t]),
-                                      uint32_t(first + prim.indices[t + 1]),
-                                      uint32_t(first + prim.indices[t + 2])});
+                scan.faces.push_back({first + prim.indices[t], first + prim.indices[t + 1],
+                                      first + prim.indices[t + 2]});
+            first += uint32_t(prim.positions.size());
         }
     return scan;
 }

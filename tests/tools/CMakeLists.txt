@@ -14,7 +14,7 @@ add_dependencies(compressed_test sweepskin)
 
 # sweepskin export against the Khronos glTF validator (tests/reference/validate_gltf.mjs).
 sweepskin_add_test(export_test export_test.cpp)
-target_link_libraries(export_test PRIVATE sweepskin::gltf)
+target_link_libraries(export_test PRIVATE sweepskin::gltf sweepskin_test_support)
 target_compile_definitions(export_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")

@@ -17,6 +17,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "cpu_frame.h"
 #include "process.h"
 #include "sweepskin/asset.h"
 #include "sweepskin/gltf/load.h"
@@ -47,17 +48,10 @@ std::map<std::string, Box> limb_boxes(const sweepskin::SweepAsset& asset) {
     const Scene& scene = asset.scene;
     ScenePose pose = make_pose(scene);
     set_bind_pose(scene, pose);
-    std::vector<glm::vec3> positions, normals, scratch_p, scratch_n;
-    for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const Mesh& mesh = scene.meshes[scene.instances[i].mesh];
-        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const size_t first = positions.size(), n = mesh.primitives[p].positions.size();
-            positions.resize(first + n), normals.resize(first + n);
-            scratch_p.resize(n), scratch_n.resize(n);
-            EXPECT_TRUE(deform_primitive(scene, pose, i, p, scratch_p, scratch_n,
-                                         {&positions[first].x}, {&normals[first].x}));
-        }
-    }
+    const std::vector<glm::vec3> positions =
+        sweepskin::testing::deform_on_cpu(
+            sweepskin::testing::character_in(asset, nullptr, pose, Deformer::lbs), nullptr)
+            .positions;
     std::map<std::string, Box> boxes;
     for (const Limb& limb : asset.limbs)
         for (const LimbVertex& v : limb.vertices) boxes[limb.name].add(positions[v.vertex]);
