@@ -120,7 +120,6 @@ SweepStatePtr make_sweep_state(const SweepAsset& asset) {
         for (const Primitive& prim : asset.scene.meshes[inst.mesh].primitives)
             triangles += prim.indices.size() / 3;
     state.volume_positions.resize(largest), state.volume_motions.resize(largest);
-    state.volume_blocks.resize((largest + 3) / 4);
     state.volume_counted.resize(asset.limbs.empty() ? 0 : triangles);
     return out;
 }

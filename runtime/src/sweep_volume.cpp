@@ -50,31 +50,15 @@ glm::vec3 seam_blended(const SweepRig::LimbSurface& s,
                               point.seam, skinned, swept);
 }
 
-// Calls f(begin, end) for each run of consecutive blocks of `s` for which `take(block)` holds.
-template <typename Take, typename F>
-void for_runs(const SweepRig::LimbSurface& s, Take take, F&& f) {
-    for (size_t b = 0; b < s.blocks.size();) {
-        size_t end = b;
-        while (end < s.blocks.size() && take(end)) ++end;
-        if (end > b) f(b, end);
-        b = std::max(end, b + 1);
-    }
-}
-
 // The limb's surface under `table` (this limb's entries) into `positions`, by the sweep's own
-// kernels, its seam band blended into the skinning as the deformer blends it: the blocks that
-// `needed` marks (null: all of them); the others' positions are left as they were.
+// kernels, its seam band blended into the skinning as the deformer blends it.
 void surface_positions(const SweepRig::LimbSurface& s, const SectionTransform* table,
                        const glm::mat4* skin_matrices, const std::vector<uint32_t>& skin_offsets,
-                       const uint8_t* needed, glm::vec3* positions) {
+                       glm::vec3* positions) {
     const uint32_t count = uint32_t(s.vertices.size());
-    const auto take = [&](size_t b) { return !needed || needed[b]; };
-    for_runs(s, take, [&](size_t begin, size_t end) {
-        detail::blend_sections(table, s.blocks.data() + begin, end - begin, 0, count,
-                               {&positions[0].x}, {});
-    });
+    detail::blend_sections(table, s.blocks.data(), s.blocks.size(), 0, count, {&positions[0].x},
+                           {});
     for (const SweepRig::LimbSurface::SeamPoint& point : s.seams) {
-        if (!take(point.vertex / 4)) continue;
         glm::vec3& p = positions[point.vertex];
         p = seam_blended(s, point, table, p, skinned_point(s, point, skin_matrices, skin_offsets));
     }
@@ -82,22 +66,26 @@ void surface_positions(const SweepRig::LimbSurface& s, const SectionTransform* t
 
 // With `positions` the surface under `table`, its motion per unit of gain toward `toward` (a table
 // on the line from it: the bulge and the widening are linear in their gains, nearly so in the
-// seam band) into `motions`. Only the blocks `needed` marks that read an entry the two tables
-// differ in are blended again; the others' motions are zero, which enclosed_volume skips.
+// seam band) into `motions`. Only the blocks that read an entry the two tables differ in are
+// blended again; the others' motions are exactly zero, which enclosed_volume skips.
 void surface_motions(const SweepRig::LimbSurface& s, const SectionTransform* table,
                      const SectionTransform* toward, const glm::mat4* skin_matrices,
-                     const std::vector<uint32_t>& skin_offsets, const uint8_t* needed,
-                     const glm::vec3* positions, glm::vec3* motions) {
+                     const std::vector<uint32_t>& skin_offsets, const glm::vec3* positions,
+                     glm::vec3* motions) {
     const uint32_t count = uint32_t(s.vertices.size());
     uint64_t changed = 0;
     for (uint32_t k = 0; k < kSectionsPerLimb; ++k)
         if (std::memcmp(&table[k], &toward[k], sizeof(SectionTransform)) != 0)
             changed |= uint64_t(1) << k;
-    const auto moves = [&](size_t b) { return needed[b] && (s.block_entries[b] & changed) != 0; };
-    for_runs(s, moves, [&](size_t begin, size_t end) {
-        detail::blend_sections(toward, s.blocks.data() + begin, end - begin, 0, count,
-                               {&motions[0].x}, {});
-    });
+    const auto moves = [&](size_t b) { return (s.block_entries[b] & changed) != 0; };
+    for (size_t b = 0; b < s.blocks.size();) {
+        size_t end = b;
+        while (end < s.blocks.size() && moves(end)) ++end;
+        if (end > b)
+            detail::blend_sections(toward, s.blocks.data() + b, end - b, 0, count, {&motions[0].x},
+                                   {});
+        b = std::max(end, b + 1);
+    }
     // A moving seam point's swept position there, blended as at `table`.
     for (const SweepRig::LimbSurface::SeamPoint& point : s.seams)
         if (moves(point.vertex / 4))
@@ -106,18 +94,6 @@ void surface_motions(const SweepRig::LimbSurface& s, const SectionTransform* tab
                              skinned_point(s, point, skin_matrices, skin_offsets));
     for (uint32_t i = 0; i < count; ++i)
         motions[i] = moves(i / 4) ? motions[i] - positions[i] : glm::vec3(0.0f);
-}
-
-// Marks in `needed` the blocks of s that the volume sums read: those with a vertex of a triangle
-// not in `counted` or of a cap.
-void mark_needed_blocks(const SweepRig::LimbSurface& s, const uint8_t* counted, uint8_t* needed) {
-    std::fill(needed, needed + s.blocks.size(), uint8_t(0));
-    const std::vector<Triangle>& triangles = s.surface.triangles;
-    for (size_t i = 0; i < triangles.size(); ++i)
-        if (!counted[i])
-            for (uint32_t v : triangles[i]) needed[v / 4] = 1;
-    for (const std::vector<uint32_t>& loop : s.surface.caps)
-        for (uint32_t v : loop) needed[v / 4] = 1;
 }
 
 // The volume that limb surface s's affine parts (SweepRig::LimbSurface::AffineSums) enclose under
@@ -180,7 +156,6 @@ void keep_volume(const SweepAsset& asset, const SweepRig& rig, const ScenePose& 
     const bool bent = lp.fan_half_length > 0.0f, twisted = lp.twist != 0.0f;
     if (!shape.keep_volume || !(bent || twisted) || surface.vertices.empty() ||
         state.volume_positions.size() < surface.vertices.size() ||
-        state.volume_blocks.size() < surface.blocks.size() ||
         state.volume_counted.size() < surface.triangle_first.size())
         return;
     // The bind pose with these controls and this detail.
@@ -189,7 +164,7 @@ void keep_volume(const SweepAsset& asset, const SweepRig& rig, const ScenePose& 
         SectionTransform at_bind[kSectionsPerLimb];
         fill_sections(limb, rig.rest_limbs[l], controls, rig, l, at_bind);
         surface_positions(surface, at_bind, rig.bind_skin_matrices.data(), pose.skin_offsets,
-                          nullptr, state.volume_positions.data());
+                          state.volume_positions.data());
         shape.target_volume[l] = enclosed_volume(state.volume_positions, {}, surface.surface,
                                                  rig.rest_limbs[l].joint[1])[0];
         shape.target_controls[l] = controls;
@@ -202,12 +177,10 @@ void keep_volume(const SweepAsset& asset, const SweepRig& rig, const ScenePose& 
     // The surface under this table, and the straight stretches' share of its volume whole (the
     // rest is summed triangle by triangle); again only after the table moves.
     double affine = 0.0;
-    uint8_t* needed = state.volume_blocks.data();
     const auto measure = [&] {
-        affine = affine_volume(surface, table, lp.joint[1], state.volume_counted.data());
-        mark_needed_blocks(surface, state.volume_counted.data(), needed);
-        surface_positions(surface, table, pose.skin_matrices.data(), pose.skin_offsets, needed,
+        surface_positions(surface, table, pose.skin_matrices.data(), pose.skin_offsets,
                           state.volume_positions.data());
+        affine = affine_volume(surface, table, lp.joint[1], state.volume_counted.data());
     };
     measure();
     SectionTransform toward[kSectionsPerLimb];
@@ -215,7 +188,7 @@ void keep_volume(const SweepAsset& asset, const SweepRig& rig, const ScenePose& 
         inputs.bulge = bulge ? 1.0f : 0.0f, inputs.widening = widening;
         detail::fill_table(inputs, rest, toward);
         surface_motions(surface, table, toward, pose.skin_matrices.data(), pose.skin_offsets,
-                        needed, state.volume_positions.data(), state.volume_motions.data());
+                        state.volume_positions.data(), state.volume_motions.data());
         std::array<double, 4> c = enclosed_volume(
             Span<const glm::vec3>(state.volume_positions.data(), surface.vertices.size()),
             Span<const glm::vec3>(state.volume_motions.data(), surface.vertices.size()),

@@ -278,7 +278,6 @@ struct SweepState {
     // Scratch for the volume option.
     std::vector<glm::vec3> volume_positions, volume_motions;
     std::vector<uint8_t> volume_counted;  // per limb surface triangle
-    std::vector<uint8_t> volume_blocks;   // per limb surface block: read by the sums
 };
 
 // World-space positions and normals of one primitive into caller-owned streams with
