@@ -5,9 +5,9 @@
 # (sweepskin_embed_shaders in embed_shaders.cmake does). The text goes into a raw string literal;
 # the delimiter cannot occur in GLSL.
 file(READ "${INPUT}" source)
-get_filename_component(file_name "${INPUT}" NAME)
+file(RELATIVE_PATH file_name "${CMAKE_CURRENT_LIST_DIR}/.." "${INPUT}")
 file(WRITE "${OUTPUT}.tmp"
-  "// Generated from shaders/${file_name} by cmake/embed_shader.cmake; do not edit.\n"
+  "// Generated from ${file_name} by cmake/embed_shader.cmake; do not edit.\n"
   "namespace ${NAMESPACE} {\n"
   "extern const char* const ${NAME};\n"
   "const char* const ${NAME} = R\"sweepskin_glsl(${source})sweepskin_glsl\";\n"

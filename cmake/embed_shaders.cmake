@@ -1,7 +1,8 @@
 # sweepskin_embed_shaders(TARGET NAMESPACE namespace SHADERS file name [file name...]): compiles
 # each file of shaders/ into TARGET as the string `namespace::name` (embed_shader.cmake). Each
 # library passes its own namespace, so two libraries' strings never share a name; the library
-# declares them in one of its own headers.
+# declares them in one of its own headers. A file given by its absolute path is embedded from
+# there: GLSL shared with C++ (runtime/internal/sweepskin/internal/sweep_math.h).
 include_guard(GLOBAL)
 
 function(sweepskin_embed_shaders target)
@@ -19,14 +20,19 @@ function(sweepskin_embed_shaders target)
   set(shaders ${ARG_SHADERS})
   while(shaders)
     list(POP_FRONT shaders shader name)
+    set(input "${shader_dir}/${shader}")
+    if(IS_ABSOLUTE "${shader}")
+      set(input "${shader}")
+      get_filename_component(shader "${shader}" NAME)
+    endif()
     string(REPLACE "." "_" stem "${shader}")
     set(output "${CMAKE_CURRENT_BINARY_DIR}/shaders/${stem}.cpp")
     add_custom_command(
       OUTPUT "${output}"
-      COMMAND "${CMAKE_COMMAND}" -DINPUT=${shader_dir}/${shader} -DOUTPUT=${output}
+      COMMAND "${CMAKE_COMMAND}" -DINPUT=${input} -DOUTPUT=${output}
               -DNAMESPACE=${ARG_NAMESPACE} -DNAME=${name} -P "${script}"
-      DEPENDS "${shader_dir}/${shader}" "${script}"
-      COMMENT "Embedding shaders/${shader}"
+      DEPENDS "${input}" "${script}"
+      COMMENT "Embedding ${input}"
       VERBATIM)
     target_sources(${target} PRIVATE "${output}")
   endwhile()

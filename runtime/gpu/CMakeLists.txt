@@ -9,10 +9,12 @@ add_library(sweepskin_gpu STATIC
   src/lattice_evaluator.cpp
   src/program.cpp)
 add_library(sweepskin::gpu ALIAS sweepskin_gpu)
-# Each shader file and the name of its string in sweepskin::gpu::shaders (program.h).
+# Each shader file and the name of its string in sweepskin::gpu::shaders (program.h); sweep.comp
+# is compiled after the sweep's per-vertex formulas, which the CPU runtime shares.
 sweepskin_embed_shaders(sweepskin_gpu NAMESPACE sweepskin::gpu::shaders SHADERS
   skin.comp kSkinKernel
-  sweep.comp kSweepKernel)
+  sweep.comp kSweepKernel
+  ${PROJECT_SOURCE_DIR}/runtime/internal/sweepskin/internal/sweep_math.h kSweepMath)
 target_include_directories(sweepskin_gpu PUBLIC include PRIVATE src)
 target_link_libraries(sweepskin_gpu PUBLIC sweepskin::runtime PRIVATE sweepskin_runtime_internal PkgConfig::EPOXY PkgConfig::EGL
                                                                 OpenSubdiv::osdGPU)

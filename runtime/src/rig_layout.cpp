@@ -118,7 +118,7 @@ glm::vec3 frame_coordinates(const SectionTransform& t, const glm::vec3& p) {
 void bind_to_rest(const SectionTransform* rest, const glm::vec3& p, SweepRig::BoundVertex& v) {
     const SectionTransform t = detail::interpolate_section(rest, v);
     const glm::vec3 c = frame_coordinates(t, p);
-    const float stretch = std::max(t.stretch0 + t.stretch_x * c.x + t.stretch_y * c.y, 1e-4f);
+    const float stretch = detail::stretch_at(t, c);
     const glm::vec2 q = detail::unlifted(t, glm::vec2(c));
     v.q[0] = q.x, v.q[1] = q.y, v.q[2] = c.z / stretch;
 }
@@ -127,7 +127,7 @@ void bind_normal_to_rest(const SectionTransform* rest, const glm::vec3& n,
                          SweepRig::BoundVertex& v) {
     const SectionTransform t = detail::interpolate_section(rest, v);
     const glm::vec3 c = detail::lifted(t, v).q;
-    const float stretch = std::max(t.stretch0 + t.stretch_x * c.x + t.stretch_y * c.y, 1e-4f);
+    const float stretch = detail::stretch_at(t, c);
     const glm::vec3 framed(glm::dot(t.x, n), glm::dot(t.y, n), stretch * glm::dot(t.normal, n));
     const glm::vec3 rest_normal = detail::unlifted_normal(t, glm::vec2(v.q[0], v.q[1]), framed);
     v.normal[0] = rest_normal.x, v.normal[1] = rest_normal.y, v.normal[2] = rest_normal.z;

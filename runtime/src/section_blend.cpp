@@ -1,146 +1,89 @@
 // The sweep's vertex kernels (section_kernels.h) and section table (section_table.h) at SSE's
-// width, or AVX's where the CPU has it, and the kernels' formulas in scalar form, one vertex at a
-// time (the rig's binding, the volume option, inspection, and CPUs without SSE2; their roundings
-// differ from the kernels').
+// width, or AVX's where the CPU has it, and the scalar reference: the formulas of sweep_math.h one
+// vertex at a time (the rig's binding, the volume option, inspection, and CPUs without SSE2),
+// which sweep.comp runs too; their roundings differ from the kernels'.
 #include "section_blend.h"
 
 #include <algorithm>
-#include <cmath>
+#include <cstddef>
 #include <cstring>
-
-#include <glm/geometric.hpp>
 
 #include "section_kernels.h"
 #include "section_table.h"
-#include "vertex_stream.h"
+#include "sweepskin/internal/sweep_math.h"
 
 namespace sweepskin::detail {
 
-SectionTransform interpolate_section(const SectionTransform* table,
-                                     const SweepRig::BoundVertex& v) {
-    const float* a = &table[v.section & ~SweepRig::kLowerBone].x.x;
-    const float* b = a + 4 * kRows;
-    float r[4 * kRows];
-    for (int i = 0; i < 4 * kRows; ++i) r[i] = a[i] + v.weight * (b[i] - a[i]);
-    SectionTransform t;
-    std::memcpy(&t, r, sizeof(t));
-    return t;
-}
-
 namespace {
 
-glm::vec3 unit_or(const glm::vec3& a, float floor, const glm::vec3& otherwise) {
-    const float len = glm::length(a);
-    return len > floor ? a / len : otherwise;
+// The rows of a section as the shared formulas (sweep_math.h) and GLSL read them.
+static_assert(sizeof(sweep_math::Section) == sizeof(SectionTransform) &&
+                  offsetof(SectionTransform, contact) == 16 * sizeof(float) &&
+                  offsetof(SectionTransform, detail) == 24 * sizeof(float),
+              "sweep_math::Section is SectionTransform's layout");
+sweep_math::Section rows_of(const SectionTransform& t) {
+    sweep_math::Section rows;
+    std::memcpy(&rows, &t, sizeof(rows));
+    return rows;
 }
 
-// The lift of plane coordinates q (SectionTransform::lift): the distance rho from the hinge line
-// below kLiftStart becomes kLiftStart^2 / (2 kLiftStart - rho), which keeps the value and slope
-// at kLiftStart and stays positive, eased in by the lift's weight w; q moves along rho's
-// gradient. rho' = rho + w (lifted - rho) rises with rho (its slope 1 + w (lifted' - 1) > 0).
-struct Lift {
-    bool active = false;
-    glm::vec2 gradient{0.0f};
-    float g2 = 1.0f, rho = 0.0f, lifted = 0.0f, slope = 1.0f;  // slope: of rho' in rho
-};
-
-Lift lift_at(const SectionTransform& t, const glm::vec2& q) {
-    Lift l;
-    l.rho = t.lift.x + t.lift.y * q.x + t.lift.z * q.y;
-    if (!(t.lift.w > 0.0f && l.rho < kLiftStart)) return l;
-    l.active = true;
-    l.gradient = {t.lift.y, t.lift.z};
-    l.g2 = std::max(glm::dot(l.gradient, l.gradient), 1e-30f);
-    l.lifted = l.rho + t.lift.w * (kLiftStart * kLiftStart / (2.0f * kLiftStart - l.rho) - l.rho);
-    const float f = kLiftStart / (2.0f * kLiftStart - l.rho);
-    l.slope = 1.0f + t.lift.w * (f * f - 1.0f);
-    return l;
+glm::vec3 rest_q(const SweepRig::BoundVertex& v) {
+    return {v.q[0], v.q[1], v.q[2]};
 }
-
-glm::vec3 place(const SectionTransform& t, const glm::vec3& q, bool lower, bool* pressed) {
-    const float stretch = std::max(t.stretch0 + t.stretch_x * q.x + t.stretch_y * q.y, kMinStretch);
-    const glm::vec3 p = t.origin + q.x * t.x + q.y * t.y + (q.z * stretch) * t.normal;
-    const float side = lower ? -1.0f : 1.0f;
-    const glm::vec3 n = side * glm::vec3(t.contact);
-    const float depth = side * (glm::dot(glm::vec3(t.contact), p) + t.contact.w);
-    const float n2 = glm::dot(n, n);
-    *pressed = depth > 0.0f && n2 > 0.0f;
-    return *pressed ? p - (((1.0f + kSquash) * depth + 1.0f) / n2) * n : p;
+glm::vec2 detail_offset(const SweepRig::BoundVertex& v) {
+    return {v.detail[0], v.detail[1]};
+}
+glm::vec3 rest_normal(const SweepRig::BoundVertex& v) {
+    return {v.normal[0], v.normal[1], v.normal[2]};
+}
+bool on_lower_bone(const SweepRig::BoundVertex& v) {
+    return v.section & SweepRig::kLowerBone;
 }
 
 }  // namespace
 
+SectionTransform interpolate_section(const SectionTransform* table,
+                                     const SweepRig::BoundVertex& v) {
+    const SectionTransform* a = &table[v.section & ~SweepRig::kLowerBone];
+    const sweep_math::Section rows =
+        sweep_math::interpolated(rows_of(a[0]), rows_of(a[1]), v.weight);
+    SectionTransform t;
+    std::memcpy(&t, &rows, sizeof(t));
+    return t;
+}
+
 Lifted lifted(const SectionTransform& t, const SweepRig::BoundVertex& v) {
-    // The detail kept at its size under the controls first (SectionTransform::detail).
-    Lifted out{{v.q[0] + t.detail.x * v.detail[0], v.q[1] + t.detail.y * v.detail[1], v.q[2]},
-               {v.normal[0], v.normal[1], v.normal[2]}};
-    const Lift l = lift_at(t, out.q);
-    if (!l.active) return out;
-    const glm::vec2 move = ((l.lifted - l.rho) / l.g2) * l.gradient;
-    out.q.x += move.x, out.q.y += move.y;
-    // The normal through the inverse transpose of I + (slope - 1) g g^T / |g|^2.
-    const glm::vec2 turn = ((1.0f / l.slope - 1.0f) *
-                            (l.gradient.x * out.normal.x + l.gradient.y * out.normal.y) / l.g2) *
-                           l.gradient;
-    out.normal.x += turn.x, out.normal.y += turn.y;
-    return out;
+    return sweep_math::lifted(t.lift, t.detail, rest_q(v), detail_offset(v), rest_normal(v));
 }
 
 glm::vec2 unlifted(const SectionTransform& t, const glm::vec2& c) {
-    Lift l = lift_at(t, c);
-    if (!l.active) return c;
-    // rho' is convex in rho and at least rho: Newton's steps from rho' itself descend onto
-    // the root. Below what a full lift can reach (rho' <= 0) the nearest reachable is taken.
-    const float target = t.lift.w < 1.0f ? l.rho : std::max(l.rho, 1e-3f * kLiftStart);
-    float rho = target;
-    for (int i = 0; i < 32; ++i) {
-        const glm::vec2 q = c + ((rho - l.rho) / l.g2) * l.gradient;
-        const Lift at = lift_at(t, q);
-        const float step = (at.lifted - target) / at.slope;
-        rho -= step;
-        if (!(std::abs(step) > 1e-7f * kLiftStart)) break;
-    }
-    return c + ((rho - l.rho) / l.g2) * l.gradient;
+    return sweep_math::unlifted(t.lift, c);
 }
 
 glm::vec3 unlifted_normal(const SectionTransform& t, const glm::vec2& q, const glm::vec3& n) {
-    const Lift l = lift_at(t, q);
-    if (!l.active) return n;
-    const glm::vec2 turn =
-        ((l.slope - 1.0f) * (l.gradient.x * n.x + l.gradient.y * n.y) / l.g2) * l.gradient;
-    return {n.x + turn.x, n.y + turn.y, n.z};
+    return sweep_math::unlifted_normal(t.lift, q, n);
+}
+
+float stretch_at(const SectionTransform& t, const glm::vec3& q) {
+    return sweep_math::stretch_at(rows_of(t), q);
 }
 
 glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v, bool* pressed) {
-    bool unused;
-    return place(t, lifted(t, v).q, v.section & SweepRig::kLowerBone, pressed ? pressed : &unused);
+    const sweep_math::Placed at = sweep_math::placed(rows_of(t), lifted(t, v).q, on_lower_bone(v));
+    if (pressed) *pressed = at.pressed;
+    return at.p;
 }
 
 void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
                    glm::vec3* n) {
-    const Lifted l = lifted(t, v);
-    const float stretch =
-        std::max(t.stretch0 + t.stretch_x * l.q.x + t.stretch_y * l.q.y, kMinStretch);
-    const glm::vec3 across = stretch * t.normal;
-    const bool lower = v.section & SweepRig::kLowerBone;
-    bool pressed;
-    *p = place(t, l.q, lower, &pressed);
-    *n = unit_or(cofactor_normal(glm::mat3(t.x, t.y, across), l.normal), 0.0f, l.normal);
-    if (pressed) *n = unit_or((lower ? -1.0f : 1.0f) * glm::vec3(t.contact), 0.0f, *n);
+    const sweep_math::Swept posed = sweep_math::swept(rows_of(t), rest_q(v), detail_offset(v),
+                                                      rest_normal(v), on_lower_bone(v));
+    *p = posed.p, *n = posed.n;
 }
 
 glm::vec3 seam_point(const SectionTransform& t, float center_x, float center_y, float seam,
                      const glm::vec3& skinned, const glm::vec3& swept) {
-    const glm::vec3 center = t.origin + center_x * t.x + center_y * t.y;
-    const glm::vec3 axis = unit_or(t.normal, 0.0f, glm::vec3(0.0f));
-    const glm::vec3 from = skinned - center, to = swept - center;
-    const float a0 = glm::dot(from, axis), a1 = glm::dot(to, axis);
-    const glm::vec3 e0 = from - a0 * axis, e1 = to - a1 * axis;
-    const float r0 = glm::length(e0), r1 = glm::length(e1);
-    const glm::vec3 around =
-        unit_or(glm::mix(e0 / std::max(r0, 1e-20f), e1 / std::max(r1, 1e-20f), seam), 1e-6f,
-                glm::vec3(0.0f));
-    return center + glm::mix(a0, a1, seam) * axis + glm::mix(r0, r1, seam) * around;
+    return sweep_math::seam_point(rows_of(t), {center_x, center_y}, seam, skinned, swept);
 }
 
 #if defined(__SSE2__)
@@ -284,7 +227,7 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
             std::memcpy(po, &p.x, kFloat3);
             if (out_normals.data) {
                 float* no = at(out_normals, local);
-                n = unit_or(glm::mix(glm::vec3(no[0], no[1], no[2]), n, seam), 1e-20f, n);
+                n = sweep_math::seam_normal(glm::vec3(no[0], no[1], no[2]), n, seam);
                 std::memcpy(no, &n.x, kFloat3);
             }
         }

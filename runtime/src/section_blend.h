@@ -7,37 +7,42 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "sweepskin/internal/sweep_math.h"
 #include "sweepskin/internal/sweep_rig.h"
 #include "sweepskin/skinning.h"
 
 namespace sweepskin::detail {
 
+// The scalar reference: sweep_math.h's formulas (which shaders/sweep.comp runs too) on the
+// runtime's data, one vertex at a time.
+
 // The section at v's rest plane: table[v.section] and the next entry blended by v.weight.
 SectionTransform interpolate_section(const SectionTransform* table, const SweepRig::BoundVertex& v);
 
-// v's plane coordinates and rest normal as t's lift moves them off the hinge line
-// (SectionTransform::lift; unchanged where t does not lift), and the inverses the binding uses:
-// the coordinates the lift takes to c, and the rest normal at coordinates q that it takes to n.
-struct Lifted {
-    glm::vec3 q, normal;
-};
+// v's plane coordinates and rest normal as t's detail scaling and lift move them off the hinge
+// line (SectionTransform::detail, lift; unchanged where t does neither), and the inverses of the
+// lift that the binding uses: the coordinates the lift takes to c, and the rest normal at
+// coordinates q that it takes to n.
+using Lifted = sweep_math::Lifted;
 Lifted lifted(const SectionTransform& t, const SweepRig::BoundVertex& v);
 glm::vec2 unlifted(const SectionTransform& t, const glm::vec2& c);
 glm::vec3 unlifted_normal(const SectionTransform& t, const glm::vec2& q, const glm::vec3& n);
+// The stretch across the planes at plane coordinates q (sweep_math::stretch_at).
+float stretch_at(const SectionTransform& t, const glm::vec3& q);
 
 // The posed position of v on its interpolated section t (the normal's cofactor is skipped), and
 // whether the contact plane moved it (`pressed`, optional).
 glm::vec3 point_on(const SectionTransform& t, const SweepRig::BoundVertex& v,
                    bool* pressed = nullptr);
 
-// Both: the posed position of v on t and its normal, unit (blend_sections' formulas for one
-// vertex, in scalar arithmetic).
+// Both: the posed position of v on t and its normal, unit (what blend_sections computes for one
+// vertex, rounded as the scalar formulas round).
 void blend_section(const SectionTransform& t, const SweepRig::BoundVertex& v, glm::vec3* p,
                    glm::vec3* n);
 
 // A seam vertex's point between its skinned point and its point `swept` on section t, by its
 // seam weight, about the ellipse's center (center_x, center_y in t's plane): along the axis and
-// the radius linearly, around by the shorter turn (blend_seams' formula for one vertex).
+// the radius linearly, around by the shorter turn (what blend_seams computes for one vertex).
 glm::vec3 seam_point(const SectionTransform& t, float center_x, float center_y, float seam,
                      const glm::vec3& skinned, const glm::vec3& swept);
 

@@ -12,25 +12,22 @@
 #include <cstdint>
 
 #include "simd.h"
+#include "sweepskin/internal/sweep_math.h"
 #include "sweepskin/internal/sweep_rig.h"
 
 namespace sweepskin::detail {
 
-constexpr float kMinStretch = 1e-4f;  // a point behind the hinge line has no stretch to speak of
-constexpr int kRows = 7;              // of four floats in a SectionTransform
-// Flesh pressed a depth d past the contact plane ends up the gap + kSquash d behind it: what
-// crossed the plane is mirrored back and squashed, so its layers keep their order (moved onto
-// the plane itself they would overlap). shaders/sweep.comp has the same constant.
-constexpr float kSquash = 0.3f;
-// A fan's planes all meet on its hinge line, and where the surface reaches the line they all cross
-// it there (the line is inside the flesh once an acute bend's fan no longer fits on the bones):
-// the flesh nearer the line than kLiftStart (of the skeleton's distance) is lifted off it, in
-// order, all of it inside the fan and eased in over kLiftRamp of the fan at each end and over
-// kLiftBends of bend: a fan that appears as a limb leaves straight must start without it, or the
-// flesh would jump, and up to 120 degrees the surfaces measured do not cross without it.
-// shaders/sweep.comp has the same kLiftStart.
-constexpr float kLiftStart = 1.0f, kLiftRamp = 0.1f;
-constexpr float kLiftBends[2] = {1.5707964f, 2.443461f};  // 90 and 140 degrees
+// The formulas' constants, shared with the scalar reference and sweep.comp (sweep_math.h).
+using sweep_math::kLiftBends;
+using sweep_math::kLiftGradientFloor;
+using sweep_math::kLiftRamp;
+using sweep_math::kLiftStart;
+using sweep_math::kMinStretch;
+using sweep_math::kSeamNormalFloor;
+using sweep_math::kSeamRadiusFloor;
+using sweep_math::kSeamTurnFloor;
+using sweep_math::kSquash;
+constexpr int kRows = 7;  // of four floats in a SectionTransform
 static_assert(sizeof(SectionTransform) == 4 * kRows * sizeof(float),
               "the kernels read sections as rows of four floats");
 
@@ -224,7 +221,9 @@ Bound<W> load_bound(const SweepRig::BoundBlock& first, size_t stride) {
 }
 
 // q and the rest normal with the flesh near the hinge line lifted off it, where the lanes' lift
-// rows (rho0, rho_x, rho_y, weight) say (section_blend.cpp's `lifted`, whose formulas these are).
+// rows (rho0, rho_x, rho_y, weight) say: sweep_math.h's `lifted` rearranged for the lanes (the
+// move as w (lifted - rho), the slope from lifted itself), which rounds differently
+// (section_kernels_test compares the two).
 template <class W>
 void lift(const typename W::V (&row)[4], Vec3<W>* q, Vec3<W>* normal) {
     using V = typename W::V;
@@ -235,7 +234,8 @@ void lift(const typename W::V (&row)[4], Vec3<W>* q, Vec3<W>* normal) {
     const V lifted = W::div(W::set1(kLiftStart * kLiftStart), W::sub(W::add(start, start), rho));
     const V slope = W::mul(W::mul(lifted, lifted), W::set1(1.0f / (kLiftStart * kLiftStart)));
     const V inverse_g2 = W::div(
-        W::set1(1.0f), W::max(madd<W>(row[1], row[1], W::mul(row[2], row[2])), W::set1(1e-30f)));
+        W::set1(1.0f),
+        W::max(madd<W>(row[1], row[1], W::mul(row[2], row[2])), W::set1(kLiftGradientFloor)));
     const V move = W::mul(W::mul(row[3], W::sub(lifted, rho)), inverse_g2);
     const V along =
         W::sub(W::div(W::set1(1.0f), madd<W>(row[3], W::sub(slope, W::set1(1.0f)), W::set1(1.0f))),
@@ -310,6 +310,9 @@ Lanes<W> blend(const SectionTransform* table, const Bound<W>& v) {
         // Mirrored back across the plane and squashed (kSquash), then the gap (the plane's
         // unit) further back. Selected rather than pushed by zero elsewhere, which could turn a
         // -0 into +0 and make a lane's bits depend on its neighbours.
+        // n2 is floored only for the lanes not pressed, which may have no plane and whose push
+        // is not selected: a pressed lane's plane, in units of the gap, is far above the floor,
+        // so the scalar formula has none.
         const V push = W::div(madd<W>(W::set1(1.0f + kSquash), depth, W::set1(1.0f)),
                               W::max(n2, W::set1(1e-30f)));
         l.p = select<W>(pressed, minus(l.p, scaled(contact, push)), l.p);
@@ -386,17 +389,17 @@ SWEEPSKIN_FLATTEN void blend_seam_blocks(const SectionTransform* table,
         const V a0 = dot(from, axis), a1 = dot(to, axis);
         const Vec3<W> e0 = minus(from, scaled(axis, a0)), e1 = minus(to, scaled(axis, a1));
         const V r0 = W::sqrt(dot(e0, e0)), r1 = W::sqrt(dot(e1, e1));
-        const V tiny = W::set1(1e-20f), one = W::set1(1.0f);
+        const V tiny = W::set1(kSeamRadiusFloor), one = W::set1(1.0f);
         const Vec3<W> around = unit_or(lerp(scaled(e0, W::div(one, W::max(r0, tiny))),
                                             scaled(e1, W::div(one, W::max(r1, tiny))), w),
-                                       1e-6f, zero);
+                                       kSeamTurnFloor, zero);
         const Vec3<W> p = plus(
             center, plus(scaled(axis, lerp<W>(a0, a1, w)), scaled(around, lerp<W>(r0, r1, w))));
         Io<W>::scatter(p, local, packed, out_positions, first, end);
         if (out_normals.data)
-            Io<W>::scatter(
-                unit_or(lerp(Io<W>::gather(inside_local, out_normals), l.n, w), 1e-20f, l.n), local,
-                packed, out_normals, first, end);
+            Io<W>::scatter(unit_or(lerp(Io<W>::gather(inside_local, out_normals), l.n, w),
+                                   kSeamNormalFloor, l.n),
+                           local, packed, out_normals, first, end);
     }
 }
 

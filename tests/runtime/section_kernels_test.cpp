@@ -1,6 +1,7 @@
 // The sweep's vertex kernels at their widths: eight lanes (AVX) and four (SSE2) give the same bits,
-// and the scalar formulas (the fallback without SSE2) agree with them, on a synthetic character
-// bent far enough that the contact plane presses its elbows, twisted, scaled and volume-keeping.
+// and the scalar formulas (sweep_math.h: the fallback without SSE2, and sweep.comp's) agree with
+// them, on a synthetic character bent far enough that the contact plane presses its elbows,
+// twisted, scaled and volume-keeping, and on random sections.
 #include "section_kernels.h"
 #include "section_blend.h"
 
@@ -9,12 +10,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
+#include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/character.h"
+#include "sweepskin/internal/sweep_math.h"
 #include "sweepskin/sweep_deformer.h"
 #include "synthetic_character.h"
 
@@ -174,48 +179,265 @@ TEST(SectionKernels, TableGetsTheSameBitsAtEveryWidth) {
     EXPECT_EQ(std::memcmp(wide.data(), narrow.data(), wide.size() * sizeof(wide[0])), 0);
 }
 
+// What the kernels write for one binding's vertices (by their index in the primitive), the seams
+// blended from `skinned`'s positions and normals, at `lanes`.
+Output kernels_on(const SectionTransform* table, const SweepRig::Binding& b, const Output& skinned,
+                  int lanes) {
+    Output o = skinned;
+    const uint32_t n = uint32_t(o.positions.size());
+    detail::set_kernel_lanes(lanes);
+    detail::blend_sections(table, b.swept.data(), b.swept.size(), 0, n, {&o.positions[0].x},
+                           {&o.normals[0].x});
+    detail::blend_seams(table, b.seams.data(), b.seams.size(), 0, n, {&o.positions[0].x},
+                        {&o.normals[0].x});
+    detail::set_kernel_lanes(8);
+    return o;
+}
+
+// The lanes that the kernels run here: 4, and 8 where the CPU has AVX.
+std::vector<int> kernel_widths() {
+    detail::set_kernel_lanes(8);
+    return detail::kernel_lanes() == 8 ? std::vector<int>{4, 8} : std::vector<int>{4};
+}
+
+// Which parts of the formulas move a vertex on its interpolated section t.
+struct Features {
+    bool detail = false, lifted = false, pressed = false, floored = false;
+};
+Features features(const SectionTransform& t, const SweepRig::BoundVertex& v) {
+    Features f;
+    f.detail =
+        (t.detail.x != 0.0f && v.detail[0] != 0.0f) || (t.detail.y != 0.0f && v.detail[1] != 0.0f);
+    const glm::vec2 kept(v.q[0] + t.detail.x * v.detail[0], v.q[1] + t.detail.y * v.detail[1]);
+    f.lifted = sweep_math::lift_at(t.lift, kept).lifting;
+    const glm::vec3 q = detail::lifted(t, v).q;
+    f.floored = t.stretch0 + t.stretch_x * q.x + t.stretch_y * q.y < sweep_math::kMinStretch;
+    detail::point_on(t, v, &f.pressed);
+    return f;
+}
+
+// Where the contact plane presses flesh, what crossed it moves back a gap behind it (its unit:
+// 1 / |contact|), so a vertex within rounding of the plane may be pressed by one and not by the
+// other, and the two then differ by about the gap.
+bool on_contact_plane(const SectionTransform& t, const SweepRig::BoundVertex& v) {
+    SectionTransform unpressed = t;
+    unpressed.contact = glm::vec4(0.0f);
+    const glm::vec3 at = detail::point_on(unpressed, v);
+    return glm::length(glm::vec3(t.contact)) > 0.0f &&
+           std::abs(glm::dot(glm::vec3(t.contact), at) + t.contact.w) < 1e-3f;
+}
+
+// Vertices compared, those the contact plane flipped, those apart (and the first of them), and
+// how many of the compared each part of the formulas moved.
+struct Agreement {
+    size_t compared = 0, flipped = 0, apart = 0, seams = 0;
+    std::string first_apart;
+    size_t detail = 0, lifted = 0, pressed_upper = 0, pressed_lower = 0, floored = 0;
+
+    void count(const Features& f, bool lower_bone) {
+        ++compared;
+        detail += f.detail, lifted += f.lifted, floored += f.floored;
+        (lower_bone ? pressed_lower : pressed_upper) += f.pressed;
+    }
+};
+
+// The scalar reference (section_blend.h: sweep_math.h's formulas, which sweep.comp runs) against
+// the kernels' output `kernel` for one binding's swept and seam vertices, `skinned` holding what
+// the seams blend from: positions within `position_tolerance`, unit normals within
+// `normal_tolerance`, but for vertices on the contact plane (on_contact_plane).
+void compare_scalar(const SectionTransform* table, const SweepRig::Binding& b,
+                    const Output& skinned, const Output& kernel, float position_tolerance,
+                    float normal_tolerance, Agreement* agreement) {
+    const auto check = [&](const SectionTransform& t, const SweepRig::BoundVertex& v,
+                           uint32_t local, const glm::vec3& p, const glm::vec3& n) {
+        const float apart = glm::distance(p, kernel.positions[local]);
+        if (apart >= position_tolerance && on_contact_plane(t, v)) {
+            EXPECT_LT(apart, 1.5f / glm::length(glm::vec3(t.contact))) << local;
+            ++agreement->flipped;
+            return;
+        }
+        const float turned = glm::distance(n, kernel.normals[local]);
+        if (!(apart < position_tolerance && turned < normal_tolerance) && agreement->apart++ == 0)
+            agreement->first_apart = "vertex " + std::to_string(local) + ": positions " +
+                                     std::to_string(apart) + " apart, normals " +
+                                     std::to_string(turned);
+        agreement->count(features(t, v), v.section & SweepRig::kLowerBone);
+    };
+    for (uint32_t i = 0; i < b.swept_count; ++i) {
+        uint32_t local;
+        const SweepRig::BoundVertex v = swept_vertex(b, i, &local);
+        const SectionTransform t = detail::interpolate_section(table, v);
+        glm::vec3 p, n;
+        detail::blend_section(t, v, &p, &n);
+        check(t, v, local, p, n);
+    }
+    for (uint32_t i = 0; i < b.seam_count; ++i) {
+        const SweepRig::SeamVertex s = seam_vertex(b, i);
+        const SectionTransform t = detail::interpolate_section(table, s.bound);
+        glm::vec3 p, n;
+        detail::blend_section(t, s.bound, &p, &n);
+        p = detail::seam_point(t, s.center_x, s.center_y, s.seam, skinned.positions[s.local], p);
+        n = sweep_math::seam_normal(skinned.normals[s.local], n, s.seam);
+        check(t, s.bound, s.local, p, n);
+        agreement->seams += s.seam < 1.0f;
+    }
+}
+
+// The scalar reference and the kernels at both widths agree on the posed character, whose bent
+// elbows press flesh against their contact planes from both bones and lift it off their hinge
+// lines, whose scaled arm keeps its detail at its size, and whose seam bands blend into the
+// skinning: a change to one of the two (a constant written into the kernels, a formula edited
+// in sweep_math.h only) moves the vertices that it reaches by far more than their roundings do.
 TEST(SectionKernels, ScalarFormulasAgreeWithTheKernels) {
     const Posed p = posed_character();
-    const Output kernels = deform(p, 1);
-    std::vector<size_t> offsets;  // per binding (instance, primitive): its first output vertex
-    size_t total = 0;
-    for (const MeshInstance& inst : p.asset.scene.instances)
-        for (const Primitive& prim : p.asset.scene.meshes[inst.mesh].primitives)
-            offsets.push_back(total), total += prim.positions.size();
-    // Where the contact plane presses flesh, what crossed it moves back a gap behind it (its unit:
-    // 1 / |contact|), so a vertex within rounding of the plane may be pressed by one and not by
-    // the other, and the two then differ by about the gap.
-    const auto on_contact_plane = [](const SectionTransform& t, const SweepRig::BoundVertex& v) {
-        const glm::vec3 q = detail::lifted(t, v).q;
-        const float stretch =
-            std::max(t.stretch0 + t.stretch_x * q.x + t.stretch_y * q.y, detail::kMinStretch);
-        const glm::vec3 at = t.origin + q.x * t.x + q.y * t.y + (q.z * stretch) * t.normal;
-        return glm::length(glm::vec3(t.contact)) > 0.0f &&
-               std::abs(glm::dot(glm::vec3(t.contact), at) + t.contact.w) < 1e-3f;
-    };
-    size_t compared = 0, flipped = 0;
-    for (size_t b = 0; b < p.rig->primitives.size(); ++b) {
-        const SweepRig::Binding& binding = p.rig->primitives[b];
-        for (uint32_t i = 0; i < binding.swept_count; ++i) {
-            uint32_t local;
-            const SweepRig::BoundVertex v = swept_vertex(binding, i, &local);
-            glm::vec3 position, normal;
-            const SectionTransform t = detail::interpolate_section(p.state.sections.data(), v);
-            detail::blend_section(t, v, &position, &normal);
-            const size_t out = offsets[b] + local;
-            const float apart = glm::distance(position, kernels.positions[out]);
-            if (apart >= 1e-6f * p.asset.height && on_contact_plane(t, v)) {
-                EXPECT_LT(apart, 1.5f / glm::length(glm::vec3(t.contact))) << i;
-                ++flipped;
-                continue;
+    const Output everything = deform(p, 1);
+    const SectionTransform* table = p.state.sections.data();
+    for (int lanes : kernel_widths()) {
+        Agreement agreement;
+        const Scene& scene = p.asset.scene;
+        size_t first = 0;  // the primitive's first vertex in `everything`
+        for (size_t instance = 0; instance < scene.instances.size(); ++instance) {
+            const std::vector<Primitive>& primitives =
+                scene.meshes[scene.instances[instance].mesh].primitives;
+            for (size_t k = 0; k < primitives.size(); ++k) {
+                // What the skinning left, to blend the seams from: the sweep's own output will do.
+                const auto begin = ptrdiff_t(first);
+                first += primitives[k].positions.size();
+                Output skinned;
+                skinned.positions.assign(everything.positions.begin() + begin,
+                                         everything.positions.begin() + ptrdiff_t(first));
+                skinned.normals.assign(everything.normals.begin() + begin,
+                                       everything.normals.begin() + ptrdiff_t(first));
+                const SweepRig::Binding& binding =
+                    p.rig->primitives[p.rig->first_primitive[instance] + k];
+                if (binding.swept.empty() && binding.seams.empty()) continue;
+                compare_scalar(table, binding, skinned, kernels_on(table, binding, skinned, lanes),
+                               1e-6f * p.asset.height, 1e-5f, &agreement);
             }
-            ASSERT_LT(apart, 1e-6f * p.asset.height) << i;
-            ASSERT_LT(glm::distance(normal, kernels.normals[out]), 1e-5f) << i;
-            ++compared;
         }
+        EXPECT_EQ(agreement.apart, 0u) << lanes << " lanes, " << agreement.first_apart;
+        EXPECT_GT(agreement.compared, 1000u) << lanes;
+        EXPECT_LE(agreement.flipped, 2u) << lanes;
+        EXPECT_GT(agreement.seams, 100u) << lanes;
+        EXPECT_GT(agreement.detail, 100u) << lanes;
+        EXPECT_GT(agreement.lifted, 10u) << lanes;
+        EXPECT_GT(agreement.pressed_upper, 10u) << lanes;
+        EXPECT_GT(agreement.pressed_lower, 10u) << lanes;
     }
-    EXPECT_GT(compared, 1000u);
-    EXPECT_LE(flipped, 2u);
+}
+
+// Two limbs of kEntries sections each in general position, the first with every part of the
+// formulas at work (a contact plane through its flesh, lifts, detail kept under the controls,
+// stretch gradients that fall to the floor), the second plain; and blocks of vertices on both,
+// on either bone, between random entries (mixed in a block, or one pair of entries for all its
+// lanes), half of them in seam bands with random weights and centers over skinned points and
+// normals near the sweep's. Where the posed character presses or lifts a few hundred vertices,
+// here most go through those branches, at magnitudes where a small change shows (a stretch floor
+// twice as high, a cofactor 0.1 % off).
+struct RandomSweep {
+    static constexpr uint32_t kEntries = 16;
+    std::vector<SectionTransform> table;
+    SweepRig::Binding binding;
+    Output skinned;
+};
+
+RandomSweep random_sweep(uint32_t blocks) {
+    std::mt19937 random(20240611u);
+    const auto uniform = [&](float lo, float hi) {
+        return std::uniform_real_distribution<float>(lo, hi)(random);
+    };
+    const auto direction = [&](const glm::vec3& near, float spread) {
+        return near + glm::vec3(uniform(-spread, spread), uniform(-spread, spread),
+                                uniform(-spread, spread));
+    };
+    RandomSweep r;
+    r.table.resize(2 * RandomSweep::kEntries);
+    // The first limb's contact plane, in units of a gap of 0.05, through the middle of its flesh
+    // (every section of a limb holds the same plane).
+    const glm::vec3 plane_normal = glm::normalize(direction(glm::vec3(0.3f, 0.2f, 1.0f), 0.2f));
+    const glm::vec4 contact = glm::vec4(plane_normal, -0.4f) / 0.05f;
+    for (uint32_t e = 0; e < r.table.size(); ++e) {
+        SectionTransform& t = r.table[e];
+        const bool plain = e >= RandomSweep::kEntries;
+        t.x = uniform(0.7f, 1.3f) * direction(glm::vec3(1, 0, 0), 0.2f);
+        t.y = uniform(0.7f, 1.3f) * direction(glm::vec3(0, 1, 0), 0.2f);
+        t.normal = direction(glm::vec3(0, 0, 1), 0.2f);
+        t.origin = direction(glm::vec3(0.0f), 0.3f) + glm::vec3(0, 0, 0.1f * float(e));
+        t.stretch0 = uniform(0.6f, 1.4f);
+        t.stretch_x = uniform(-0.9f, 0.9f), t.stretch_y = uniform(-0.9f, 0.9f);
+        t.contact = plain ? glm::vec4(0.0f) : contact;
+        // rho = 1 at q = 0, the hinge line a unit or two off, lifting with weights up to 0.9.
+        const float turn = uniform(0.0f, 6.2831855f), reach = uniform(0.5f, 1.0f);
+        t.lift = plain ? glm::vec4(0.0f)
+                       : glm::vec4(1.0f, reach * std::cos(turn), reach * std::sin(turn),
+                                   uniform(0.2f, 0.9f));
+        t.detail = plain ? glm::vec4(0.0f)
+                         : glm::vec4(uniform(-0.4f, 0.4f), uniform(-0.4f, 0.4f), 0.0f, 0.0f);
+        t.extras = plain ? 0.0f : 1.0f;
+    }
+    r.skinned.positions.resize(4 * blocks), r.skinned.normals.resize(4 * blocks);
+    for (uint32_t b = 0; b < blocks; ++b) {
+        SweepRig::BoundBlock block{};
+        const uint32_t limb = b % 3 == 2 ? RandomSweep::kEntries : 0;  // a third plain
+        const bool one_pair = b % 4 == 0;
+        const uint32_t pair = limb + uint32_t(uniform(0.0f, float(RandomSweep::kEntries - 1)));
+        for (uint32_t lane = 0; lane < 4; ++lane) {
+            const uint32_t local = 4 * b + lane;
+            const glm::vec3 q(uniform(-1.5f, 1.5f), uniform(-1.5f, 1.5f), uniform(-0.2f, 1.2f));
+            const glm::vec3 normal = glm::normalize(direction(glm::vec3(0.0f), 1.0f));
+            for (int c = 0; c < 3; ++c) block.q[c][lane] = q[c], block.normal[c][lane] = normal[c];
+            block.weight[lane] = uniform(0.0f, 1.0f);
+            const uint32_t entry =
+                one_pair ? pair : limb + uint32_t(uniform(0.0f, float(RandomSweep::kEntries - 1)));
+            block.section[lane] = std::min(entry, limb + RandomSweep::kEntries - 2) |
+                                  (uniform(0.0f, 1.0f) < 0.5f ? SweepRig::kLowerBone : 0u);
+            block.local[lane] = local;
+            block.detail[0][lane] = uniform(-0.3f, 0.3f),
+            block.detail[1][lane] = uniform(-0.3f, 0.3f);
+        }
+        if (b % 2 == 0) {
+            r.binding.swept.push_back(block);
+            continue;
+        }
+        SweepRig::SeamBlock seam;
+        seam.bound = block;
+        for (uint32_t lane = 0; lane < 4; ++lane) {
+            seam.seam[lane] = uniform(0.0f, 1.0f), seam.center_x[lane] = uniform(-0.5f, 0.5f),
+            seam.center_y[lane] = uniform(-0.5f, 0.5f);
+            // Skinned near the sweep, as in a seam band.
+            const SweepRig::BoundVertex v = block.vertex(lane);
+            glm::vec3 p, n;
+            detail::blend_section(detail::interpolate_section(r.table.data(), v), v, &p, &n);
+            r.skinned.positions[block.local[lane]] = direction(p, 0.2f);
+            r.skinned.normals[block.local[lane]] = glm::normalize(direction(n, 0.5f));
+        }
+        r.binding.seams.push_back(seam);
+    }
+    r.binding.swept_count = uint32_t(4 * r.binding.swept.size());
+    r.binding.seam_count = uint32_t(4 * r.binding.seams.size());
+    return r;
+}
+
+// The same on random sections: at both widths, every vertex of every kind within 3e-6 (of the
+// unit of the sections) of the scalar reference and its normal within 2e-6, where the roundings
+// part them by 7e-7 and 3e-7 at most.
+TEST(SectionKernels, ScalarFormulasAgreeWithTheKernelsOnRandomSections) {
+    const RandomSweep r = random_sweep(600);
+    for (int lanes : kernel_widths()) {
+        Agreement agreement;
+        compare_scalar(r.table.data(), r.binding, r.skinned,
+                       kernels_on(r.table.data(), r.binding, r.skinned, lanes), 3e-6f, 2e-6f,
+                       &agreement);
+        EXPECT_EQ(agreement.apart, 0u) << lanes << " lanes, " << agreement.first_apart;
+        EXPECT_EQ(agreement.compared + agreement.flipped, 2400u);
+        EXPECT_LE(agreement.flipped, 2u);
+        EXPECT_GT(agreement.seams, 1000u);
+        EXPECT_GT(agreement.detail, 1000u);
+        EXPECT_GT(agreement.lifted, 300u);
+        EXPECT_GT(agreement.pressed_upper, 100u);
+        EXPECT_GT(agreement.pressed_lower, 50u);
+        EXPECT_GT(agreement.floored, 20u);
+    }
 }
 
 // Flesh pushed past the contact plane comes back behind it in the order it crossed: deeper is

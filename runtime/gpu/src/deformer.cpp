@@ -219,7 +219,11 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
 
 bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
                                    std::string* error) {
-    sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel, "", error);
+    // The #line directives keep the driver's messages on each file's own lines (source 1:
+    // sweep_math.h).
+    const std::string sweep_math =
+        std::string("#define SWEEPSKIN_GLSL 1\n#line 1 1\n") + shaders::kSweepMath + "#line 2 0\n";
+    sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel, sweep_math, error);
     if (!sweep_program_) return false;
     limb_count_ = asset.limbs.size();
     section_count_ = section_tables(asset.scene) * limb_count_ * kSectionsPerLimb;

@@ -12,10 +12,14 @@ namespace sweepskin::gpu {
 namespace shaders {
 extern const char* const kSkinKernel;
 extern const char* const kSweepKernel;
+// runtime/internal/sweepskin/internal/sweep_math.h, compiled as GLSL (SWEEPSKIN_GLSL defined)
+// in front of kSweepKernel, which calls its formulas.
+extern const char* const kSweepMath;
 }  // namespace shaders
 
-// Compiles and links one compute shader. `defines` ("#define NAME VALUE\n" lines) go after the
-// source's #version line, which GLSL requires first. Returns 0 with the driver's log in `error`.
+// Compiles and links one compute shader. `defines` ("#define NAME VALUE\n" lines, and shared
+// code such as kSweepMath) go after the source's #version line, which GLSL requires first.
+// Returns 0 with the driver's log in `error`.
 GLuint compile_compute(const char* name, const char* source, const std::string& defines,
                        std::string* error);
 
