@@ -183,14 +183,6 @@ void fill_table(const TableLimb& t, const SweepRig::RestSection* rest, SectionTr
     fill_table_lanes<Scalar>(t, rest, out);
 }
 
-namespace {
-
-float* at(VertexOutput out, uint32_t i) {
-    return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
-}
-
-}  // namespace
-
 void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* blocks, size_t count,
                     uint32_t first, uint32_t end, VertexOutput out_positions,
                     VertexOutput out_normals) {
@@ -201,8 +193,8 @@ void blend_sections(const SectionTransform* table, const SweepRig::BoundBlock* b
             const SweepRig::BoundVertex v = blocks[b].vertex(uint32_t(lane));
             glm::vec3 p, n;
             blend_section(interpolate_section(table, v), v, &p, &n);
-            std::memcpy(at(out_positions, local), &p.x, kFloat3);
-            if (out_normals.data) std::memcpy(at(out_normals, local), &n.x, kFloat3);
+            std::memcpy(vertex_at(out_positions, local), &p.x, kFloat3);
+            if (out_normals.data) std::memcpy(vertex_at(out_normals, local), &n.x, kFloat3);
         }
 }
 
@@ -221,12 +213,12 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
             const SectionTransform t = interpolate_section(table, v);
             glm::vec3 p, n;
             blend_section(t, v, &p, &n);
-            float* po = at(out_positions, local);
+            float* po = vertex_at(out_positions, local);
             p = seam_point(t, block.center_x[lane], block.center_y[lane], seam,
                            glm::vec3(po[0], po[1], po[2]), p);
             std::memcpy(po, &p.x, kFloat3);
             if (out_normals.data) {
-                float* no = at(out_normals, local);
+                float* no = vertex_at(out_normals, local);
                 n = sweep_math::seam_normal(glm::vec3(no[0], no[1], no[2]), n, seam);
                 std::memcpy(no, &n.x, kFloat3);
             }

@@ -14,6 +14,7 @@
 #include "simd.h"
 #include "sweepskin/internal/sweep_math.h"
 #include "sweepskin/internal/sweep_rig.h"
+#include "vertex_stream.h"
 
 namespace sweepskin::detail {
 
@@ -56,10 +57,6 @@ Vec3<W> unit_or(const Vec3<W>& a, float floor, const Vec3<W>& otherwise) {
     const auto ok = W::greater(len, W::set1(floor));
     const Vec3<W> u = scaled(a, W::div(W::set1(1.0f), W::max(len, W::set1(floor))));
     return select<W>(ok, u, otherwise);
-}
-
-inline char* at(VertexOutput out, uint32_t i) {
-    return reinterpret_cast<char*>(out.data) + i * out.stride;
 }
 
 // SSE's memory side, which wider registers use a half at a time.
@@ -132,19 +129,19 @@ inline bool packed_in(const uint32_t local[4], uint32_t first, uint32_t end) {
 inline void scatter4(const Soa3& s, const uint32_t local[4], bool packed, VertexOutput out,
                      uint32_t first, uint32_t end) {
     if (packed) {
-        store4(at(out, local[0]), out.stride, s);
+        store4(vertex_bytes(out, local[0]), out.stride, s);
         return;
     }
     __m128 v[4] = {s.x, s.y, s.z, _mm_setzero_ps()};
     _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
     for (size_t i = 0; i < 4; ++i)
-        if (local[i] >= first && local[i] < end) store3(at(out, local[i]), v[i]);
+        if (local[i] >= first && local[i] < end) store3(vertex_bytes(out, local[i]), v[i]);
 }
 
 // Elements local[0..3] of `out` as lanes.
 inline Soa3 gather4(const uint32_t local[4], VertexOutput out) {
     __m128 v[4];
-    for (int i = 0; i < 4; ++i) v[i] = load3(at(out, local[i]));
+    for (int i = 0; i < 4; ++i) v[i] = load3(vertex_bytes(out, local[i]));
     _MM_TRANSPOSE4_PS(v[0], v[1], v[2], v[3]);
     return {v[0], v[1], v[2]};
 }

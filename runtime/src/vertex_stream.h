@@ -19,8 +19,11 @@ namespace sweepskin::detail {
 inline const float* vertex_at(const VertexInput& in, size_t i) {
     return reinterpret_cast<const float*>(reinterpret_cast<const char*>(in.data) + i * in.stride);
 }
+inline char* vertex_bytes(const VertexOutput& out, size_t i) {
+    return reinterpret_cast<char*>(out.data) + i * out.stride;
+}
 inline float* vertex_at(const VertexOutput& out, size_t i) {
-    return reinterpret_cast<float*>(reinterpret_cast<char*>(out.data) + i * out.stride);
+    return reinterpret_cast<float*>(vertex_bytes(out, i));
 }
 
 inline glm::vec3 load(const VertexInput& in, size_t i) {
