@@ -43,18 +43,22 @@ bool fits(const OutputPrimitive& o, size_t first, size_t count, size_t size) {
            (o.normal == kNoNormal || inside(o.normal));
 }
 
-VertexOutput stream(void* output, const OutputPrimitive& o, size_t attribute) {
+// The stream of one attribute of a primitive laid out as `o` in `size` bytes at `output` (after
+// fits()), its size what lies from its first vertex on.
+VertexOutput stream(void* output, size_t size, const OutputPrimitive& o, size_t attribute) {
     if (attribute == kNoNormal) return {nullptr, o.stride};
-    return {reinterpret_cast<float*>(static_cast<char*>(output) + o.offset + attribute), o.stride};
+    return {reinterpret_cast<float*>(static_cast<char*>(output) + o.offset + attribute), o.stride,
+            size - o.offset - attribute};
 }
 
 SweepJob sweep_job(const Character& c, const SweepState* frame, size_t instance, size_t primitive,
-                   size_t first, size_t count, void* output, const OutputPrimitive& o) {
+                   size_t first, size_t count, void* output, size_t size,
+                   const OutputPrimitive& o) {
     SweepJob job;
     job.asset = c.asset, job.rig = c.rig.get(), job.pose = &c.pose, job.state = frame;
     job.instance = instance, job.primitive = primitive, job.first = first, job.count = count;
-    job.out_positions = stream(output, o, o.position),
-    job.out_normals = stream(output, o, o.normal);
+    job.out_positions = stream(output, size, o, o.position);
+    job.out_normals = stream(output, size, o, o.normal);
     return job;
 }
 
@@ -137,7 +141,8 @@ bool CharacterJob::validate() const {
         scene, first, count, [&](size_t i, size_t p, size_t index, size_t begin, size_t n) {
             return fits(layout[index], begin, n, output_size) &&
                    (c.deformer != Deformer::sweep ||
-                    sweep_job(c, frame, i, p, begin, n, output, layout[index]).validate());
+                    sweep_job(c, frame, i, p, begin, n, output, output_size, layout[index])
+                        .validate());
         });
 }
 
@@ -148,10 +153,10 @@ bool CharacterJob::run() const {
     return for_each_part(
         scene, first, count, [&](size_t i, size_t p, size_t index, size_t begin, size_t n) {
             const OutputPrimitive& o = layout[index];
-            const VertexOutput positions = stream(output, o, o.position);
-            const VertexOutput normals = stream(output, o, o.normal);
+            const VertexOutput positions = stream(output, output_size, o, o.position);
+            const VertexOutput normals = stream(output, output_size, o, o.normal);
             if (c.deformer == Deformer::sweep)
-                return sweep_job(c, frame, i, p, begin, n, output, o).run();
+                return sweep_job(c, frame, i, p, begin, n, output, output_size, o).run();
             // Morph targets into the outputs, which the skinning then reads in place.
             const MeshInstance& inst = scene.instances[i];
             const Primitive& prim = scene.meshes[inst.mesh].primitives[p];

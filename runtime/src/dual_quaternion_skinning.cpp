@@ -121,12 +121,7 @@ bool to_dual_quaternions(Span<const glm::mat4> matrices, Span<DualQuaternion> ou
 bool DualQuaternionSkinningJob::validate() const {
     if (influences > 8 || joint_dual_quaternions.empty()) return false;
     if (vertex_count == 0) return true;
-    if (!in_positions.data || !out_positions.data) return false;
-    if (in_positions.stride < 3 * sizeof(float) || out_positions.stride < 3 * sizeof(float))
-        return false;
-    if ((in_normals.data == nullptr) != (out_normals.data == nullptr)) return false;
-    if (in_normals.data &&
-        (in_normals.stride < 3 * sizeof(float) || out_normals.stride < 3 * sizeof(float)))
+    if (!detail::streams_hold(in_positions, in_normals, out_positions, out_normals, vertex_count))
         return false;
     if (influences == 0) return true;
     const size_t n = vertex_count * influences;

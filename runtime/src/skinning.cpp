@@ -46,10 +46,7 @@ bool indices_in_range(const uint16_t* indices, size_t n, size_t joints) {
 bool SkinningJob::validate() const {
     if (influences > 8 || joint_matrices.empty()) return false;
     if (vertex_count == 0) return true;
-    if (!in_positions.data || !out_positions.data) return false;
-    if (in_positions.stride < kFloat3 || out_positions.stride < kFloat3) return false;
-    if ((in_normals.data == nullptr) != (out_normals.data == nullptr)) return false;
-    if (in_normals.data && (in_normals.stride < kFloat3 || out_normals.stride < kFloat3))
+    if (!detail::streams_hold(in_positions, in_normals, out_positions, out_normals, vertex_count))
         return false;
     if (influences == 0) return true;
     const size_t n = vertex_count * influences;

@@ -50,7 +50,10 @@ bool SweepJob::validate() const {
         rig->first_primitive[instance] + primitive >= rig->primitives.size())
         return false;
     const size_t n = scene.meshes[inst.mesh].primitives[primitive].positions.size();
-    return first <= n && count <= n - first && state->limbs.size() == asset->limbs.size() &&
+    // The streams cover the primitive from its first vertex; the job writes up to first + count.
+    return first <= n && count <= n - first && detail::holds(out_positions, first + count) &&
+           (!out_normals.data || detail::holds(out_normals, first + count)) &&
+           state->limbs.size() == asset->limbs.size() &&
            state->sections.size() ==
                section_tables(scene) * asset->limbs.size() * kSectionsPerLimb &&
            pose->models.size() == scene.skeleton.size() &&

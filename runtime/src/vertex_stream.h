@@ -26,6 +26,26 @@ inline float* vertex_at(const VertexOutput& out, size_t i) {
     return reinterpret_cast<float*>(vertex_bytes(out, i));
 }
 
+// Whether `count` vertices fit a stream: its stride holds three floats and, where it gives its
+// size, its last vertex's three floats lie inside it.
+template <typename Stream>
+bool holds(const Stream& s, size_t count) {
+    const size_t vertex = 3 * sizeof(float);
+    if (!s.data || s.stride < vertex) return false;
+    return s.size == 0 || count == 0 ||
+           (s.size >= vertex && count - 1 <= (s.size - vertex) / s.stride);
+}
+
+// The skinning jobs' streams for `count` vertices: positions in and out, normals in and out or
+// neither.
+inline bool streams_hold(const VertexInput& in_positions, const VertexInput& in_normals,
+                         const VertexOutput& out_positions, const VertexOutput& out_normals,
+                         size_t count) {
+    if ((in_normals.data == nullptr) != (out_normals.data == nullptr)) return false;
+    return holds(in_positions, count) && holds(out_positions, count) &&
+           (!in_normals.data || (holds(in_normals, count) && holds(out_normals, count)));
+}
+
 inline glm::vec3 load(const VertexInput& in, size_t i) {
     const float* p = vertex_at(in, i);
     return glm::vec3(p[0], p[1], p[2]);

@@ -20,6 +20,7 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp"
 sweepskin_add_test(runtime_tests
   allocation_test.cpp
   asset_test.cpp
+  character_test.cpp
   clip_test.cpp
   closed_surface_test.cpp
   dual_quaternion_skinning_test.cpp

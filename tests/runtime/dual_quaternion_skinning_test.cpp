@@ -293,7 +293,7 @@ TEST(DualQuaternionSkinning, ValidateRejectsBadInput) {
     std::vector<glm::vec3> p, n;
     const DualQuaternionSkinningJob job = make_job(f, 4, p, n);
     ASSERT_TRUE(job.validate());
-    std::vector<DualQuaternionSkinningJob> bad(9, job);
+    std::vector<DualQuaternionSkinningJob> bad(10, job);
     bad[0].joint_dual_quaternions = Span<const DualQuaternion>(f.joints.data(), 1);  // out of range
     bad[1].joint_dual_quaternions = {};
     bad[2].joint_weights = job.joint_weights.subspan(0, 15);
@@ -303,6 +303,7 @@ TEST(DualQuaternionSkinning, ValidateRejectsBadInput) {
     bad[6].in_positions.stride = 8;
     bad[7].out_normals.stride = 4;
     bad[8].out_positions.data = nullptr;
+    bad[9].out_positions.size = 3 * sizeof(glm::vec3);  // three of the four vertices
     for (size_t i = 0; i < bad.size(); ++i) {
         SCOPED_TRACE(testing::Message() << "case " << i);
         EXPECT_FALSE(bad[i].validate());

@@ -144,6 +144,27 @@ TEST(Skinning, ValidateRejectsBadInput) {
     EXPECT_FALSE(bad.validate());
 }
 
+// A stream that gives its size is checked against the vertex count: the last vertex's three
+// floats must lie inside it.
+TEST(Skinning, ValidateChecksTheStreamsSizes) {
+    const Fixture f = make_fixture(4, 4, 2);
+    std::vector<glm::vec3> p, n;
+    SkinningJob job = make_job(f, 4, p, n);
+    const size_t exact = 3 * sizeof(glm::vec3) + 3 * sizeof(float);  // four packed vertices
+    for (VertexOutput* out : {&job.out_positions, &job.out_normals}) {
+        out->size = exact;
+        EXPECT_TRUE(job.validate());
+        out->size = exact - sizeof(float);
+        EXPECT_FALSE(job.validate());
+        EXPECT_FALSE(job.run());
+        out->size = exact;
+    }
+    job.in_positions.size = exact - 1;
+    EXPECT_FALSE(job.validate());
+    job.in_positions.size = 0;  // not given: the caller vouches for it
+    EXPECT_TRUE(job.validate());
+}
+
 TEST(Skinning, ThreadsOnVertexRangesGiveTheSingleThreadResult) {
     const uint32_t k = 4;
     const Fixture f = make_fixture(10007, k, 11);

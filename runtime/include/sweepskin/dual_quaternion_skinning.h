@@ -56,7 +56,8 @@ struct DualQuaternionSkinningJob {
     VertexOutput out_positions;
     VertexOutput out_normals;  // optional; may alias in_normals only if strides match
 
-    // Checks sizes, strides and that every joint index is in range.
+    // Checks sizes (the streams' too, where they give theirs), strides and that every joint
+    // index is in range.
     bool validate() const;
     // Skins all vertices. Returns false (writing nothing) if validate() fails.
     bool run() const;

@@ -10,14 +10,18 @@
 
 namespace sweepskin {
 
-// Three floats per vertex at `data + i * stride` (stride in bytes, at least 12).
+// Three floats per vertex at `data + i * stride` (stride in bytes, at least 12). `size`, where
+// given, is how many bytes from `data` the stream spans, and the jobs' validate() then checks
+// that their vertices lie inside it; 0 leaves that to the caller.
 struct VertexInput {
     const float* data = nullptr;
     size_t stride = 3 * sizeof(float);
+    size_t size = 0;
 };
 struct VertexOutput {
     float* data = nullptr;
     size_t stride = 3 * sizeof(float);
+    size_t size = 0;
 };
 
 // Vertices [begin, end) of a primitive.
@@ -43,7 +47,8 @@ struct SkinningJob {
     VertexOutput out_positions;
     VertexOutput out_normals;  // optional; may alias in_normals only if strides match
 
-    // Checks sizes, strides and that every joint index is in range.
+    // Checks sizes (the streams' too, where they give theirs), strides and that every joint
+    // index is in range.
     bool validate() const;
     // Skins all vertices. Returns false (writing nothing) if validate() fails.
     bool run() const;
