@@ -41,9 +41,9 @@ struct Character {
     SweepShape shape;  // the sweep's limb controls and volume option
 };
 
-// A character of `asset` at its stored pose. `rig` is make_sweep_rig(asset), or null for an asset
-// without limbs or a character that only skins. False with one sentence in `error` for
-// Deformer::sweep without a rig or an asset without limbs. Allocates.
+// A character of `asset` at its stored pose. `rig` is make_sweep_rig(asset), or null for a
+// character that only skins (a glTF scene wrapped in an asset, say). False with one sentence in
+// `error` for Deformer::sweep without a rig. Allocates.
 bool make_character(const SweepAsset& asset, std::shared_ptr<const SweepRig> rig, Deformer deformer,
                     Character* out, std::string* error);
 // Switches how the character deforms from the next update_character on; false (unchanged) for
