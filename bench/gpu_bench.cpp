@@ -64,7 +64,7 @@ std::vector<GpuCharacter>* crowd(const BakedCharacter& a, size_t count, std::str
                                        error))
             return nullptr;
         const float phase = float(characters.size()) / float(kLargestCrowd);  // out of step
-        sweepskin::pose_clip(c.character, int32_t(a.walk - scene.clips.data()),
+        sweepskin::pose_clip(c.character, scene.find_clip(a.walk->name),
                              a.walk->start + a.walk->duration * phase);
         c.frame = sweepskin::make_sweep_state(a.asset);
         sweepskin::update_character(c.character, c.frame.get());

@@ -26,21 +26,6 @@ std::pair<size_t, size_t> blocks_in(const std::vector<Block>& list, Locals local
 
 }  // namespace
 
-bool deform_primitive_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
-                            const SweepState& state, size_t instance, size_t primitive,
-                            VertexOutput out_positions, VertexOutput out_normals) {
-    SweepJob job;
-    job.asset = &asset, job.rig = &rig, job.pose = &pose, job.state = &state;
-    job.instance = instance, job.primitive = primitive;
-    if (instance < asset.scene.instances.size()) {
-        const MeshInstance& inst = asset.scene.instances[instance];
-        if (primitive < asset.scene.meshes[inst.mesh].primitives.size())
-            job.count = asset.scene.meshes[inst.mesh].primitives[primitive].positions.size();
-    }
-    job.out_positions = out_positions, job.out_normals = out_normals;
-    return job.run();
-}
-
 bool SweepJob::validate() const {
     if (!asset || !rig || !pose || !state || !out_positions.data) return false;
     const Scene& scene = asset->scene;

@@ -280,18 +280,12 @@ struct SweepState {
     std::vector<uint8_t> volume_counted;  // per limb surface triangle
 };
 
-// World-space positions and normals of one primitive into caller-owned streams with
-// primitive.positions.size() entries: the sweep for its limb vertices, linear blend skinning (with
-// morph targets) for the others, both across the seam bands. SweepJob over the whole primitive.
-bool deform_primitive_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
-                            const SweepState& state, size_t instance, size_t primitive,
-                            VertexOutput out_positions, VertexOutput out_normals);
-
-// The same over a range of one primitive's vertices, as a job (ozz-animation style): split a
-// primitive across threads by giving each job its own [first, first + count). The output
-// streams cover the whole primitive; a job writes only its range, and ranges on threads give
-// exactly what one job over the primitive gives. Morph targets are applied in the outputs (to the
-// skinned vertices: the sweep does not morph), so no scratch is needed.
+// World-space positions and normals of a range of one primitive's vertices, as a job
+// (ozz-animation style): the sweep for its limb vertices, linear blend skinning (with morph
+// targets) for the others, both across the seam bands; CharacterJob runs one per primitive part.
+// The output streams cover the whole primitive; a job writes only its range, and ranges on threads
+// give exactly what one job over the primitive gives. Morph targets are applied in the outputs (to
+// the skinned vertices: the sweep does not morph), so no scratch is needed.
 struct SweepJob {
     const SweepAsset* asset = nullptr;
     const SweepRig* rig = nullptr;
