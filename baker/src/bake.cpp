@@ -266,7 +266,7 @@ std::vector<glm::vec3> bind_pose_positions(const SweepAsset& asset,
     update_character(character, frame.get());
     std::vector<glm::vec3> out(vertex_count(asset.scene));
     const std::vector<OutputPrimitive> layout =
-        interleaved_layout(asset.scene, sizeof(glm::vec3), 0, kNoNormal);
+        interleaved_layout(asset.scene, sizeof(glm::vec3), 0, kNoAttribute);
     deform_character(character, frame.get(), layout, out.data(), out.size() * sizeof(glm::vec3));
     return out;
 }

@@ -62,8 +62,10 @@ class Writer {
 
 class Reader {
   public:
-    Reader(const uint8_t* data, size_t size, const char* section)
-        : data_(data), size_(size), section_(section) {}
+    Reader(const uint8_t* data, size_t size, const char* section, uint32_t format_version)
+        : version(format_version), data_(data), size_(size), section_(section) {}
+
+    const uint32_t version;  // the file's format version: what its sections hold
 
     template <typename T>
     T pod() {
@@ -114,8 +116,8 @@ class Reader {
     template <typename T>
     void check_finite(const T* v, size_t n) const {
         if constexpr (std::is_same_v<T, float> || std::is_same_v<T, glm::vec2> ||
-                      std::is_same_v<T, glm::vec3> || std::is_same_v<T, glm::mat4> ||
-                      std::is_same_v<T, KeyEllipsoid>) {
+                      std::is_same_v<T, glm::vec3> || std::is_same_v<T, glm::vec4> ||
+                      std::is_same_v<T, glm::mat4> || std::is_same_v<T, KeyEllipsoid>) {
             const float* f = reinterpret_cast<const float*>(v);
             for (size_t i = 0; i < n * sizeof(T) / sizeof(float); ++i)
                 if (!std::isfinite(f[i])) fail("holds a NaN or infinite value");
@@ -162,10 +164,11 @@ void write_meshes(Writer& w, const Scene& s) {
         w.array(m.default_weights);
         w.u32(uint32_t(m.primitives.size()));
         for (const Primitive& p : m.primitives) {
-            w.array(p.positions), w.array(p.normals), w.array(p.uvs), w.array(p.indices);
-            w.u32(p.influences), w.array(p.joints), w.array(p.weights);
+            w.array(p.positions), w.array(p.normals), w.array(p.tangents), w.array(p.uvs);
+            w.array(p.indices), w.u32(p.influences), w.array(p.joints), w.array(p.weights);
             w.u32(uint32_t(p.targets.size()));
-            for (const MorphTarget& t : p.targets) w.array(t.positions), w.array(t.normals);
+            for (const MorphTarget& t : p.targets)
+                w.array(t.positions), w.array(t.normals), w.array(t.tangents);
             w.pod(p.material);
         }
     }
@@ -180,12 +183,13 @@ void read_meshes(Reader& r, Scene& s) {
         for (uint32_t k = 0; k < prims; ++k) {
             Primitive p;
             p.positions = r.array<glm::vec3>(), p.normals = r.array<glm::vec3>();
+            if (r.version >= 4) p.tangents = r.array<glm::vec4>();
             p.uvs = r.array<glm::vec2>(), p.indices = r.array<uint32_t>();
             p.influences = r.u32(), p.joints = r.array<uint16_t>(), p.weights = r.array<float>();
             const size_t n = p.positions.size();
-            if (p.normals.size() != n || (!p.uvs.empty() && p.uvs.size() != n) ||
-                p.indices.size() % 3 || p.influences > 8 || p.joints.size() != n * p.influences ||
-                p.weights.size() != n * p.influences)
+            if (p.normals.size() != n || (!p.tangents.empty() && p.tangents.size() != n) ||
+                (!p.uvs.empty() && p.uvs.size() != n) || p.indices.size() % 3 || p.influences > 8 ||
+                p.joints.size() != n * p.influences || p.weights.size() != n * p.influences)
                 r.fail("has a primitive whose arrays do not match its vertex count");
             for (uint32_t index : p.indices)
                 if (index >= n) r.fail("has a triangle index past its vertex count");
@@ -193,9 +197,13 @@ void read_meshes(Reader& r, Scene& s) {
             if (targets != m.default_weights.size())
                 r.fail("has a primitive with the wrong number of morph targets");
             for (uint32_t t = 0; t < targets; ++t) {
-                MorphTarget target{r.array<glm::vec3>(), r.array<glm::vec3>()};
+                MorphTarget target;
+                target.positions = r.array<glm::vec3>(), target.normals = r.array<glm::vec3>();
+                if (r.version >= 4) target.tangents = r.array<glm::vec3>();
                 if ((!target.positions.empty() && target.positions.size() != n) ||
-                    (!target.normals.empty() && target.normals.size() != n))
+                    (!target.normals.empty() && target.normals.size() != n) ||
+                    (!target.tangents.empty() &&
+                     (target.tangents.size() != n || p.tangents.empty())))
                     r.fail("has a morph target whose size does not match its primitive");
                 p.targets.push_back(std::move(target));
             }
@@ -502,9 +510,16 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
         if (bytes.size() < kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
             throw FormatError("is not a .sweep asset (wrong magic)");
         const uint32_t version = load_le<uint32_t>(&bytes[8]);
-        if (version != kAssetVersion)
+        if (version > kAssetVersion)
+            throw FormatError("was made by a newer sweepskin (format version " +
+                              std::to_string(version) + "; this build reads versions " +
+                              std::to_string(kOldestAssetVersion) + " to " +
+                              std::to_string(kAssetVersion) + ")");
+        if (version < kOldestAssetVersion)
             throw FormatError("has format version " + std::to_string(version) +
-                              ", this build reads version " + std::to_string(kAssetVersion));
+                              ", older than this build reads (" +
+                              std::to_string(kOldestAssetVersion) + " to " +
+                              std::to_string(kAssetVersion) + "); bake it again");
         const uint32_t count = load_le<uint32_t>(&bytes[16]);
         const uint64_t file_size = load_le<uint64_t>(&bytes[24]);
         if (file_size != bytes.size())
@@ -527,7 +542,7 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
                 throw FormatError("has a " + tag + " section outside the file");
             if (crc_of(bytes.data() + offset, size) != crc)
                 throw FormatError("has a corrupt " + tag + " section (CRC mismatch)");
-            Reader reader(bytes.data() + offset, size, tag.c_str());
+            Reader reader(bytes.data() + offset, size, tag.c_str(), version);
             section.read(reader, out);
             reader.finish();
         }

@@ -40,15 +40,21 @@ bool fits(const OutputPrimitive& o, size_t first, size_t count, size_t size) {
                              : last <= (size - o.offset - attribute - kFloat3) / o.stride;
     };
     return o.stride % 4 == 0 && o.offset % 4 == 0 && inside(o.position) &&
-           (o.normal == kNoNormal || inside(o.normal));
+           (o.normal == kNoAttribute || inside(o.normal)) &&
+           (o.tangent == kNoAttribute ||
+            (o.normal != kNoAttribute && inside(o.tangent) && inside(o.tangent + 4)));
 }
 
 // The stream of one attribute of a primitive laid out as `o` in `size` bytes at `output` (after
 // fits()), its size what lies from its first vertex on.
 VertexOutput stream(void* output, size_t size, const OutputPrimitive& o, size_t attribute) {
-    if (attribute == kNoNormal) return {nullptr, o.stride};
+    if (attribute == kNoAttribute) return {nullptr, o.stride};
     return {reinterpret_cast<float*>(static_cast<char*>(output) + o.offset + attribute), o.stride,
             size - o.offset - attribute};
+}
+detail::VertexOutputs streams(void* output, size_t size, const OutputPrimitive& o) {
+    return {stream(output, size, o, o.position), stream(output, size, o, o.normal),
+            stream(output, size, o, o.tangent)};
 }
 
 SweepJob sweep_job(const Character& c, const SweepState* frame, size_t instance, size_t primitive,
@@ -57,8 +63,9 @@ SweepJob sweep_job(const Character& c, const SweepState* frame, size_t instance,
     SweepJob job;
     job.asset = c.asset, job.rig = c.rig.get(), job.pose = &c.pose, job.state = frame;
     job.instance = instance, job.primitive = primitive, job.first = first, job.count = count;
-    job.out_positions = stream(output, size, o, o.position);
-    job.out_normals = stream(output, size, o, o.normal);
+    const detail::VertexOutputs out = streams(output, size, o);
+    job.out_positions = out.positions, job.out_normals = out.normals;
+    job.out_tangents = out.tangents;
     return job;
 }
 
@@ -104,12 +111,12 @@ bool update_character(Character& character, SweepState* frame) {
 }
 
 std::vector<OutputPrimitive> interleaved_layout(const Scene& scene, size_t stride, size_t position,
-                                                size_t normal) {
+                                                size_t normal, size_t tangent) {
     std::vector<OutputPrimitive> out;
     size_t offset = 0;
     for (const MeshInstance& inst : scene.instances)
         for (const Primitive& prim : scene.meshes[inst.mesh].primitives) {
-            out.push_back({offset, stride, position, normal});
+            out.push_back({offset, stride, position, normal, tangent});
             offset += prim.positions.size() * stride;
         }
     return out;
@@ -153,28 +160,10 @@ bool CharacterJob::run() const {
     return for_each_part(
         scene, first, count, [&](size_t i, size_t p, size_t index, size_t begin, size_t n) {
             const OutputPrimitive& o = layout[index];
-            const VertexOutput positions = stream(output, output_size, o, o.position);
-            const VertexOutput normals = stream(output, output_size, o, o.normal);
             if (c.deformer == Deformer::sweep)
                 return sweep_job(c, frame, i, p, begin, n, output, output_size, o).run();
-            // Morph targets into the outputs, which the skinning then reads in place.
-            const MeshInstance& inst = scene.instances[i];
-            const Primitive& prim = scene.meshes[inst.mesh].primitives[p];
-            const Span<const float> weights(c.pose.weights.data() + inst.weights_offset,
-                                            inst.weights_count);
-            VertexInput in_positions{&prim.positions[begin].x, sizeof(glm::vec3)};
-            VertexInput in_normals{prim.normals.empty() ? nullptr : &prim.normals[begin].x,
-                                   sizeof(glm::vec3)};
-            const VertexOutput out_positions{detail::vertex_at(positions, begin), o.stride};
-            const VertexOutput out_normals{
-                normals.data ? detail::vertex_at(normals, begin) : nullptr, o.stride};
-            if (detail::morphs(prim, weights)) {
-                detail::morph_into(prim, weights, begin, begin + n, positions, normals);
-                in_positions = {out_positions.data, o.stride};
-                in_normals = {out_normals.data, o.stride};
-            }
-            return detail::skin_range(scene, c.pose, c.deformer, i, p, begin, n, in_positions,
-                                      in_normals, out_positions, out_normals);
+            return detail::deform_range(scene, c.pose, c.deformer, i, p, begin, n,
+                                        streams(output, output_size, o));
         });
 }
 

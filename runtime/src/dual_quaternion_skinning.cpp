@@ -11,7 +11,9 @@ namespace sweepskin {
 namespace {
 
 using detail::load;
+using detail::load_tangent;
 using detail::store;
+using detail::store_tangent;
 
 // Normal transform of the blended scale/shear, as SkinningJob does it (unnormalized: the
 // rotation that follows keeps lengths).
@@ -67,7 +69,7 @@ struct Blend {
 
     // Skins vertex v of the job's streams. All-zero weights put the vertex at the origin, as an
     // all-zero LBS matrix does.
-    void apply(const DualQuaternionSkinningJob& job, size_t v, bool normals) const {
+    void apply(const DualQuaternionSkinningJob& job, size_t v, bool normals, bool tangents) const {
         const float len2 = glm::dot(real, real);
         const float inv = len2 > 0.0f ? 1.0f / std::sqrt(len2) : 0.0f;
         const glm::vec3 r(real.x * inv, real.y * inv, real.z * inv);
@@ -79,12 +81,17 @@ struct Blend {
         const auto rotate = [&](const glm::vec3& x) {
             return x + 2.0f * glm::cross(r, glm::cross(r, x) + rw * x);
         };
+        // Normal and tangent first: they may be read in place.
+        const glm::vec3 n = normals ? load(job.in_normals, v) : glm::vec3(0.0f);
+        const glm::vec4 tangent = tangents ? load_tangent(job.in_tangents, v) : glm::vec4(0.0f);
         store(job.out_positions, v, rotate(scale_shear * load(job.in_positions, v)) + t);
         if (!normals) return;
-        const glm::vec3 n = load(job.in_normals, v);
         const glm::vec3 m = rotate(transform_normal(scale_shear, n));
         const float m2 = glm::dot(m, m);
         store(job.out_normals, v, m2 > 0.0f ? m / std::sqrt(m2) : n);
+        if (!tangents) return;
+        const glm::vec4 sheared = detail::transform_tangent(scale_shear, tangent);
+        store_tangent(job.out_tangents, v, glm::vec4(rotate(glm::vec3(sheared)), sheared.w));
     }
 };
 
@@ -121,8 +128,7 @@ bool to_dual_quaternions(Span<const glm::mat4> matrices, Span<DualQuaternion> ou
 bool DualQuaternionSkinningJob::validate() const {
     if (influences > 8 || joint_dual_quaternions.empty()) return false;
     if (vertex_count == 0) return true;
-    if (!detail::streams_hold(in_positions, in_normals, out_positions, out_normals, vertex_count))
-        return false;
+    if (!detail::streams_hold(*this, vertex_count)) return false;
     if (influences == 0) return true;
     const size_t n = vertex_count * influences;
     if (joint_indices.size < n || joint_weights.size < n) return false;
@@ -133,11 +139,11 @@ bool DualQuaternionSkinningJob::validate() const {
 
 bool DualQuaternionSkinningJob::run() const {
     if (!validate()) return false;
-    const bool normals = in_normals.data != nullptr;
+    const bool normals = in_normals.data != nullptr, tangents = in_tangents.data != nullptr;
     if (influences == 0) {
         Blend rigid;
         rigid.add(joint_dual_quaternions[0], 1.0f, false);
-        for (size_t v = 0; v < vertex_count; ++v) rigid.apply(*this, v, normals);
+        for (size_t v = 0; v < vertex_count; ++v) rigid.apply(*this, v, normals, tangents);
         return true;
     }
     for (size_t v = 0; v < vertex_count; ++v) {
@@ -154,7 +160,7 @@ bool DualQuaternionSkinningJob::run() const {
             const DualQuaternion& q = joint_dual_quaternions[j[k]];
             blend.add(q, w[k], glm::dot(q.real, reference) < 0.0f);
         }
-        blend.apply(*this, v, normals);
+        blend.apply(*this, v, normals, tangents);
     }
     return true;
 }

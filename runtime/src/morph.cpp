@@ -42,19 +42,27 @@ bool morphs(const Primitive& primitive, Span<const float> weights) {
 }
 
 void morph_into(const Primitive& primitive, Span<const float> weights, size_t begin, size_t end,
-                VertexOutput out_positions, VertexOutput out_normals) {
+                const VertexOutputs& out) {
     const size_t targets = std::min(weights.size, primitive.targets.size());
+    const bool tangents = out.tangents.data && !primitive.tangents.empty();
     for (size_t v = begin; v < end; ++v) {
         glm::vec3 p = primitive.positions[v], n = primitive.normals[v];
+        glm::vec4 tangent = tangents ? primitive.tangents[v] : glm::vec4(0.0f);
         for (size_t t = 0; t < targets; ++t) {
             if (weights[t] == 0.0f) continue;
-            if (!primitive.targets[t].positions.empty())
-                p += weights[t] * primitive.targets[t].positions[v];
-            if (!primitive.targets[t].normals.empty())
-                n += weights[t] * primitive.targets[t].normals[v];
+            const MorphTarget& target = primitive.targets[t];
+            if (!target.positions.empty()) p += weights[t] * target.positions[v];
+            if (!target.normals.empty()) n += weights[t] * target.normals[v];
+            if (tangents && !target.tangents.empty())
+                tangent += glm::vec4(weights[t] * target.tangents[v], 0.0f);
         }
-        store(out_positions, v, p);
-        if (out_normals.data) store(out_normals, v, n / std::max(glm::length(n), 1e-20f));
+        store(out.positions, v, p);
+        if (out.normals.data) store(out.normals, v, n / std::max(glm::length(n), 1e-20f));
+        if (tangents) {
+            const glm::vec3 xyz(tangent);
+            store_tangent(out.tangents, v,
+                          glm::vec4(xyz / std::max(glm::length(xyz), 1e-20f), tangent.w));
+        }
     }
 }
 

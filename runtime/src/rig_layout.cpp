@@ -133,6 +133,14 @@ void bind_normal_to_rest(const SectionTransform* rest, const glm::vec3& n,
     v.normal[0] = rest_normal.x, v.normal[1] = rest_normal.y, v.normal[2] = rest_normal.z;
 }
 
+glm::vec4 bind_tangent_to_rest(const SectionTransform* rest, const glm::vec4& t,
+                               const SweepRig::BoundVertex& v) {
+    const SectionTransform s = detail::interpolate_section(rest, v);
+    const glm::mat3 frame(s.x, s.y, detail::stretch_at(s, detail::lifted(s, v).q) * s.normal);
+    const glm::vec3 framed = glm::inverse(frame) * glm::vec3(t);
+    return glm::vec4(sweep_math::unlifted_tangent(s.lift, glm::vec2(v.q[0], v.q[1]), framed), t.w);
+}
+
 void set_surface_blocks(SweepRig::LimbSurface& s) {
     static_assert(kSectionsPerLimb <= 64);
     const uint32_t count = uint32_t(s.vertices.size());

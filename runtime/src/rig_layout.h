@@ -12,6 +12,7 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "section_table.h"
 #include "sweepskin/internal/sweep_rig.h"
@@ -58,6 +59,11 @@ void bind_to_rest(const SectionTransform* rest, const glm::vec3& p, SweepRig::Bo
 // cofactor (after the lift) takes it back to n. After bind_to_rest.
 void bind_normal_to_rest(const SectionTransform* rest, const glm::vec3& n,
                          SweepRig::BoundVertex& v);
+
+// The vertex's bind tangent t (xyz, w) in the interpolated rest frame, from which the frame's
+// matrix (x, y, stretch * normal, after the lift) takes it back to t. After bind_to_rest.
+glm::vec4 bind_tangent_to_rest(const SectionTransform* rest, const glm::vec4& t,
+                               const SweepRig::BoundVertex& v);
 
 // Vertex i of a binding's swept list holds v, `local` its index in the primitive (the last
 // vertex of a list fills its block's spare lanes); the same for seam vertices.

@@ -252,8 +252,7 @@ namespace {
 // The skinning jobs share every field but the joint transforms, which the caller has set.
 template <typename Job>
 bool run_on_range(Job& job, const Primitive& prim, bool skinned, size_t first, size_t count,
-                  VertexInput in_positions, VertexInput in_normals, VertexOutput out_positions,
-                  VertexOutput out_normals) {
+                  const detail::VertexInputs& in, const detail::VertexOutputs& out) {
     job.influences = skinned ? prim.influences : 0;
     if (skinned) {
         job.joint_indices = Span<const uint16_t>(prim.joints)
@@ -262,10 +261,11 @@ bool run_on_range(Job& job, const Primitive& prim, bool skinned, size_t first, s
                                 .subspan(first * prim.influences, count * prim.influences);
     }
     job.vertex_count = count;
-    job.in_positions = in_positions;
-    job.in_normals = out_normals.data ? in_normals : VertexInput{nullptr, in_normals.stride};
-    job.out_positions = out_positions;
-    job.out_normals = out_normals;
+    job.in_positions = in.positions;
+    job.out_positions = out.positions;
+    if (out.normals.data) job.in_normals = in.normals, job.out_normals = out.normals;
+    if (out.normals.data && out.tangents.data && in.tangents.data)
+        job.in_tangents = in.tangents, job.out_tangents = out.tangents;
     return job.run();
 }
 
@@ -306,16 +306,17 @@ bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance
         positions = scratch_positions.data;
         normals = scratch_normals.data;
     }
-    return detail::skin_range(scene, pose, deformer, instance, primitive, 0, prim.positions.size(),
-                              {&positions->x, sizeof(glm::vec3)}, {&normals->x, sizeof(glm::vec3)},
-                              out_positions, out_normals);
+    return detail::skin_range(
+        scene, pose, deformer, instance, primitive, 0, prim.positions.size(),
+        {{&positions->x, sizeof(glm::vec3)}, {&normals->x, sizeof(glm::vec3)}, {}},
+        {out_positions, out_normals, {}});
 }
 
 namespace detail {
 
 bool skin_range(const Scene& scene, const ScenePose& pose, Deformer deformer, size_t instance,
-                size_t primitive, size_t first, size_t count, VertexInput in_positions,
-                VertexInput in_normals, VertexOutput out_positions, VertexOutput out_normals) {
+                size_t primitive, size_t first, size_t count, const VertexInputs& in,
+                const VertexOutputs& out) {
     if (instance >= scene.instances.size() || deformer == Deformer::sweep) return false;
     const MeshInstance& inst = scene.instances[instance];
     const Primitive& prim = scene.meshes[inst.mesh].primitives[primitive];
@@ -332,15 +333,38 @@ bool skin_range(const Scene& scene, const ScenePose& pose, Deformer deformer, si
         DualQuaternionSkinningJob job;
         job.joint_dual_quaternions =
             Span<const DualQuaternion>(pose.skin_dual_quaternions.data() + offset, joints);
-        return run_on_range(job, prim, true, first, count, in_positions, in_normals, out_positions,
-                            out_normals);
+        return run_on_range(job, prim, true, first, count, in, out);
     }
     if (offset + joints > pose.skin_matrices.size()) return false;
     SkinningJob job;
     job.joint_matrices = skinned ? Span<const glm::mat4>(pose.skin_matrices.data() + offset, joints)
                                  : Span<const glm::mat4>(&pose.models[inst.node], 1);
-    return run_on_range(job, prim, skinned, first, count, in_positions, in_normals, out_positions,
-                        out_normals);
+    return run_on_range(job, prim, skinned, first, count, in, out);
+}
+
+bool deform_range(const Scene& scene, const ScenePose& pose, Deformer deformer, size_t instance,
+                  size_t primitive, size_t first, size_t count, const VertexOutputs& out) {
+    const MeshInstance& inst = scene.instances[instance];
+    const Primitive& prim = scene.meshes[inst.mesh].primitives[primitive];
+    const bool tangents = out.tangents.data && !prim.tangents.empty();
+    constexpr size_t kFloat4 = 4 * sizeof(float);
+    VertexInputs in = {
+        {&prim.positions.data()[first].x, sizeof(glm::vec3)},
+        {prim.normals.empty() ? nullptr : &prim.normals.data()[first].x, sizeof(glm::vec3)},
+        {tangents ? &prim.tangents.data()[first].x : nullptr, kFloat4}};
+    const auto from_first = [first](const VertexOutput& s) {
+        return VertexOutput{s.data ? vertex_at(s, first) : nullptr, s.stride};
+    };
+    const VertexOutputs at = {from_first(out.positions), from_first(out.normals),
+                              tangents ? from_first(out.tangents) : VertexOutput{}};
+    const Span<const float> weights(pose.weights.data() + inst.weights_offset, inst.weights_count);
+    if (morphs(prim, weights)) {
+        morph_into(prim, weights, first, first + count, out);
+        in = {{at.positions.data, at.positions.stride},
+              {at.normals.data, at.normals.stride},
+              {at.tangents.data, at.tangents.stride}};
+    }
+    return skin_range(scene, pose, deformer, instance, primitive, first, count, in, at);
 }
 
 }  // namespace detail

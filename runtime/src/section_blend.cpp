@@ -86,6 +86,64 @@ glm::vec3 seam_point(const SectionTransform& t, float center_x, float center_y, 
     return sweep_math::seam_point(rows_of(t), {center_x, center_y}, seam, skinned, swept);
 }
 
+namespace {
+
+// Calls f(block, lane, list index, local) for each lane of `count` blocks (of `Block`, whose
+// BoundBlock `bound(block)` gives) with its vertex in [first, end), once per vertex: a spare lane
+// repeats the one before it.
+template <typename Block, typename Bound, typename F>
+void for_each_lane(const Block* blocks, size_t count, uint32_t first, uint32_t end, Bound&& bound,
+                   F&& f) {
+    for (size_t b = 0; b < count; ++b) {
+        const SweepRig::BoundBlock& block = bound(blocks[b]);
+        for (uint32_t lane = 0; lane < 4; ++lane) {
+            const uint32_t local = block.local[lane];
+            if (local < first || local >= end || (lane > 0 && local == block.local[lane - 1]))
+                continue;
+            f(b, lane, 4 * b + lane, local);
+        }
+    }
+}
+
+glm::vec3 normal_at(const VertexOutput& out, uint32_t local) {
+    const float* f = vertex_at(out, local);
+    return {f[0], f[1], f[2]};
+}
+
+}  // namespace
+
+void blend_swept_tangents(const SectionTransform* table, const SweepRig::BoundBlock* blocks,
+                          const glm::vec4* tangents, size_t count, uint32_t first, uint32_t end,
+                          VertexOutput out_normals, VertexOutput out_tangents) {
+    for_each_lane(
+        blocks, count, first, end, [](const SweepRig::BoundBlock& b) -> auto& { return b; },
+        [&](size_t b, uint32_t lane, size_t index, uint32_t local) {
+            const SweepRig::BoundVertex v = blocks[b].vertex(lane);
+            const glm::vec4 t = sweep_math::swept_tangent(
+                rows_of(interpolate_section(table, v)), rest_q(v), detail_offset(v),
+                tangents[index], normal_at(out_normals, local));
+            std::memcpy(vertex_at(out_tangents, local), &t.x, sizeof(t));
+        });
+}
+
+void blend_seam_tangents(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
+                         const glm::vec4* tangents, size_t count, uint32_t first, uint32_t end,
+                         VertexOutput out_normals, VertexOutput out_tangents) {
+    for_each_lane(
+        blocks, count, first, end, [](const SweepRig::SeamBlock& b) -> auto& { return b.bound; },
+        [&](size_t b, uint32_t lane, size_t index, uint32_t local) {
+            const SweepRig::BoundVertex v = blocks[b].bound.vertex(lane);
+            const glm::vec3 n = normal_at(out_normals, local);
+            const glm::vec4 swept =
+                sweep_math::swept_tangent(rows_of(interpolate_section(table, v)), rest_q(v),
+                                          detail_offset(v), tangents[index], n);
+            float* skinned = vertex_at(out_tangents, local);
+            const glm::vec4 t = sweep_math::seam_tangent(
+                glm::vec3(skinned[0], skinned[1], skinned[2]), swept, blocks[b].seam[lane], n);
+            std::memcpy(skinned, &t.x, sizeof(t));
+        });
+}
+
 #if defined(__SSE2__)
 
 namespace {

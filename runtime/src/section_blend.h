@@ -65,4 +65,16 @@ void blend_seams(const SectionTransform* table, const SweepRig::SeamBlock* block
                  uint32_t first, uint32_t end, VertexOutput out_positions,
                  VertexOutput out_normals);
 
+// The tangents of the swept vertices of `count` blocks on `table`, from their rest tangents
+// (`tangents`, by list index from the first block's), and those of seam vertices blended from
+// what out_tangents holds (the skinning's), both perpendicular to the normals that
+// blend_sections and blend_seams wrote before. Scalar (the formulas of sweep_math.h): only a
+// layout with tangents pays for them. No allocation.
+void blend_swept_tangents(const SectionTransform* table, const SweepRig::BoundBlock* blocks,
+                          const glm::vec4* tangents, size_t count, uint32_t first, uint32_t end,
+                          VertexOutput out_normals, VertexOutput out_tangents);
+void blend_seam_tangents(const SectionTransform* table, const SweepRig::SeamBlock* blocks,
+                         const glm::vec4* tangents, size_t count, uint32_t first, uint32_t end,
+                         VertexOutput out_normals, VertexOutput out_tangents);
+
 }  // namespace sweepskin::detail

@@ -236,6 +236,23 @@ Vec3<W> cofactor_normal(const Vec3<W>& a0, const Vec3<W>& a1, const Vec3<W>& a2,
     return {W::select(valid, on.x, n.x), W::select(valid, on.y, n.y), W::select(valid, on.z, n.z)};
 }
 
+// A tangent's xyz through the 3x3 matrix of columns a0, a1, a2, unit (a degenerate matrix keeps
+// t), and -0.0 in the lanes where the matrix mirrors, to flip their w with (transform_tangent in
+// vertex_stream.h is the formula).
+struct TangentLanes {
+    Soa3 xyz;
+    __m128 w_flip;
+};
+inline TangentLanes tangent_through(const Soa3& a0, const Soa3& a1, const Soa3& a2, const Soa3& t) {
+    const Soa3 r = plus(plus(scaled(a0, t.x), scaled(a1, t.y)), scaled(a2, t.z));
+    const __m128 det = dot(a2, cross(a0, a1));
+    const __m128 len2 = dot(r, r);
+    const __m128 valid = Sse::greater(len2, Sse::zero());
+    const Soa3 unit = scaled(r, Sse::div(Sse::set1(1.0f), Sse::sqrt(len2)));
+    return {select<Sse>(valid, unit, t),
+            Sse::bit_and(Sse::bit_and(Sse::less(det, Sse::zero()), valid), Sse::set1(-0.0f))};
+}
+
 #endif  // __SSE2__
 
 }  // namespace

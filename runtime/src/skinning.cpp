@@ -46,8 +46,7 @@ bool indices_in_range(const uint16_t* indices, size_t n, size_t joints) {
 bool SkinningJob::validate() const {
     if (influences > 8 || joint_matrices.empty()) return false;
     if (vertex_count == 0) return true;
-    if (!detail::streams_hold(in_positions, in_normals, out_positions, out_normals, vertex_count))
-        return false;
+    if (!detail::streams_hold(*this, vertex_count)) return false;
     if (influences == 0) return true;
     const size_t n = vertex_count * influences;
     if (joint_indices.size < n || joint_weights.size < n) return false;
@@ -63,6 +62,8 @@ using detail::madd;
 using detail::Soa3;
 using detail::Soa34;
 using detail::store4;
+using detail::tangent_through;
+using detail::TangentLanes;
 
 // Four vertices per step in structure-of-arrays form (one vertex per SIMD lane), as in
 // data-oriented skinning: each joint blend is done per vertex on 16-byte rows, then the four
@@ -70,17 +71,25 @@ using detail::store4;
 // lane-wise. A vertex therefore gets the same bits in whichever lane or block it lands, and
 // splitting a mesh into ranges cannot change the result.
 
-// The streams as byte pointers; in_n is null when there are no normals.
+// The streams as byte pointers; in_n is null when there are no normals, in_t when there are no
+// tangents.
 struct Streams {
     const char* in_p;
     size_t in_p_stride;
     const char* in_n;
     size_t in_n_stride;
+    const char* in_t;
+    size_t in_t_stride;
     char* out_p;
     size_t out_p_stride;
     char* out_n;
     size_t out_n_stride;
+    char* out_t;
+    size_t out_t_stride;
 };
+
+// What a kernel writes: positions, and normals, and tangents.
+enum Attributes { kPositions, kNormals, kTangents };
 
 // The four vertices of a step, lane i holding vertex at[i]: consecutive ones (within a run of
 // a window) take load4/store4's packed path where a stream is packed; others (a step that spans
@@ -110,23 +119,35 @@ inline void store_lanes(char* base, size_t stride, Scattered at, const Soa3& s) 
 }
 
 // Skins the vertices at[0..3]. All inputs are loaded before any output is stored, so in-place
-// normals (out_normals == in_normals) read their own old values.
-template <bool kNormals, typename Lanes>
+// normals and tangents (out == in) read their own old values.
+template <Attributes kAttributes, typename Lanes>
 inline void skin4(const Soa34& s, const Streams& io, Lanes at) {
     const auto& m = s.m;
     const Soa3 p = load_lanes(io.in_p, io.in_p_stride, at);
     const Soa3 op = {madd(m[0][2], p.z, madd(m[0][1], p.y, madd(m[0][0], p.x, m[0][3]))),
                      madd(m[1][2], p.z, madd(m[1][1], p.y, madd(m[1][0], p.x, m[1][3]))),
                      madd(m[2][2], p.z, madd(m[2][1], p.y, madd(m[2][0], p.x, m[2][3])))};
-    if constexpr (!kNormals) {
+    if constexpr (kAttributes == kPositions) {
         store_lanes(io.out_p, io.out_p_stride, at, op);
         return;
     }
 
+    const Soa3 a0{m[0][0], m[1][0], m[2][0]}, a1{m[0][1], m[1][1], m[2][1]},
+        a2{m[0][2], m[1][2], m[2][2]};
     const Soa3 n = load_lanes(io.in_n, io.in_n_stride, at);
-    const Soa3 on =
-        cofactor_normal(Soa3{m[0][0], m[1][0], m[2][0]}, Soa3{m[0][1], m[1][1], m[2][1]},
-                        Soa3{m[0][2], m[1][2], m[2][2]}, n);
+    const Soa3 on = cofactor_normal(a0, a1, a2, n);
+    if constexpr (kAttributes == kTangents) {
+        // The handedness w rides along lane by lane, flipped where the matrix mirrors.
+        alignas(16) float w[4], flip[4];
+        for (size_t i = 0; i < 4; ++i)
+            std::memcpy(&w[i], io.in_t + at[i] * io.in_t_stride + kFloat3, sizeof(float));
+        const TangentLanes ot =
+            tangent_through(a0, a1, a2, load_lanes(io.in_t, io.in_t_stride, at));
+        _mm_store_ps(flip, _mm_xor_ps(_mm_load_ps(w), ot.w_flip));
+        store_lanes(io.out_t, io.out_t_stride, at, ot.xyz);
+        for (size_t i = 0; i < 4; ++i)
+            std::memcpy(io.out_t + at[i] * io.out_t_stride + kFloat3, &flip[i], sizeof(float));
+    }
     store_lanes(io.out_p, io.out_p_stride, at, op);
     store_lanes(io.out_n, io.out_n_stride, at, on);
 }
@@ -135,21 +156,28 @@ inline void skin4(const Soa34& s, const Streams& io, Lanes at) {
 // (the blend of the last vertex fills the spare lanes), so they get exactly the bits a full step
 // would give. Out of line: it runs once per call, and inlining it would double every kernel's
 // code.
-template <bool kNormals>
+template <Attributes kAttributes>
 [[gnu::noinline]] void skin_tail(const Soa34& s, const Streams& io, const size_t* v, size_t rest) {
-    alignas(16) float in_p[12] = {}, in_n[12] = {}, out_p[12], out_n[12];
+    constexpr size_t kFloat4 = 4 * sizeof(float);
+    alignas(16) float in_p[12] = {}, in_n[12] = {}, in_t[16] = {}, out_p[12], out_n[12], out_t[16];
     for (size_t i = 0; i < rest; ++i) {
         std::memcpy(in_p + 3 * i, io.in_p + v[i] * io.in_p_stride, kFloat3);
-        if constexpr (kNormals) std::memcpy(in_n + 3 * i, io.in_n + v[i] * io.in_n_stride, kFloat3);
+        if constexpr (kAttributes >= kNormals)
+            std::memcpy(in_n + 3 * i, io.in_n + v[i] * io.in_n_stride, kFloat3);
+        if constexpr (kAttributes == kTangents)
+            std::memcpy(in_t + 4 * i, io.in_t + v[i] * io.in_t_stride, kFloat4);
     }
-    const Streams local = {
-        reinterpret_cast<const char*>(in_p), kFloat3, reinterpret_cast<const char*>(in_n), kFloat3,
-        reinterpret_cast<char*>(out_p),      kFloat3, reinterpret_cast<char*>(out_n),      kFloat3};
-    skin4<kNormals>(s, local, Consecutive{0});
+    const auto in = [](const float* f) { return reinterpret_cast<const char*>(f); };
+    const auto out = [](float* f) { return reinterpret_cast<char*>(f); };
+    const Streams local = {in(in_p),   kFloat3, in(in_n),   kFloat3, in(in_t),   kFloat4,
+                           out(out_p), kFloat3, out(out_n), kFloat3, out(out_t), kFloat4};
+    skin4<kAttributes>(s, local, Consecutive{0});
     for (size_t i = 0; i < rest; ++i) {
         std::memcpy(io.out_p + v[i] * io.out_p_stride, out_p + 3 * i, kFloat3);
-        if constexpr (kNormals)
+        if constexpr (kAttributes >= kNormals)
             std::memcpy(io.out_n + v[i] * io.out_n_stride, out_n + 3 * i, kFloat3);
+        if constexpr (kAttributes == kTangents)
+            std::memcpy(io.out_t + v[i] * io.out_t_stride, out_t + 4 * i, kFloat4);
     }
 }
 
@@ -266,7 +294,7 @@ class ColumnPalette {
 // kInfluences is the influence count, or kAnyCount for job.influences read at run time.
 constexpr uint32_t kAnyCount = 0;
 
-template <uint32_t kInfluences, bool kNormals, typename Palette>
+template <uint32_t kInfluences, Attributes kAttributes, typename Palette>
 SWEEPSKIN_KERNEL void skin_blended(const SkinningJob& job, const Streams& io,
                                    const Window& window) {
     // Local copies: the output stores could alias the job as far as the compiler knows, and the
@@ -284,45 +312,45 @@ SWEEPSKIN_KERNEL void skin_blended(const SkinningJob& job, const Streams& io,
         return Palette::to_soa(aos);
     };
     for_each_step(
-        window, [&](auto at) { skin4<kNormals>(blend4(at), io, at); },
+        window, [&](auto at) { skin4<kAttributes>(blend4(at), io, at); },
         [&](const size_t* v, size_t rest) {
-            skin_tail<kNormals>(blend4(Scattered{v}), io, v, rest);
+            skin_tail<kAttributes>(blend4(Scattered{v}), io, v, rest);
         });
 }
 
 // influences == 0: one matrix for every vertex, broadcast to SoA once.
-template <bool kNormals>
+template <Attributes kAttributes>
 SWEEPSKIN_KERNEL void skin_rigid(const SkinningJob& job, const Streams& io, const Window& window) {
     const glm::mat4& m = job.joint_matrices[0];
     Soa34 s;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) s.m[r][c] = _mm_set1_ps(m[c][r]);
     for_each_step(
-        window, [&](auto at) { skin4<kNormals>(s, io, at); },
-        [&](const size_t* v, size_t rest) { skin_tail<kNormals>(s, io, v, rest); });
+        window, [&](auto at) { skin4<kAttributes>(s, io, at); },
+        [&](const size_t* v, size_t rest) { skin_tail<kAttributes>(s, io, v, rest); });
 }
 
-template <bool kNormals>
+template <Attributes kAttributes>
 void skin(const SkinningJob& job, const Streams& io, const Window& window) {
     // Kernels specialized for the common counts (glTF's JOINTS_0 and JOINTS_0/1 give 4 and 8)
     // unroll the blend, which a run-time loop makes 15-25% slower; 5 to 7 influences and skins
     // beyond the stack palette share such a loop, to bound the code size.
-    if (job.influences == 0) return skin_rigid<kNormals>(job, io, window);
+    if (job.influences == 0) return skin_rigid<kAttributes>(job, io, window);
     if (job.joint_matrices.size > RowPalette::kMaxJoints)
-        return skin_blended<kAnyCount, kNormals, ColumnPalette>(job, io, window);
+        return skin_blended<kAnyCount, kAttributes, ColumnPalette>(job, io, window);
     switch (job.influences) {
         case 1:
-            return skin_blended<1, kNormals, RowPalette>(job, io, window);
+            return skin_blended<1, kAttributes, RowPalette>(job, io, window);
         case 2:
-            return skin_blended<2, kNormals, RowPalette>(job, io, window);
+            return skin_blended<2, kAttributes, RowPalette>(job, io, window);
         case 3:
-            return skin_blended<3, kNormals, RowPalette>(job, io, window);
+            return skin_blended<3, kAttributes, RowPalette>(job, io, window);
         case 4:
-            return skin_blended<4, kNormals, RowPalette>(job, io, window);
+            return skin_blended<4, kAttributes, RowPalette>(job, io, window);
         case 8:
-            return skin_blended<8, kNormals, RowPalette>(job, io, window);
+            return skin_blended<8, kAttributes, RowPalette>(job, io, window);
         default:
-            return skin_blended<kAnyCount, kNormals, RowPalette>(job, io, window);
+            return skin_blended<kAnyCount, kAttributes, RowPalette>(job, io, window);
     }
 }
 
@@ -333,15 +361,18 @@ namespace detail {
 bool skin_window(const SkinningJob& job, const Window& window) {
     if (!job.validate()) return false;
     if (job.vertex_count == 0) return true;
-    const Streams io = {
-        reinterpret_cast<const char*>(job.in_positions.data), job.in_positions.stride,
-        reinterpret_cast<const char*>(job.in_normals.data),   job.in_normals.stride,
-        reinterpret_cast<char*>(job.out_positions.data),      job.out_positions.stride,
-        reinterpret_cast<char*>(job.out_normals.data),        job.out_normals.stride};
-    if (io.in_n)
-        skin<true>(job, io, window);
+    const auto in = [](const VertexInput& s) { return reinterpret_cast<const char*>(s.data); };
+    const auto out = [](const VertexOutput& s) { return reinterpret_cast<char*>(s.data); };
+    const Streams io = {in(job.in_positions),   job.in_positions.stride,  in(job.in_normals),
+                        job.in_normals.stride,  in(job.in_tangents),      job.in_tangents.stride,
+                        out(job.out_positions), job.out_positions.stride, out(job.out_normals),
+                        job.out_normals.stride, out(job.out_tangents),    job.out_tangents.stride};
+    if (io.in_t)
+        skin<kTangents>(job, io, window);
+    else if (io.in_n)
+        skin<kNormals>(job, io, window);
     else
-        skin<false>(job, io, window);
+        skin<kPositions>(job, io, window);
     return true;
 }
 
@@ -352,7 +383,9 @@ bool skin_window(const SkinningJob& job, const Window& window) {
 namespace {
 
 using detail::load;
+using detail::load_tangent;
 using detail::store;
+using detail::store_tangent;
 
 inline glm::vec3 transform_normal(const glm::mat3& m, const glm::vec3& n) {
     const glm::vec3 r = detail::cofactor_normal(m, n);
@@ -367,6 +400,7 @@ namespace detail {
 bool skin_window(const SkinningJob& job, const Window& window) {
     if (!job.validate()) return false;
     const bool normals = job.in_normals.data != nullptr;
+    const bool tangents = job.in_tangents.data != nullptr;
     const uint32_t influences = job.influences;
     window.for_each([&](size_t begin, size_t end) {
         for (size_t v = begin; v < end; ++v) {
@@ -377,9 +411,12 @@ bool skin_window(const SkinningJob& job, const Window& window) {
                 m = job.joint_matrices[j[0]] * w[0];
                 for (uint32_t k = 1; k < influences; ++k) m += job.joint_matrices[j[k]] * w[k];
             }
+            const glm::vec3 n = normals ? load(job.in_normals, v) : glm::vec3(0.0f);
+            const glm::vec4 t = tangents ? load_tangent(job.in_tangents, v) : glm::vec4(0.0f);
             store(job.out_positions, v, glm::vec3(m * glm::vec4(load(job.in_positions, v), 1.0f)));
-            if (normals)
-                store(job.out_normals, v, transform_normal(glm::mat3(m), load(job.in_normals, v)));
+            if (normals) store(job.out_normals, v, transform_normal(glm::mat3(m), n));
+            if (tangents)
+                store_tangent(job.out_tangents, v, detail::transform_tangent(glm::mat3(m), t));
         }
     });
     return true;

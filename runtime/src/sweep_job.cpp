@@ -34,10 +34,19 @@ bool SweepJob::validate() const {
     if (primitive >= scene.meshes[inst.mesh].primitives.size() ||
         rig->first_primitive[instance] + primitive >= rig->primitives.size())
         return false;
-    const size_t n = scene.meshes[inst.mesh].primitives[primitive].positions.size();
+    const Primitive& prim = scene.meshes[inst.mesh].primitives[primitive];
+    const size_t n = prim.positions.size();
+    const SweepRig::Binding& binding = rig->primitives[rig->first_primitive[instance] + primitive];
+    // Tangents are written where the primitive has them, which its binding then binds too.
+    if (out_tangents.data && !prim.tangents.empty() &&
+        (binding.swept_tangents.size() != binding.swept_count ||
+         binding.seam_tangents.size() != binding.seam_count))
+        return false;
     // The streams cover the primitive from its first vertex; the job writes up to first + count.
     return first <= n && count <= n - first && detail::holds(out_positions, first + count) &&
            (!out_normals.data || detail::holds(out_normals, first + count)) &&
+           (!out_tangents.data ||
+            (out_normals.data && detail::holds(out_tangents, first + count, 4))) &&
            state->limbs.size() == asset->limbs.size() &&
            state->sections.size() ==
                section_tables(scene) * asset->limbs.size() * kSectionsPerLimb &&
@@ -56,6 +65,9 @@ bool SweepJob::run() const {
     const Primitive& prim = scene.meshes[inst.mesh].primitives[primitive];
     const SweepRig::Binding& binding = rig->primitives[rig->first_primitive[instance] + primitive];
     const detail::Window skinned = {binding.skinned, first, count};
+    const bool tangents = out_tangents.data && !prim.tangents.empty();
+    const detail::VertexOutputs out = {out_positions, out_normals,
+                                       tangents ? out_tangents : VertexOutput{}};
 
     // Morph targets for the skinned vertices of this range, into the outputs, which the skinning
     // then reads in place. The sweep does not morph.
@@ -63,8 +75,7 @@ bool SweepJob::run() const {
     const bool morphed = detail::morphs(prim, weights);
     if (morphed)
         skinned.for_each([&](size_t begin, size_t end) {
-            detail::morph_into(prim, weights, first + begin, first + end, out_positions,
-                               out_normals);
+            detail::morph_into(prim, weights, first + begin, first + end, out);
         });
     SkinningJob skin;
     if (inst.skin >= 0) {
@@ -85,12 +96,16 @@ bool SweepJob::run() const {
     skin.out_positions = {detail::vertex_at(out_positions, first), out_positions.stride};
     skin.out_normals = {out_normals.data ? detail::vertex_at(out_normals, first) : nullptr,
                         out_normals.stride};
+    skin.out_tangents = {tangents ? detail::vertex_at(out_tangents, first) : nullptr,
+                         out_tangents.stride};
     if (morphed) {
         skin.in_positions = {skin.out_positions.data, out_positions.stride};
         skin.in_normals = {skin.out_normals.data, out_normals.stride};
+        skin.in_tangents = {skin.out_tangents.data, out_tangents.stride};
     } else {
         skin.in_positions = {&prim.positions[first].x, sizeof(glm::vec3)};
         skin.in_normals = {out_normals.data ? &prim.normals[first].x : nullptr, sizeof(glm::vec3)};
+        skin.in_tangents = {tangents ? &prim.tangents[first].x : nullptr, 4 * sizeof(float)};
     }
     if (count > 0 && !detail::skin_window(skin, skinned)) return false;
 
@@ -104,6 +119,15 @@ bool SweepJob::run() const {
         binding.seams, [](const SweepRig::SeamBlock& b) { return b.bound.local; }, first, end);
     detail::blend_seams(table, binding.seams.data() + seam_begin, seam_end - seam_begin,
                         uint32_t(first), end, out_positions, out_normals);
+    if (tangents) {
+        detail::blend_swept_tangents(table, binding.swept.data() + swept_begin,
+                                     binding.swept_tangents.data() + 4 * swept_begin,
+                                     swept_end - swept_begin, uint32_t(first), end, out_normals,
+                                     out_tangents);
+        detail::blend_seam_tangents(
+            table, binding.seams.data() + seam_begin, binding.seam_tangents.data() + 4 * seam_begin,
+            seam_end - seam_begin, uint32_t(first), end, out_normals, out_tangents);
+    }
     return true;
 }
 

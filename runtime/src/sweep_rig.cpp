@@ -13,6 +13,7 @@
 #include "section_blend.h"
 #include "sweep_detail.h"
 #include "sweepskin/internal/sweep_rig.h"
+#include "vertex_stream.h"
 
 namespace sweepskin {
 namespace {
@@ -263,12 +264,15 @@ std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* e
     rig.bind_models = pose.models;
     rig.bind_skin_matrices = pose.skin_matrices;
 
-    // The bind-pose positions and normals of every vertex, and where each global index lands.
+    // The bind-pose positions, normals and tangents (zero where a primitive has none) of every
+    // vertex, and where each global index lands.
     struct Location {
         uint32_t primitive, local;
     };
     std::vector<Location> where;
-    std::vector<glm::vec3> rest_positions, rest_normals, scratch_p, scratch_n;
+    std::vector<glm::vec3> rest_positions, rest_normals;
+    std::vector<glm::vec4> rest_tangents;
+    std::vector<bool> has_tangent;
     std::vector<uint32_t> primitive_sizes, primitive_first;       // per (instance, primitive)
     std::vector<std::pair<uint32_t, uint32_t>> primitive_source;  // its instance and primitive
     for (size_t i = 0; i < scene.instances.size(); ++i) {
@@ -277,9 +281,12 @@ std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* e
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
             const size_t n = mesh.primitives[p].positions.size(), first = rest_positions.size();
             rest_positions.resize(first + n), rest_normals.resize(first + n);
-            scratch_p.resize(n), scratch_n.resize(n);
-            deform_primitive(scene, pose, i, p, scratch_p, scratch_n, {&rest_positions[first].x},
-                             {&rest_normals[first].x});
+            rest_tangents.resize(first + n, glm::vec4(0.0f));
+            has_tangent.resize(first + n, !mesh.primitives[p].tangents.empty());
+            detail::deform_range(scene, pose, Deformer::lbs, i, p, 0, n,
+                                 {{&rest_positions.data()[first].x},
+                                  {&rest_normals.data()[first].x},
+                                  {&rest_tangents.data()[first].x, sizeof(glm::vec4)}});
             for (size_t v = 0; v < n; ++v)
                 where.push_back({uint32_t(primitive_sizes.size()), uint32_t(v)});
             primitive_sizes.push_back(uint32_t(n));
@@ -342,6 +349,7 @@ std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* e
     // deepest one.
     struct Candidate {
         SweepRig::SeamVertex vertex;
+        glm::vec4 tangent;     // bind_tangent_to_rest's, where the primitive has tangents
         uint32_t limb, index;  // in asset.limbs[limb].vertices
     };
     std::vector<Candidate> candidates;
@@ -363,6 +371,9 @@ std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* e
                 detail_point(limb, rig.rest_limbs[l], rest.data(), lv, lattice_values[l][i], v));
             bind_detail(rig.detail[l].back(), v);
             bind_normal_to_rest(rest.data(), rest_normals[lv.vertex], v);
+            c.tangent = has_tangent[lv.vertex]
+                            ? bind_tangent_to_rest(rest.data(), rest_tangents[lv.vertex], v)
+                            : glm::vec4(0.0f);
             const SectionFrame f = section_at(limb, rig.rest_limbs[l], lv.s);
             const glm::vec3 center = frame_coordinates(
                 detail::interpolate_section(rest.data(), v),
@@ -435,11 +446,13 @@ std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* e
             rig.slots[c.limb][c.index] = {p, b.swept_count};
             if (b.swept_count++ % 4 == 0) b.swept.emplace_back();
             set_swept_vertex(b, b.swept_count - 1, vertex.bound, vertex.local);
+            if (has_tangent[global]) b.swept_tangents.push_back(c.tangent);
             bound[p][vertex.local] = true;
         } else {
             rig.slots[c.limb][c.index] = {p, b.seam_count | SweepRig::kSeamSlot};
             if (b.seam_count++ % 4 == 0) b.seams.emplace_back();
             set_seam_vertex(b, b.seam_count - 1, vertex);
+            if (has_tangent[global]) b.seam_tangents.push_back(c.tangent);
         }
     }
     // Skinning moves exactly the vertices the sweep does not: its four-lane steps run across the

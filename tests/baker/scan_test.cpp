@@ -551,9 +551,9 @@ TEST(ScanBake, PointCloudBakesOneLayerPerLimbAndItsReconstructionSurface) {
     const SweepStatePtr frame = make_sweep_state(asset);
     ASSERT_TRUE(update_character(character, frame.get()));
     std::vector<glm::vec3> drawn(vertex_count(asset.scene));
-    ASSERT_TRUE(deform_character(character, frame.get(),
-                                 interleaved_layout(asset.scene, sizeof(glm::vec3), 0, kNoNormal),
-                                 drawn.data(), drawn.size() * sizeof(glm::vec3)));
+    ASSERT_TRUE(deform_character(
+        character, frame.get(), interleaved_layout(asset.scene, sizeof(glm::vec3), 0, kNoAttribute),
+        drawn.data(), drawn.size() * sizeof(glm::vec3)));
     const glm::vec3* p = &drawn[prims[0].positions.size()];  // the second primitive's
     const size_t n = prims[1].positions.size();
     float worst = 0;

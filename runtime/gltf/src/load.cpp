@@ -176,6 +176,33 @@ void normalize_normals(std::vector<glm::vec3>& normals) {
     }
 }
 
+// TANGENT as glTF defines it: xyz unit, w the sign of the bitangent. Exporters round both, so
+// xyz is made perpendicular to the normal again, any perpendicular where it is degenerate.
+std::vector<glm::vec4> read_tangents(const tinygltf::Model& model, int accessor,
+                                     const std::vector<glm::vec3>& normals,
+                                     const std::string& where) {
+    if (component_count(model.accessors.at(accessor)) != 4)
+        throw LoadError(where + " has a TANGENT that is not VEC4");
+    const std::vector<float> t = read_floats(model, accessor, "TANGENT");
+    if (t.size() != normals.size() * 4)
+        throw LoadError(where + " has TANGENT with a different count than POSITION");
+    std::vector<glm::vec4> out(normals.size());
+    for (size_t v = 0; v < normals.size(); ++v) {
+        const glm::vec3& n = normals[v];
+        glm::vec3 xyz = glm::vec3(t[4 * v], t[4 * v + 1], t[4 * v + 2]);
+        xyz -= glm::dot(xyz, n) * n;
+        const float len = glm::length(xyz);
+        if (!(len > 1e-12f)) {  // also NaN: any unit vector perpendicular to n
+            xyz = glm::cross(n, std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0));
+            xyz /= glm::length(xyz);
+        } else {
+            xyz /= len;
+        }
+        out[v] = glm::vec4(xyz, t[4 * v + 3] < 0.0f ? -1.0f : 1.0f);
+    }
+    return out;
+}
+
 // JOINTS_n / WEIGHTS_n sets, renormalized so each vertex's weights sum to 1 (as three.js does).
 void read_influences(const tinygltf::Model& model, const tinygltf::Primitive& p, Primitive* out,
                      const std::string& where, std::vector<std::string>* warnings) {
@@ -252,6 +279,9 @@ Primitive read_primitive(const tinygltf::Model& model, const tinygltf::Primitive
     if (const int a = attribute(p, "NORMAL"); a >= 0) {
         out.normals = read_vec3(model, a, "NORMAL", n);
         normalize_normals(out.normals);
+        // Without NORMAL, glTF has the tangents ignored along with it.
+        if (const int t = attribute(p, "TANGENT"); t >= 0)
+            out.tangents = read_tangents(model, t, out.normals, where);
     } else {
         out.normals = area_weighted_normals(out.positions, out.indices);
     }
@@ -268,6 +298,8 @@ Primitive read_primitive(const tinygltf::Model& model, const tinygltf::Primitive
         for (const auto& [name, accessor] : target) {
             if (name == "POSITION") t.positions = read_vec3(model, accessor, "morph POSITION", n);
             if (name == "NORMAL") t.normals = read_vec3(model, accessor, "morph NORMAL", n);
+            if (name == "TANGENT" && !out.tangents.empty())
+                t.tangents = read_vec3(model, accessor, "morph TANGENT", n);
         }
         out.targets.push_back(std::move(t));
     }

@@ -12,7 +12,9 @@
 
 namespace sweepskin {
 
-constexpr uint32_t kAssetVersion = 3;
+// The format version written, and the oldest one read. 4 added the meshes' tangents (TANGENT).
+constexpr uint32_t kAssetVersion = 4;
+constexpr uint32_t kOldestAssetVersion = 3;
 
 struct SweepAsset {
     Scene scene;              // nodes, meshes, skins, instances, clips (the skinning data)

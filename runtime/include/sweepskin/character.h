@@ -61,28 +61,33 @@ bool update_character(Character& character, SweepState* frame);
 
 // Where one primitive's deformed vertices go in the caller's buffer: vertex v's position (three
 // floats) at byte offset + v * stride + position, its normal (three floats, unit length) at
-// offset + v * stride + normal. Every float must be 4-byte aligned in memory, and no two written
-// floats may overlap (the job does not check it).
+// offset + v * stride + normal, its tangent (four floats: xyz unit and perpendicular to the
+// normal, w the bitangent's sign, as glTF's TANGENT) at offset + v * stride + tangent. Tangents
+// need normals, and are written only for primitives whose mesh has them (Primitive::tangents);
+// the bytes of the others are left as they are. Every float must be 4-byte aligned in memory,
+// and no two written floats may overlap (the job does not check it).
+constexpr size_t kNoAttribute = ~size_t(0);
 struct OutputPrimitive {
     size_t offset = 0;
     size_t stride = 24;
     size_t position = 0;
-    size_t normal = 12;  // kNoNormal: positions only
+    size_t normal = 12;             // kNoAttribute: positions only
+    size_t tangent = kNoAttribute;  // kNoAttribute: no tangents
 };
-constexpr size_t kNoNormal = ~size_t(0);
 
 // One OutputPrimitive per (instance, primitive) in the asset's vertex order (instance by instance,
 // primitive by primitive, as vertex_count counts them), packed one after another into one buffer
 // of vertex_count(scene) * stride bytes: an interleaved vertex buffer. Allocates.
 std::vector<OutputPrimitive> interleaved_layout(const Scene& scene, size_t stride = 24,
-                                                size_t position = 0, size_t normal = 12);
+                                                size_t position = 0, size_t normal = 12,
+                                                size_t tangent = kNoAttribute);
 
 // The same with every position first, then every normal: one buffer of 2 vertex_count(scene)
 // three-float entries, as two planar streams. Allocates.
 std::vector<OutputPrimitive> planar_layout(const Scene& scene);
 
-// World-space positions and normals of the character's vertices [first, first + count) in the
-// asset's vertex order (across primitives, so that threads split a character or a crowd evenly)
+// World-space positions, normals and tangents of the character's vertices [first, first + count) in
+// the asset's vertex order (across primitives, so that threads split a character or a crowd evenly)
 // into `output` as `layout` places them. The sweep moves its limb vertices, skinning (with morph
 // targets) the rest; Deformer::lbs and dqs skin every vertex. Jobs over ranges on threads write
 // exactly what one job over every vertex writes.

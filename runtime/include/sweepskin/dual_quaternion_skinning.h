@@ -38,7 +38,7 @@ bool to_dual_quaternions(Span<const glm::mat4> matrices, Span<DualQuaternion> ou
 // from the vertex's heaviest influence is negated first, because q and -q are the same motion
 // and blending across the hemispheres takes the long way round. Normals: the cofactor of S_b (as
 // SkinningJob, so non-uniform scale and mirroring keep them perpendicular and outward), then the
-// rotation of b, renormalized.
+// rotation of b, renormalized; tangents S_b then the rotation of b (w flipped where S_b mirrors).
 //
 // The fields and the contract are SkinningJob's, with joint dual quaternions in place of joint
 // matrices: validate once, then run per frame; run() never allocates or throws, and many jobs
@@ -55,6 +55,10 @@ struct DualQuaternionSkinningJob {
     VertexInput in_normals;  // optional (data may be null, then out_normals must be too)
     VertexOutput out_positions;
     VertexOutput out_normals;  // optional; may alias in_normals only if strides match
+    // Optional, with normals: four floats per vertex, xyz and w the bitangent's sign (glTF's
+    // TANGENT), written unit and perpendicular to the normal; may alias like the normals.
+    VertexInput in_tangents;
+    VertexOutput out_tangents;
 
     // Checks sizes (the streams' too, where they give theirs), strides and that every joint
     // index is in range.

@@ -8,6 +8,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 namespace sweepskin {
 
@@ -15,13 +16,17 @@ namespace sweepskin {
 struct MorphTarget {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
+    std::vector<glm::vec3> tangents;  // xyz only: a target does not change the handedness
 };
 
 struct Primitive {
     std::vector<glm::vec3> positions;  // bind space for skinned meshes, node space otherwise
     std::vector<glm::vec3> normals;    // unit length, one per position
-    std::vector<glm::vec2> uvs;        // TEXCOORD_0, empty when absent
-    std::vector<uint32_t> indices;     // triangle list
+    // TANGENT, empty when absent: xyz unit and perpendicular to the normal, w +1 or -1 (the
+    // bitangent is w cross(normal, tangent.xyz)), as glTF 2.0 defines it.
+    std::vector<glm::vec4> tangents;
+    std::vector<glm::vec2> uvs;     // TEXCOORD_0, empty when absent
+    std::vector<uint32_t> indices;  // triangle list
     // Influences per vertex: 0 for a rigid primitive (it follows its node), else 4 or 8.
     uint32_t influences = 0;
     std::vector<uint16_t> joints;  // positions.size() * influences indices into Skin::joints

@@ -31,10 +31,12 @@ struct VertexRange {
 
 // out = sum_k w_k * M[j_k] * in for positions; normals use the blended matrix's cofactor (the
 // inverse transpose up to scale) and are renormalized, so non-uniform scale and mirroring keep
-// them perpendicular and outward. Validate once, then run per frame: run() never allocates or
-// throws (it uses about 12 KB of stack), and many jobs may run concurrently on one shared mesh.
-// Split a mesh across threads by offsetting the vertex streams and weight spans by the first
-// vertex of each range; the results are bit-identical to one job over the whole mesh.
+// them perpendicular and outward; tangents go through the blended matrix itself, which keeps
+// them perpendicular to those normals, and mirroring flips their w. Validate once, then run per
+// frame: run() never allocates or throws (it uses about 12 KB of stack), and many jobs may run
+// concurrently on one shared mesh. Split a mesh across threads by offsetting the vertex streams and
+// weight spans by the first vertex of each range; the results are bit-identical to one job over the
+// whole mesh.
 struct SkinningJob {
     Span<const glm::mat4> joint_matrices;  // world(joint) * inverse bind, per skin joint
     // Influences per vertex (1..8), or 0: every vertex follows joint_matrices[0] rigidly.
@@ -46,6 +48,10 @@ struct SkinningJob {
     VertexInput in_normals;  // optional (data may be null, then out_normals must be too)
     VertexOutput out_positions;
     VertexOutput out_normals;  // optional; may alias in_normals only if strides match
+    // Optional, with normals: four floats per vertex, xyz and w the bitangent's sign (glTF's
+    // TANGENT), written unit and perpendicular to the normal; may alias like the normals.
+    VertexInput in_tangents;
+    VertexOutput out_tangents;
 
     // Checks sizes (the streams' too, where they give theirs), strides and that every joint
     // index is in range.

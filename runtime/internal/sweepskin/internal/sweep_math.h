@@ -80,6 +80,8 @@ SWEEPSKIN_MATH_CONSTANT float kSeamRadiusFloor = 1e-20f;
 SWEEPSKIN_MATH_CONSTANT float kSeamTurnFloor = 1e-6f;
 // A blended normal shorter than this keeps the sweep's.
 SWEEPSKIN_MATH_CONSTANT float kSeamNormalFloor = 1e-20f;
+// A tangent that has (almost) nothing left across the normal keeps what it had before.
+SWEEPSKIN_MATH_CONSTANT float kTangentFloor = 1e-20f;
 
 // A posed section as GLSL reads it from the table (SectionTransform, whose layout this is): x (w:
 // stretch0), y (w: stretch_x), normal (w: stretch_y), origin (w: extras), contact, lift, detail.
@@ -211,6 +213,15 @@ SWEEPSKIN_MATH_FUNCTION vec3 unlifted_normal(vec4 lift, vec2 q, vec3 n) {
     return vec3(n.x + turn.x, n.y + turn.y, n.z);
 }
 
+// And of a tangent m (in the frame of q) that the lift's Jacobian takes to the given one.
+SWEEPSKIN_MATH_FUNCTION vec3 unlifted_tangent(vec4 lift, vec2 q, vec3 m) {
+    const Lift l = lift_at(lift, q);
+    if (!l.lifting) return m;
+    const vec2 turn =
+        ((1.0f / l.slope - 1.0f) * (l.gradient.x * m.x + l.gradient.y * m.y) / l.g2) * l.gradient;
+    return vec3(m.x + turn.x, m.y + turn.y, m.z);
+}
+
 // The stretch across the planes at (lifted) coordinates q: the bone's on straight parts, in the
 // bend fan the planes' turn times the distance from the hinge line.
 SWEEPSKIN_MATH_FUNCTION float stretch_at(Section t, vec3 q) {
@@ -263,6 +274,30 @@ SWEEPSKIN_MATH_FUNCTION Swept swept(Section t, vec3 q, vec2 detail_offset, vec3 
     return posed;
 }
 
+// A bound vertex's tangent (xyz in the frame of BoundVertex::q, w the bitangent's sign) posed on
+// section t, where `posed_normal` is its swept() normal: through the lift's Jacobian
+// I + (slope - 1) g g^T / |g|^2 and then (x, y, stretch normal), the matrix whose cofactor takes
+// the normal, so that it stays perpendicular to that normal; made perpendicular to posed_normal
+// itself (which the contact plane may have turned) and unit. The frame never mirrors.
+SWEEPSKIN_MATH_FUNCTION vec4 swept_tangent(Section t, vec3 q, vec2 detail_offset, vec4 rest_tangent,
+                                           vec3 posed_normal) {
+    vec3 m = vec3(rest_tangent);
+    const vec3 moved =
+        vec3(q.x + t.detail.x * detail_offset.x, q.y + t.detail.y * detail_offset.y, q.z);
+    const Lift l = lift_at(t.lift, vec2(moved));
+    if (l.lifting) {
+        const vec2 turn =
+            ((l.slope - 1.0f) * (l.gradient.x * m.x + l.gradient.y * m.y) / l.g2) * l.gradient;
+        m.x += turn.x;
+        m.y += turn.y;
+    }
+    const Lifted at = lifted(t.lift, t.detail, q, detail_offset, vec3(0.0f));
+    const vec3 r = m.x * vec3(t.x) + m.y * vec3(t.y) + (m.z * stretch_at(t, at.q)) * vec3(t.normal);
+    const vec3 along = r - dot(r, posed_normal) * posed_normal;
+    return vec4(unit_or(along, kTangentFloor, unit_or(r, 0.0f, vec3(rest_tangent))),
+                rest_tangent.w);
+}
+
 // A seam vertex's point between its skinned point and its swept point on section t, by its seam
 // weight, about the ellipse's center (`center` in t's plane): along the axis and the radius
 // linearly, around by the shorter turn, so that the surface keeps its girth across the band.
@@ -287,6 +322,13 @@ SWEEPSKIN_MATH_FUNCTION vec3 seam_point(Section t, vec2 center, float seam, vec3
 // Its normal: the skinned one blended into the sweep's by the seam weight.
 SWEEPSKIN_MATH_FUNCTION vec3 seam_normal(vec3 skinned, vec3 swept_normal, float seam) {
     return unit_or(mix(skinned, swept_normal, seam), kSeamNormalFloor, swept_normal);
+}
+
+// And its tangent: the skinned one blended into the sweep's, perpendicular to the blended
+// normal, with the sweep's handedness.
+SWEEPSKIN_MATH_FUNCTION vec4 seam_tangent(vec3 skinned, vec4 swept, float seam, vec3 normal) {
+    const vec3 blend = mix(skinned, vec3(swept), seam);
+    return vec4(unit_or(blend - dot(blend, normal) * normal, kTangentFloor, vec3(swept)), swept.w);
 }
 
 SWEEPSKIN_MATH_END

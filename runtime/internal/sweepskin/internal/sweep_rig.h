@@ -127,6 +127,10 @@ struct SweepRig {
         uint32_t swept_count = 0, seam_count = 0;
         std::vector<VertexRange>
             skinned;  // runs of vertices that skinning moves: not bound, or seams
+        // Per vertex of `swept` and of `seams` (by list index), where the primitive has tangents:
+        // its rest tangent in the frame of BoundVertex::q, which the section's frame (after the
+        // lift) takes to its bind tangent (w: the bitangent's sign). Empty without tangents.
+        std::vector<glm::vec4> swept_tangents, seam_tangents;
         // The primitive's joint indices as the sweep skins them (empty: its own). A skinned
         // vertex that a limb's lower bone shares with the end joint or a joint past it (the
         // ring where the forearm's weights hand over to the hand's) has that influence on the
@@ -294,7 +298,8 @@ struct SweepJob {
     size_t instance = 0, primitive = 0;
     size_t first = 0, count = 0;  // vertex range within the primitive
     VertexOutput out_positions;
-    VertexOutput out_normals;  // optional
+    VertexOutput out_normals;   // optional
+    VertexOutput out_tangents;  // optional, with normals; written where the primitive has them
 
     bool validate() const;
     // Deforms the range; false (writing nothing) if validate() fails. No allocation.
