@@ -65,6 +65,50 @@ TEST(Mesh, FloatPositionsNormalsAndTexcoords) {
     EXPECT_EQ(p.material, -1);
 }
 
+// TANGENT as glTF defines it (xyz unit, w the bitangent's sign), cleaned up as exporters need:
+// xyz made unit and perpendicular to the normal (any perpendicular where it is degenerate), w
+// rounded to +-1; a morph target's TANGENT deltas kept.
+TEST(Mesh, TangentsAreUnitPerpendicularAndSigned) {
+    GltfBuilder b;
+    const std::vector<float> tangents = {2, 0, 0, 1, 1, 0, 1, -0.99f, 0, 0, 0, 1};
+    const std::vector<float> target_tangents = {0, 1, 0, 0, 1, 0, 0, 1, 0};
+    const int mesh = b.add_mesh(
+        {{"POSITION", b.add_accessor(kTrianglePositions, "VEC3")},
+         {"NORMAL", b.add_accessor(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3")},
+         {"TANGENT", b.add_accessor(tangents, "VEC4")}});
+    b.doc()["meshes"][mesh]["primitives"][0]["targets"] = {
+        {{"TANGENT", b.add_accessor(target_tangents, "VEC3")}}};
+    b.add_node({{"mesh", mesh}});
+    const LoadResult r = load_bytes(b.glb());
+    ASSERT_TRUE(r.ok) << r.error;
+    const Primitive& p = r.scene.meshes[0].primitives[0];
+    ASSERT_EQ(p.tangents.size(), 3u);
+    EXPECT_EQ(p.tangents[0], glm::vec4(1, 0, 0, 1));
+    EXPECT_TRUE(is_near(glm::vec3(p.tangents[1]), {1, 0, 0}));  // its z was along the normal
+    EXPECT_EQ(p.tangents[1].w, -1.0f);
+    EXPECT_NEAR(glm::dot(glm::vec3(p.tangents[2]), {0, 0, 1}), 0.0f, 1e-6f);  // was zero
+    EXPECT_NEAR(glm::length(glm::vec3(p.tangents[2])), 1.0f, 1e-6f);
+    ASSERT_EQ(p.targets.size(), 1u);
+    EXPECT_EQ(p.targets[0].tangents.size(), 3u);
+}
+
+// Without NORMAL the loader computes flat normals, and glTF has TANGENT ignored with them; a
+// TANGENT that is not VEC4 is refused.
+TEST(Mesh, TangentsNeedNormalsAndFourComponents) {
+    GltfBuilder b;
+    const Primitive p =
+        load_mesh(b, {{"POSITION", b.add_accessor(kTrianglePositions, "VEC3")},
+                      {"TANGENT", b.add_accessor(std::vector<float>(12, 0.5f), "VEC4")}});
+    EXPECT_TRUE(p.tangents.empty());
+    GltfBuilder c;
+    c.add_node({{"mesh", c.add_mesh({{"POSITION", c.add_accessor(kTrianglePositions, "VEC3")},
+                                     {"NORMAL", c.add_accessor(kTrianglePositions, "VEC3")},
+                                     {"TANGENT", c.add_accessor(kTrianglePositions, "VEC3")}})}});
+    const LoadResult r = load_bytes(c.glb());
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("TANGENT that is not VEC4"), std::string::npos) << r.error;
+}
+
 template <typename T>
 class NormalizedTexcoord : public testing::Test {};
 using UnsignedNormTypes = testing::Types<uint8_t, uint16_t>;

@@ -31,6 +31,7 @@ sweepskin_add_test(runtime_tests
   scene_test.cpp
   skeleton_test.cpp
   section_kernels_test.cpp
+  tangent_test.cpp
   skinning_test.cpp
   sweep_deformer_test.cpp)
 # The sweep deformer is tested on assets the baker makes from real and synthetic characters.

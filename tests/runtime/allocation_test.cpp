@@ -52,7 +52,7 @@ Scene make_scene() {
     quad.influences = 4;
     quad.joints = {0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
     quad.weights = {0.5f, 0.5f, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    quad.targets.push_back({std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), {}});
+    quad.targets.push_back({std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), {}, {}});
     Primitive tri;
     tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     tri.normals.assign(3, glm::vec3(0, 0, 1));

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "sweepskin/sweep_deformer.h"
+
 namespace sweepskin {
 namespace {
 
@@ -20,10 +24,13 @@ SweepAsset make_asset() {
     p.influences = 4;
     p.joints.assign(12, 0);
     p.weights = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    s.meshes = {{"m", {p}, {}}};
+    p.tangents = {{1, 0, 0, 1}, {1, 0, 0, -1}, {0, 1, 0, 1}};
+    p.targets = {{{}, {}, {{0, 0.5f, 0}, {0, 0, 0}, {0.5f, 0, 0}}}};
+    s.meshes = {{"m", {p}, {0.0f}}};
+    s.rest_weights = {0.0f};
     s.skins = {{"skin", {0, 1, 2}, {glm::mat4(1), glm::mat4(2), glm::mat4(0.5f)}}};
     s.skins[0].inverse_binds[1][3] = glm::vec4(-1, 0.25f, 3, 1);
-    s.instances = {{0, 0, 0, 0, 0}};
+    s.instances = {{0, 0, 0, 0, 1}};
     Channel ch;
     ch.node = 1;
     ch.times = {0, 1};
@@ -70,6 +77,8 @@ TEST(Asset, RoundTripsAndIsDeterministic) {
     const Primitive &pa = a.scene.meshes[0].primitives[0], &pb = b.scene.meshes[0].primitives[0];
     EXPECT_EQ(pb.positions, pa.positions);
     EXPECT_EQ(pb.normals, pa.normals);
+    EXPECT_EQ(pb.tangents, pa.tangents);
+    EXPECT_EQ(pb.targets[0].tangents, pa.targets[0].tangents);
     EXPECT_EQ(pb.indices, pa.indices);
     EXPECT_EQ(pb.influences, pa.influences);
     EXPECT_EQ(pb.joints, pa.joints);
@@ -121,13 +130,43 @@ TEST(Asset, RejectsDamagedFiles) {
     EXPECT_NE(load_error(bytes).find("truncated"), std::string::npos);
     bytes = good;
     bytes[8] = 99;  // version
-    EXPECT_NE(load_error(bytes).find("version 99"), std::string::npos);
+    EXPECT_NE(load_error(bytes).find("was made by a newer sweepskin (format version 99"),
+              std::string::npos);
+    bytes[8] = 2;
+    EXPECT_NE(load_error(bytes).find("format version 2, older than this build reads"),
+              std::string::npos);
     bytes = good;
     bytes[bytes.size() - 40] ^= 0x5a;  // inside the last section
     EXPECT_NE(load_error(bytes).find("CRC"), std::string::npos);
     // Every single-byte truncation fails cleanly, never reads past the end.
     for (size_t n = 0; n < good.size(); n += 7)
         load_error(std::vector<uint8_t>(good.begin(), good.begin() + long(n)));
+}
+
+// An asset written by format version 3 (before tangents), stored as written then: it loads, its
+// mesh is the glTF's it was baked from, it has no tangents, and it deforms as a sweep.
+TEST(Asset, LoadsTheOldestVersionItReads) {
+    const std::string dir = SWEEPSKIN_TEST_DATA;
+    SweepAsset old;
+    std::string error;
+    ASSERT_TRUE(load_asset(dir + "/RiggedFigure.v3.sweep", &old, &error)) << error;
+    EXPECT_EQ(old.limbs.size(), 4u);
+    size_t vertices = 0;
+    for (const Mesh& m : old.scene.meshes)
+        for (const Primitive& p : m.primitives) {
+            EXPECT_TRUE(p.tangents.empty());
+            vertices += p.positions.size();
+        }
+    EXPECT_EQ(vertices, 370u);
+    EXPECT_TRUE(make_sweep_rig(old, &error)) << error;
+    // Written again, it is the current version and reads back the same.
+    const std::vector<uint8_t> bytes = serialize_asset(old);
+    uint32_t version;
+    std::memcpy(&version, &bytes[8], 4);
+    EXPECT_EQ(version, kAssetVersion);
+    SweepAsset again;
+    ASSERT_TRUE(deserialize_asset(bytes, "again.sweep", &again, &error)) << error;
+    EXPECT_EQ(serialize_asset(again), bytes);
 }
 
 // Damage that keeps the CRCs valid: write a bad value, then re-serialize through the writer.
