@@ -44,8 +44,12 @@ Streams rest_streams() {
     return s;
 }
 
+// Runs `job` (its joints set) with four influences per vertex from the rest streams into `out`.
 template <typename Job>
-void set_streams(Job& job, const Streams& in, Streams& out) {
+void run_on(Job& job, const std::vector<uint16_t>& indices, const std::vector<float>& weights,
+            const Streams& in, Streams& out) {
+    job.joint_indices = indices;
+    job.joint_weights = weights;
     job.vertex_count = kVertices;
     job.in_positions = {&in.positions[0].x, sizeof(glm::vec3)};
     job.in_normals = {&in.normals[0].x, sizeof(glm::vec3)};
@@ -55,6 +59,7 @@ void set_streams(Job& job, const Streams& in, Streams& out) {
     job.out_positions = {&out.positions[0].x, sizeof(glm::vec3)};
     job.out_normals = {&out.normals[0].x, sizeof(glm::vec3)};
     job.out_tangents = {&out.tangents[0].x, sizeof(glm::vec4)};
+    ASSERT_TRUE(job.run());
 }
 
 void expect_unit_and_perpendicular(const Streams& out) {
@@ -85,10 +90,7 @@ TEST(Tangents, SkinningCarriesThemThroughTheBlendedMatrix) {
     Streams out;
     SkinningJob job;
     job.joint_matrices = joints;
-    job.joint_indices = indices;
-    job.joint_weights = weights;
-    set_streams(job, in, out);
-    ASSERT_TRUE(job.run());
+    run_on(job, indices, weights, in, out);
     expect_unit_and_perpendicular(out);
     for (size_t i = 0; i < kVertices; ++i) {
         const glm::mat3 m =
@@ -130,10 +132,7 @@ TEST(Tangents, DualQuaternionsRotateThem) {
     Streams out;
     DualQuaternionSkinningJob job;
     job.joint_dual_quaternions = joints;
-    job.joint_indices = indices;
-    job.joint_weights = weights;
-    set_streams(job, in, out);
-    ASSERT_TRUE(job.run());
+    run_on(job, indices, weights, in, out);
     expect_unit_and_perpendicular(out);
     const glm::vec3 rotated = glm::mat3(matrices[0]) * glm::vec3(in.tangents[0]);
     EXPECT_LT(glm::length(glm::vec3(out.tangents[0]) - rotated), 1e-5f);
