@@ -4,8 +4,9 @@
 // SkinningJob (runtime/src/skinning.cpp), which it must match. Compiled with DUAL_QUATERNIONS
 // defined, skinned vertices blend their joints' dual quaternions instead, as
 // DualQuaternionSkinningJob (runtime/src/dual_quaternion_skinning.cpp) does; rigid instances still
-// follow their node's matrix. Buffer layouts are the structs of runtime/gpu/src/layout.h, binding
-// for binding.
+// follow their node's matrix. Compiled with TANGENTS defined, it carries each vertex's tangent
+// (xyz, w the bitangent's sign) along through the same morph and matrix, into a 40-byte output
+// record. Buffer layouts are the structs of runtime/gpu/src/layout.h, binding for binding.
 
 layout(local_size_x = 64) in;
 
@@ -24,6 +25,7 @@ struct PrimitiveInfo {
     uint first_delta;      // target t of vertex i at first_delta + t * vertex_count + i
     uint targets;
     uint first_weight;     // its instance's morph weights in `weights`
+    uint first_tangent_delta;  // as first_delta in `tangent_deltas`, or ~0u: none
 };
 
 struct Influence {
@@ -35,9 +37,15 @@ struct Delta {
     float px, py, pz, nx, ny, nz;
 };
 
+#ifdef TANGENTS
+struct OutVertex {
+    float px, py, pz, nx, ny, nz, tx, ty, tz, tw;
+};
+#else
 struct OutVertex {
     float px, py, pz, nx, ny, nz;
 };
+#endif
 
 layout(std430, binding = 0) readonly buffer RestBuffer { RestVertex rest[]; };
 layout(std430, binding = 1) readonly buffer PrimitiveBuffer { PrimitiveInfo primitives[]; };
@@ -48,6 +56,41 @@ layout(std430, binding = 5) readonly buffer WeightBuffer { float weights[]; };  
 layout(std430, binding = 6) writeonly buffer OutBuffer { OutVertex out_vertices[]; };
 
 layout(location = 0) uniform uint vertex_count;
+
+// Without TANGENTS every tangent is zero and goes unwritten, so its arithmetic compiles away.
+#ifdef TANGENTS
+layout(std430, binding = 8) readonly buffer RestTangentBuffer { vec4 rest_tangents[]; };
+struct TangentDelta {
+    float x, y, z;
+};
+layout(std430, binding = 9) readonly buffer TangentDeltaBuffer { TangentDelta tangent_deltas[]; };
+
+vec4 rest_tangent(const uint i) {
+    return rest_tangents[i];
+}
+
+vec3 tangent_delta(const PrimitiveInfo prim, const uint t, const uint local) {
+    if (prim.first_tangent_delta == 0xFFFFFFFFu) return vec3(0.0);
+    const TangentDelta d = tangent_deltas[prim.first_tangent_delta + t * prim.vertex_count + local];
+    return vec3(d.x, d.y, d.z);
+}
+
+void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
+    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y, t.z, t.w);
+}
+#else
+vec4 rest_tangent(const uint i) {
+    return vec4(0.0);
+}
+
+vec3 tangent_delta(const PrimitiveInfo prim, const uint t, const uint local) {
+    return vec3(0.0);
+}
+
+void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
+    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
+}
+#endif
 
 // Normal transform by the cofactor matrix (det times the inverse transpose), negated where the
 // matrix mirrors so normals stay outward: detail::cofactor_normal (runtime/src/vertex_stream.h).
@@ -63,6 +106,15 @@ vec3 cofactor_normal(const mat3 m, const vec3 n) {
 vec3 unit_or(const vec3 v, const vec3 fallback) {
     const float len2 = dot(v, v);
     return len2 > 0.0 ? v / sqrt(len2) : fallback;
+}
+
+// A tangent through the matrix whose cofactor takes the normal, so it stays perpendicular to it:
+// unit, w flipped where m mirrors; a degenerate m keeps t (detail::transform_tangent).
+vec4 transform_tangent(const mat3 m, const vec4 t) {
+    const vec3 r = m * t.xyz;
+    const float len2 = dot(r, r);
+    if (!(len2 > 0.0)) return t;
+    return vec4(r / sqrt(len2), dot(m[0], cross(m[1], m[2])) < 0.0 ? -t.w : t.w);
 }
 
 #ifdef DUAL_QUATERNIONS
@@ -90,7 +142,7 @@ Influence influence(const PrimitiveInfo prim, const uint first, const uint k) {
 
 // Blends the influences of a skinned vertex as Blend::add and applies them as Blend::apply.
 void skin_dual_quaternion(const PrimitiveInfo prim, const uint local, inout vec3 p,
-                          inout vec3 n) {
+                          inout vec3 n, inout vec4 tangent) {
     const uint first = prim.first_influence + local * prim.influences;
     // The hemisphere is that of the heaviest influence (the first on ties), as on the CPU.
     uint pivot = 0u;
@@ -124,6 +176,8 @@ void skin_dual_quaternion(const PrimitiveInfo prim, const uint local, inout vec3
     const vec3 t = 2.0 * (rw * d - dw * r + cross(r, d));
     p = rotate(r, rw, scale_shear * p) + t;
     n = unit_or(rotate(r, rw, cofactor_normal(scale_shear, n)), n);
+    tangent = transform_tangent(scale_shear, tangent);
+    tangent.xyz = rotate(r, rw, tangent.xyz);
 }
 #endif
 
@@ -136,8 +190,10 @@ void main() {
     const uint local = i - prim.first_vertex;
     vec3 p = vec3(r.px, r.py, r.pz);
     vec3 n = vec3(r.nx, r.ny, r.nz);
+    vec4 tangent = rest_tangent(i);
 
-    // Morph targets apply only when a weight is non-zero, and then normals are renormalized.
+    // Morph targets apply only when a weight is non-zero, and then normals and tangents are
+    // renormalized.
     bool morphed = false;
     for (uint t = 0u; t < prim.targets; ++t) morphed = morphed || weights[prim.first_weight + t] != 0.0;
     if (morphed) {
@@ -147,15 +203,18 @@ void main() {
             const Delta d = deltas[prim.first_delta + t * prim.vertex_count + local];
             p += w * vec3(d.px, d.py, d.pz);
             n += w * vec3(d.nx, d.ny, d.nz);
+            tangent.xyz += w * tangent_delta(prim, t, local);
         }
         const float len = length(n);
         if (len > 0.0) n /= len;
+        const float tangent_len = length(tangent.xyz);
+        if (tangent_len > 0.0) tangent.xyz /= tangent_len;
     }
 
 #ifdef DUAL_QUATERNIONS
     if (prim.matrix < skin_matrix_count) {
-        skin_dual_quaternion(prim, local, p, n);
-        out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
+        skin_dual_quaternion(prim, local, p, n, tangent);
+        store(i, p, n, tangent);
         return;
     }
 #endif
@@ -173,6 +232,5 @@ void main() {
     }
     p = (m * vec4(p, 1.0)).xyz;
     n = unit_or(cofactor_normal(mat3(m), n), n);
-
-    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
+    store(i, p, n, transform_tangent(mat3(m), tangent));
 }

@@ -58,8 +58,9 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
     ASSERT_TRUE(baker::bake(testing::make_character(), {}, &asset, &report, &error)) << error;
     const std::shared_ptr<SweepRig> rig = make_sweep_rig(asset, &error);
     ASSERT_TRUE(rig) << error;
-    gpu::ComputeDeformer deformer;
+    gpu::ComputeDeformer deformer, with_tangents;
     ASSERT_TRUE(gpu::ComputeDeformer::create(asset, *rig, &deformer, &error)) << error;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, *rig, &with_tangents, &error, {true})) << error;
     Character character;
     ASSERT_TRUE(make_character(asset, rig, Deformer::sweep, &character, &error)) << error;
     const SweepStatePtr sweep = make_sweep_state(asset);
@@ -84,6 +85,7 @@ TEST(GpuAllocation, FramesDoNotAllocate) {
             character.deformer = d;
             ASSERT_TRUE(update_character(character, sweep.get()));
             ASSERT_TRUE(deformer.update(character, sweep.get()));
+            ASSERT_TRUE(with_tangents.update(character, sweep.get()));
         }
         ASSERT_TRUE(evaluator.evaluate(lattice));
     }

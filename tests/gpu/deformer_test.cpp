@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <glm/geometric.hpp>
@@ -392,6 +393,266 @@ TEST(GpuDeformerContract, EvaluatesTheLatticesItself) {
     const Difference d = compare(cpu, deformer, asset.height);
     EXPECT_LE(d.position, kPositionTolerance);
     EXPECT_LE(d.normal, kNormalTolerance);
+}
+
+// Tangents: a deformer made with DeformerOptions::tangents against deform_with_tangents, whose
+// interleaved layout (stride 40: position, normal, tangent) is the GPU's.
+
+struct TangentDifference {
+    double xyz = 0;       // largest |gpu - cpu| of the tangents' xyz
+    size_t w_differ = 0;  // vertices whose w differs
+    // Of the GPU's tangents where the CPU's is not zero: the largest | |t| - 1 | and |t . n|
+    // with the GPU's own normal.
+    double unit = 0, perpendicular = 0;
+
+    void include(const TangentDifference& d) {
+        xyz = std::max(xyz, d.xyz), w_differ += d.w_differ;
+        unit = std::max(unit, d.unit), perpendicular = std::max(perpendicular, d.perpendicular);
+    }
+    void expect_match() const {
+        EXPECT_LE(xyz, kNormalTolerance);
+        EXPECT_EQ(w_differ, 0u);
+        EXPECT_LE(unit, 1e-5);
+        EXPECT_LE(perpendicular, kNormalTolerance);
+    }
+};
+
+TangentDifference compare_tangents(const Frame& cpu, const gpu::ComputeDeformer& deformer) {
+    Frame g;
+    EXPECT_TRUE(deformer.read_back(&g.positions, &g.normals, &g.tangents));
+    EXPECT_EQ(g.tangents.size(), cpu.tangents.size());
+    TangentDifference d;
+    for (size_t v = 0; v < std::min(g.tangents.size(), cpu.tangents.size()); ++v) {
+        const glm::vec4 t = g.tangents[v], c = cpu.tangents[v];
+        d.xyz = std::max(d.xyz, double(glm::distance(glm::vec3(t), glm::vec3(c))));
+        d.w_differ += t.w != c.w;
+        if (c == glm::vec4(0.0f)) continue;  // a primitive without tangents
+        d.unit = std::max(d.unit, double(std::abs(glm::length(glm::vec3(t)) - 1.0f)));
+        d.perpendicular =
+            std::max(d.perpendicular, double(std::abs(glm::dot(glm::vec3(t), g.normals[v]))));
+    }
+    return d;
+}
+
+// How many vertices' tangents differ between two frames by more than `by`.
+size_t tangents_apart(const Frame& a, const Frame& b, float by) {
+    size_t apart = 0;
+    for (size_t v = 0; v < a.tangents.size(); ++v)
+        apart += glm::distance(glm::vec3(a.tangents[v]), glm::vec3(b.tangents[v])) > by;
+    return apart;
+}
+
+// The GPU's tangents of an instance's primitive that has none are zero, as the header says.
+void expect_zero_tangents(const gpu::ComputeDeformer& deformer, const Scene& scene, size_t instance,
+                          size_t primitive) {
+    Frame g;
+    ASSERT_TRUE(deformer.read_back(&g.positions, &g.normals, &g.tangents));
+    const Primitive& prim = scene.meshes[scene.instances[instance].mesh].primitives[primitive];
+    ASSERT_TRUE(prim.tangents.empty());
+    for (size_t v = 0; v < prim.positions.size(); ++v)
+        EXPECT_EQ(g.tangents[deformer.first_vertex(instance, primitive) + v], glm::vec4(0.0f));
+}
+
+// mannequiny baked with tangents from its UVs (the rig made after them: it binds them), and a
+// deformer that writes them.
+class GpuDeformerTangents : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        SWEEPSKIN_SKIP_WITHOUT_GL();
+        ASSERT_TRUE(bake(load_character("mannequiny.glb"), &asset_));
+        testing::add_uv_tangents(asset_);
+        rig_ = testing::rig_of(asset_);
+        std::string error;
+        ASSERT_TRUE(gpu::ComputeDeformer::create(asset_, *rig_, &deformer_, &error, {true}))
+            << error;
+    }
+
+    SweepAsset asset_;
+    std::shared_ptr<SweepRig> rig_;
+    gpu::ComputeDeformer deformer_;
+};
+
+// Every mode through the test poses (clip frames, bent and twisted limbs) and the sweep's shape
+// controls: the GPU's tangents are the CPU's, and its positions and normals too.
+TEST_F(GpuDeformerTangents, MatchTheCpuBackend) {
+    EXPECT_EQ(deformer_.output_stride(), gpu::kTangentOutputStride);
+    EXPECT_EQ(deformer_.tangent_offset(), gpu::kTangentOffset);
+    const SweepStatePtr frame = make_sweep_state(asset_);
+    TangentDifference lbs, dqs, sweep, controlled;
+    for (const ScenePose& pose : test_poses(asset_.scene, &asset_)) {
+        Character c = character_in(asset_, rig_.get(), pose, Deformer::lbs);
+        c.shape.keep_volume = false;
+        const auto check = [&](const SweepState* state, TangentDifference* d) {
+            ASSERT_TRUE(deformer_.update(c, state));
+            const Frame cpu = testing::deform_with_tangents(c, state);
+            d->include(compare_tangents(cpu, deformer_));
+            const Difference rest = compare(cpu, deformer_, asset_.height);
+            EXPECT_LE(rest.position, kPositionTolerance);
+            EXPECT_LE(rest.normal, kNormalTolerance);
+        };
+        check(nullptr, &lbs);
+        c.deformer = Deformer::dqs;
+        check(nullptr, &dqs);
+        c.deformer = Deformer::sweep;
+        update_sweep(asset_, *rig_, c.pose, c.shape, *frame);
+        check(frame.get(), &sweep);
+        c.shape.keep_volume = true;
+        for (size_t l = 0; l < c.shape.controls.size(); ++l)
+            c.shape.controls[l] = {1.1f + 0.05f * float(l), 1.0f, 0.9f, 0.3f};
+        update_sweep(asset_, *rig_, c.pose, c.shape, *frame);
+        check(frame.get(), &controlled);
+    }
+    std::printf(
+        "mannequiny tangents: max |gpu - cpu| lbs %.3g, dqs %.3g, sweep %.3g, controls + volume "
+        "%.3g; largest | |t| - 1 | %.3g, |t . n| %.3g\n",
+        lbs.xyz, dqs.xyz, sweep.xyz, controlled.xyz,
+        std::max({lbs.unit, dqs.unit, sweep.unit, controlled.unit}),
+        std::max(
+            {lbs.perpendicular, dqs.perpendicular, sweep.perpendicular, controlled.perpendicular}));
+    for (const TangentDifference& d : {lbs, dqs, sweep, controlled}) d.expect_match();
+}
+
+// The tangents come from the rest tangents through each kernel, not through another: on a limb
+// bent and twisted, the sweep's differ from skinning's and both from the bind pose's, and the
+// GPU's are still the CPU's.
+TEST_F(GpuDeformerTangents, FollowEachDeformer) {
+    ScenePose pose = make_pose(asset_.scene);
+    set_bind_pose_per_skin(asset_.scene, pose);
+    update_matrices(asset_.scene, pose);
+    const Frame bind = testing::deform_with_tangents(
+        character_in(asset_, rig_.get(), pose, Deformer::lbs), nullptr);
+    const Limb& limb = asset_.limbs[0];
+    rotate(pose, limb.joints[1], glm::vec3(1, 0, 0), 90.0f);
+    rotate(pose, limb.joints[2], glm::vec3(0, 1, 0), 60.0f);
+    update_matrices(asset_.scene, pose);
+    Character c = character_in(asset_, rig_.get(), pose, Deformer::lbs);
+    const Frame skinned = testing::deform_with_tangents(c, nullptr);
+    ASSERT_TRUE(deformer_.update(c, nullptr));
+    compare_tangents(skinned, deformer_).expect_match();
+    c.deformer = Deformer::sweep;
+    const SweepStatePtr frame = make_sweep_state(asset_);
+    update_sweep(asset_, *rig_, c.pose, c.shape, *frame);
+    const Frame swept = testing::deform_with_tangents(c, frame.get());
+    ASSERT_TRUE(deformer_.update(c, frame.get()));
+    compare_tangents(swept, deformer_).expect_match();
+    const size_t limb_vertices = limb.vertices.size();
+    EXPECT_GT(tangents_apart(skinned, bind, 0.1f), limb_vertices / 4);
+    EXPECT_GT(tangents_apart(swept, skinned, 0.01f), limb_vertices / 4);
+}
+
+// Without the option the output keeps its 24-byte record, which has no tangents to read back,
+// though the character has tangents.
+TEST_F(GpuDeformerTangents, AreOnlyWrittenWhenAskedFor) {
+    std::string error;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset_, *rig_, &deformer, &error)) << error;
+    EXPECT_EQ(deformer.output_stride(), gpu::kOutputStride);
+    EXPECT_EQ(deformer.tangent_offset(), kNoAttribute);
+    const SweepStatePtr frame = make_sweep_state(asset_);
+    Character c =
+        character_in(asset_, rig_.get(), test_poses(asset_.scene, &asset_).back(), Deformer::sweep);
+    update_sweep(asset_, *rig_, c.pose, c.shape, *frame);
+    ASSERT_TRUE(deformer.update(c, frame.get()));
+    const Difference d = compare(testing::deform_on_cpu(c, frame.get()), deformer, asset_.height);
+    EXPECT_LE(d.position, kPositionTolerance);
+    EXPECT_LE(d.normal, kNormalTolerance);
+    Frame g;
+    EXPECT_FALSE(deformer.read_back(&g.positions, &g.normals, &g.tangents));
+}
+
+// Morph targets' tangent deltas, on RobotExpressive, which has neither UVs nor tangents: every
+// primitive but the first with morph targets gets tangents from planar UVs and every other target
+// of those tangent deltas. Through clip frames and morph weights the GPU's tangents are the
+// CPU's, and the primitive without tangents gets zero ones.
+TEST(GpuDeformerMorphedTangents, MatchTheCpuBackend) {
+    SWEEPSKIN_SKIP_WITHOUT_GL();
+    SweepAsset asset = scene_asset(load_character("RobotExpressive.glb"));
+    Scene& scene = asset.scene;
+    const Primitive* without = nullptr;
+    for (Mesh& mesh : scene.meshes)
+        for (Primitive& p : mesh.primitives) {
+            if (!without && !p.targets.empty()) {
+                without = &p;
+                continue;
+            }
+            p.uvs.clear();
+            for (const glm::vec3& position : p.positions)
+                p.uvs.emplace_back(position.x, position.y);
+        }
+    ASSERT_NE(without, nullptr);
+    testing::add_uv_tangents(asset);
+    ASSERT_TRUE(without->tangents.empty());
+    for (Mesh& mesh : scene.meshes)
+        for (Primitive& p : mesh.primitives)
+            for (size_t t = 0; t < p.targets.size() && !p.tangents.empty(); t += 2)
+                for (size_t v = 0; v < p.positions.size(); ++v)
+                    p.targets[t].tangents.push_back(
+                        0.5f * glm::cross(p.normals[v], glm::vec3(p.tangents[v])));
+    std::string error;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(scene, &deformer, &error, {true})) << error;
+    const std::vector<ScenePose> poses = test_poses(scene, nullptr);
+    ASSERT_TRUE(std::any_of(poses.back().weights.begin(), poses.back().weights.end(),
+                            [](float w) { return w != 0.0f; }));
+    TangentDifference lbs, dqs;
+    for (const ScenePose& pose : poses)
+        for (const Deformer mode : {Deformer::lbs, Deformer::dqs}) {
+            const Character c = character_in(asset, nullptr, pose, mode);
+            ASSERT_TRUE(deformer.update(c, nullptr));
+            const Frame cpu = testing::deform_with_tangents(c, nullptr);
+            (mode == Deformer::lbs ? lbs : dqs).include(compare_tangents(cpu, deformer));
+        }
+    std::printf("RobotExpressive tangents, morphed: max |gpu - cpu| lbs %.3g, dqs %.3g\n", lbs.xyz,
+                dqs.xyz);
+    lbs.expect_match();
+    dqs.expect_match();
+    for (size_t i = 0; i < scene.instances.size(); ++i)
+        for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p)
+            if (&scene.meshes[scene.instances[i].mesh].primitives[p] == without)
+                expect_zero_tangents(deformer, scene, i, p);
+}
+
+// A primitive without tangents on the sweep: its swept and seam vertices get zero tangents too,
+// and the others what the CPU gives them.
+TEST(GpuDeformerTangentsWithout, SweptPrimitive) {
+    SWEEPSKIN_SKIP_WITHOUT_GL();
+    SweepAsset asset;
+    ASSERT_TRUE(bake(load_character("mannequiny.glb"), &asset));
+    testing::add_uv_tangents(asset);
+    const std::shared_ptr<SweepRig> bound = testing::rig_of(asset);
+    const auto swept = std::find_if(
+        bound->primitives.begin(), bound->primitives.end(),
+        [](const SweepRig::Binding& b) { return b.swept_count > 0 && b.seam_count > 0; });
+    ASSERT_NE(swept, bound->primitives.end());
+    const size_t primitive = size_t(swept - bound->primitives.begin());  // of instance 0
+    ASSERT_LT(primitive, asset.scene.meshes[asset.scene.instances[0].mesh].primitives.size());
+    asset.scene.meshes[asset.scene.instances[0].mesh].primitives[primitive].tangents.clear();
+    const std::shared_ptr<SweepRig> rig = testing::rig_of(asset);
+    std::string error;
+    gpu::ComputeDeformer deformer;
+    ASSERT_TRUE(gpu::ComputeDeformer::create(asset, *rig, &deformer, &error, {true})) << error;
+    Character c =
+        character_in(asset, rig.get(), test_poses(asset.scene, &asset).back(), Deformer::sweep);
+    const SweepStatePtr frame = make_sweep_state(asset);
+    update_sweep(asset, *rig, c.pose, c.shape, *frame);
+    ASSERT_TRUE(deformer.update(c, frame.get()));
+    compare_tangents(testing::deform_with_tangents(c, frame.get()), deformer).expect_match();
+    expect_zero_tangents(deformer, asset.scene, 0, primitive);
+}
+
+// A rig made before the asset had tangents binds none: a deformer that writes tangents refuses
+// it, as the CPU's SweepJob does, and one that does not takes it.
+TEST(GpuDeformerTangentsWithout, RigOfTheAssetBeforeThem) {
+    SWEEPSKIN_SKIP_WITHOUT_GL();
+    SweepAsset asset;
+    ASSERT_TRUE(bake(load_character("mannequiny.glb"), &asset));
+    const std::shared_ptr<SweepRig> rig = testing::rig_of(asset);
+    testing::add_uv_tangents(asset);
+    std::string error;
+    gpu::ComputeDeformer deformer;
+    EXPECT_FALSE(gpu::ComputeDeformer::create(asset, *rig, &deformer, &error, {true}));
+    EXPECT_NE(error.find("without the tangents"), std::string::npos) << error;
+    EXPECT_TRUE(gpu::ComputeDeformer::create(asset, *rig, &deformer, &error)) << error;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "sweepskin/gpu/deformer.h"
 
 #include <algorithm>
+#include <cstring>
 #include <utility>
 
 #include <epoxy/gl.h>
@@ -16,6 +17,13 @@ namespace {
 constexpr GLuint kGroupSize = 64;         // local_size_x of both kernels
 constexpr GLuint kMaxGroupsX = 65535;     // GL's minimum for GL_MAX_COMPUTE_WORK_GROUP_COUNT
 constexpr GLsizeiptr kMinimumBytes = 16;  // no zero-sized buffers: they cannot be bound
+static_assert(sizeof(layout::OutVertex) == kOutputStride &&
+                  sizeof(layout::TangentOutVertex) == kTangentOutputStride &&
+                  offsetof(layout::TangentOutVertex, normal) == kNormalOffset &&
+                  offsetof(layout::TangentOutVertex, tangent) == kTangentOffset,
+              "the output records are the header's layout");
+// The kernels' variant that writes tangents too.
+constexpr const char* kTangents = "#define TANGENTS 1\n";
 
 bool fail(std::string* error, const std::string& sentence) {
     if (error) *error = sentence;
@@ -75,6 +83,7 @@ ComputeDeformer& ComputeDeformer::operator=(ComputeDeformer&& other) noexcept {
         skin_program_ = std::exchange(other.skin_program_, 0u);
         dual_quaternion_program_ = std::exchange(other.dual_quaternion_program_, 0u);
         sweep_program_ = std::exchange(other.sweep_program_, 0u);
+        tangents_ = other.tangents_;
         vertex_count_ = other.vertex_count_, sweep_vertex_count_ = other.sweep_vertex_count_;
         skin_matrix_count_ = other.skin_matrix_count_, model_count_ = other.model_count_;
         weight_count_ = other.weight_count_, limb_count_ = other.limb_count_;
@@ -101,16 +110,19 @@ void ComputeDeformer::release() {
     skin_program_ = dual_quaternion_program_ = sweep_program_ = 0;
 }
 
-bool ComputeDeformer::create(const Scene& scene, ComputeDeformer* out, std::string* error) {
+bool ComputeDeformer::create(const Scene& scene, ComputeDeformer* out, std::string* error,
+                             const DeformerOptions& options) {
     ComputeDeformer d;
+    d.tangents_ = options.tangents;
     if (!d.create_skinning(scene, error)) return false;
     *out = std::move(d);
     return true;
 }
 
 bool ComputeDeformer::create(const SweepAsset& asset, const SweepRig& rig, ComputeDeformer* out,
-                             std::string* error) {
+                             std::string* error, const DeformerOptions& options) {
     ComputeDeformer d;
+    d.tangents_ = options.tangents;
     if (!d.create_skinning(asset.scene, error) || !d.create_sweep(asset, rig, error)) return false;
     *out = std::move(d);
     return true;
@@ -119,11 +131,12 @@ bool ComputeDeformer::create(const SweepAsset& asset, const SweepRig& rig, Compu
 bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
     if (epoxy_gl_version() < 43)
         return fail(error, "The GPU deformer needs a current OpenGL 4.3 context.");
-    skin_program_ = compile_compute("skin.comp", shaders::kSkinKernel, "", error);
+    const std::string defines = tangents_ ? kTangents : "";
+    skin_program_ = compile_compute("skin.comp", shaders::kSkinKernel, defines, error);
     if (!skin_program_) return false;
     // Compiled here rather than on first use: update() must not allocate.
-    dual_quaternion_program_ =
-        compile_compute("skin.comp", shaders::kSkinKernel, "#define DUAL_QUATERNIONS 1\n", error);
+    dual_quaternion_program_ = compile_compute("skin.comp", shaders::kSkinKernel,
+                                               defines + "#define DUAL_QUATERNIONS 1\n", error);
     if (!dual_quaternion_program_) return false;
 
     // Joint matrices of all skins, concatenated as in ScenePose::skin_matrices, then the model
@@ -141,6 +154,8 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
     std::vector<layout::PrimitiveInfo> primitives;
     std::vector<layout::Influence> influences;
     std::vector<layout::Delta> deltas;
+    std::vector<glm::vec4> rest_tangents;
+    std::vector<layout::TangentDelta> tangent_deltas;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const MeshInstance& inst = scene.instances[i];
         first_primitive_.push_back(uint32_t(primitives.size()));
@@ -162,6 +177,7 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
             info.first_delta = uint32_t(deltas.size());
             info.targets = uint32_t(prim.targets.size());
             info.first_weight = inst.weights_offset;
+            info.first_tangent_delta = layout::kNoTangentDeltas;
             if (inst.skin >= 0) {
                 // deform_primitive skins by the primitive's influences (0: all follow joint 0).
                 const size_t joints = scene.skins[inst.skin].joints.size();
@@ -196,6 +212,25 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
                     if (target.normals.size() == n) copy3(delta.normal, target.normals[v]);
                     deltas.push_back(delta);
                 }
+            if (!tangents_) continue;
+            // A primitive without tangents gets zero ones, which no formula turns into others;
+            // its targets' tangent deltas are ignored, as on the CPU.
+            const bool has_tangents = !prim.tangents.empty();
+            if (has_tangents && prim.tangents.size() != n)
+                return fail(error, "The " + where(i, p) + " has no tangent per position.");
+            rest_tangents.insert(rest_tangents.end(), prim.tangents.begin(), prim.tangents.end());
+            rest_tangents.resize(rest.size(), glm::vec4(0.0f));
+            if (!has_tangents ||
+                std::none_of(prim.targets.begin(), prim.targets.end(),
+                             [](const MorphTarget& t) { return !t.tangents.empty(); }))
+                continue;
+            primitives.back().first_tangent_delta = uint32_t(tangent_deltas.size());
+            for (const MorphTarget& target : prim.targets)
+                for (size_t v = 0; v < n; ++v) {
+                    layout::TangentDelta delta = {};
+                    if (target.tangents.size() == n) copy3(delta.tangent, target.tangents[v]);
+                    tangent_deltas.push_back(delta);
+                }
         }
     }
     vertex_count_ = rest.size();
@@ -205,12 +240,14 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
     upload(buffers_[kPrimitives], primitives, GL_STATIC_DRAW);
     upload(buffers_[kInfluences], influences, GL_STATIC_DRAW);
     upload(buffers_[kDeltas], deltas, GL_STATIC_DRAW);
+    upload(buffers_[kRestTangents], rest_tangents, GL_STATIC_DRAW);
+    upload(buffers_[kTangentDeltas], tangent_deltas, GL_STATIC_DRAW);
     allocate(buffers_[kMatrices], (skin_matrix_count_ + model_count_) * sizeof(glm::mat4),
              GL_STREAM_DRAW);
     allocate(buffers_[kWeights], weight_count_ * sizeof(float), GL_STREAM_DRAW);
     allocate(buffers_[kDualQuaternions], skin_matrix_count_ * sizeof(DualQuaternion),
              GL_STREAM_DRAW);
-    allocate(buffers_[kOut], vertex_count_ * sizeof(layout::OutVertex), GL_DYNAMIC_COPY);
+    allocate(buffers_[kOut], vertex_count_ * output_stride(), GL_DYNAMIC_COPY);
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     if (glGetError() != GL_NO_ERROR)
         return fail(error, "The GPU deformer's buffers could not be allocated.");
@@ -223,7 +260,8 @@ bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
     // sweep_math.h).
     const std::string sweep_math =
         std::string("#define SWEEPSKIN_GLSL 1\n#line 1 1\n") + shaders::kSweepMath + "#line 2 0\n";
-    sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel, sweep_math, error);
+    sweep_program_ = compile_compute("sweep.comp", shaders::kSweepKernel,
+                                     (tangents_ ? kTangents : "") + sweep_math, error);
     if (!sweep_program_) return false;
     limb_count_ = asset.limbs.size();
     section_count_ = section_tables(asset.scene) * limb_count_ * kSectionsPerLimb;
@@ -324,12 +362,27 @@ bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
             if (in_range) owners[slot.primitive][index] = {l, i};
         }
 
+    // The rig binds a rest tangent to every bound vertex of a primitive with tangents, unless it
+    // was made before they were added (the CPU's SweepJob refuses it then).
+    for (size_t i = 0; i < scene.instances.size() && tangents_; ++i)
+        for (size_t p = 0; p < scene.meshes[scene.instances[i].mesh].primitives.size(); ++p) {
+            const SweepRig::Binding& b = rig.primitives[first_primitive_[i] + p];
+            if (!scene.meshes[scene.instances[i].mesh].primitives[p].tangents.empty() &&
+                (b.swept_tangents.size() != b.swept_count ||
+                 b.seam_tangents.size() != b.seam_count))
+                return fail(error, "The sweep rig was made without the tangents of the " +
+                                       where(i, p) + ".");
+        }
+
     std::vector<layout::SweepVertex> vertices;
+    std::vector<glm::vec4> tangents;  // per entry of `vertices`, with tangents
     for (size_t k = 0; k < rig.primitives.size() && in_range; ++k) {
         const size_t end =
             k + 1 < primitive_first_.size() ? primitive_first_[k + 1] : vertex_count_;
+        const SweepRig::Binding& b = rig.primitives[k];
         const auto add = [&](const SweepRig::BoundVertex& v, Owner owner, uint32_t local,
-                             float seam, float center_x, float center_y) {
+                             float seam, float center_x, float center_y,
+                             const std::vector<glm::vec4>& rest_tangents, uint32_t i) {
             const uint32_t section = v.section & ~SweepRig::kLowerBone;
             in_range &= owner.limb < limb_count_ && primitive_first_[k] + local < end &&
                         section % kSectionsPerLimb + 1 < kSectionsPerLimb &&
@@ -345,24 +398,27 @@ bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
             g.residual = asset.limbs[owner.limb].vertices[owner.vertex].residual;
             g.displacement = displacement[owner.limb][owner.vertex];
             vertices.push_back(g);
+            if (tangents_)
+                tangents.push_back(i < rest_tangents.size() ? rest_tangents[i] : glm::vec4(0.0f));
         };
-        const SweepRig::Binding& b = rig.primitives[k];
         in_range &=
             b.swept.size() == (b.swept_count + 3) / 4 && b.seams.size() == (b.seam_count + 3) / 4;
         for (uint32_t i = 0; i < b.swept_count && in_range; ++i) {
             uint32_t local;
             const SweepRig::BoundVertex v = swept_vertex(b, i, &local);
-            add(v, swept_owner[k][i], local, 1.0f, 0.0f, 0.0f);
+            add(v, swept_owner[k][i], local, 1.0f, 0.0f, 0.0f, b.swept_tangents, i);
         }
         for (uint32_t i = 0; i < b.seam_count && in_range; ++i) {
             const SweepRig::SeamVertex s = seam_vertex(b, i);
-            add(s.bound, seam_owner[k][i], s.local, s.seam, s.center_x, s.center_y);
+            add(s.bound, seam_owner[k][i], s.local, s.seam, s.center_x, s.center_y, b.seam_tangents,
+                i);
         }
     }
     if (!in_range)
         return fail(error, "The sweep rig was not made for this asset (a vertex is out of range).");
     sweep_vertex_count_ = vertices.size();
     upload(buffers_[kSweepVertices], vertices, GL_STATIC_DRAW);
+    upload(buffers_[kSweepTangents], tangents, GL_STATIC_DRAW);
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     if (glGetError() != GL_NO_ERROR)
         return fail(error, "The GPU deformer's buffers could not be allocated.");
@@ -425,9 +481,10 @@ bool ComputeDeformer::update(const Character& character, const SweepState* frame
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
     glUseProgram(sweep_program_);
-    const GLuint bindings[] = {buffers_[kSweepVertices], buffers_[kSections], buffers_[kOut],
-                               buffers_[kDisplacements], buffers_[kResidualWeights]};
-    for (GLuint b = 0; b < 5; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
+    const GLuint bindings[] = {
+        buffers_[kSweepVertices], buffers_[kSections],        buffers_[kOut],
+        buffers_[kDisplacements], buffers_[kResidualWeights], buffers_[kSweepTangents]};
+    for (GLuint b = 0; b < 6; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
     glUniform1ui(0, GLuint(sweep_vertex_count_));
     glUniform1ui(1, GLuint(kSectionsPerLimb));
     glUniform1ui(2, GLuint(limb_count_));
@@ -470,7 +527,7 @@ bool ComputeDeformer::skin(const ScenePose& pose, bool dual_quaternions, const S
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
     glUseProgram(dual_quaternions ? dual_quaternion_program_ : skin_program_);
-    for (GLuint b = kRest; b <= kDualQuaternions; ++b)
+    for (GLuint b = kRest; b <= kTangentDeltas; ++b)
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b - kRest, buffers_[b]);
     if (sweep)
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kInfluences - kRest, buffers_[kSweepInfluences]);
@@ -481,20 +538,23 @@ bool ComputeDeformer::skin(const ScenePose& pose, bool dual_quaternions, const S
     return true;
 }
 
-bool ComputeDeformer::read_back(std::vector<glm::vec3>* positions,
-                                std::vector<glm::vec3>* normals) const {
-    if (!buffers_[kOut]) return false;
+bool ComputeDeformer::read_back(std::vector<glm::vec3>* positions, std::vector<glm::vec3>* normals,
+                                std::vector<glm::vec4>* tangents) const {
+    if (!buffers_[kOut] || (tangents && !tangents_)) return false;
     positions->resize(vertex_count_);
     normals->resize(vertex_count_);
+    if (tangents) tangents->resize(vertex_count_);
     if (vertex_count_ == 0) return true;  // a mapping cannot be empty
     glBindBuffer(GL_COPY_READ_BUFFER, buffers_[kOut]);
-    const auto* out = static_cast<const layout::OutVertex*>(
-        glMapBufferRange(GL_COPY_READ_BUFFER, 0,
-                         GLsizeiptr(vertex_count_ * sizeof(layout::OutVertex)), GL_MAP_READ_BIT));
+    const size_t stride = output_stride();
+    const auto* out = static_cast<const char*>(glMapBufferRange(
+        GL_COPY_READ_BUFFER, 0, GLsizeiptr(vertex_count_ * stride), GL_MAP_READ_BIT));
     if (!out) return false;
     for (size_t i = 0; i < vertex_count_; ++i) {
-        (*positions)[i] = glm::vec3(out[i].position[0], out[i].position[1], out[i].position[2]);
-        (*normals)[i] = glm::vec3(out[i].normal[0], out[i].normal[1], out[i].normal[2]);
+        const char* record = out + i * stride;
+        std::memcpy(&(*positions)[i], record + kPositionOffset, sizeof(glm::vec3));
+        std::memcpy(&(*normals)[i], record + kNormalOffset, sizeof(glm::vec3));
+        if (tangents) std::memcpy(&(*tangents)[i], record + kTangentOffset, sizeof(glm::vec4));
     }
     glUnmapBuffer(GL_COPY_READ_BUFFER);
     glBindBuffer(GL_COPY_READ_BUFFER, 0);

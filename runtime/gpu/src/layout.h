@@ -27,7 +27,11 @@ struct PrimitiveInfo {
     uint32_t first_delta;      // morph target t of vertex i at first_delta + t * vertex_count + i
     uint32_t targets;
     uint32_t first_weight;  // the instance's morph weights in ScenePose::weights
+    // With tangents: target t's tangent delta of vertex i at first_tangent_delta + t *
+    // vertex_count + i in binding 9, or kNoTangentDeltas where none of its targets has any.
+    uint32_t first_tangent_delta;
 };
+constexpr uint32_t kNoTangentDeltas = ~0u;
 
 // skin.comp, binding 2.
 struct Influence {
@@ -40,9 +44,20 @@ struct Delta {
     float position[3], normal[3];
 };
 
-// skin.comp binding 6 and sweep.comp binding 3: the output, drawable as a vertex buffer.
+// skin.comp with TANGENTS, binding 8: the rest tangent of every vertex (zero in the primitives
+// without tangents, which every formula keeps zero), and binding 9: a morph target's tangent delta
+// of one vertex.
+struct TangentDelta {
+    float tangent[3];
+};
+
+// skin.comp binding 6 and sweep.comp binding 2: the output, drawable as a vertex buffer, and the
+// same with TANGENTS.
 struct OutVertex {
     float position[3], normal[3];
+};
+struct TangentOutVertex {
+    float position[3], normal[3], tangent[4];
 };
 
 // sweep.comp, binding 0: SweepRig::BoundVertex made on the GPU from its representation
@@ -50,7 +65,8 @@ struct OutVertex {
 // plus `residual` times its limb's residual weight in binding 4), with its vertex's index in the
 // output and, for a SeamVertex, its seam weight and ellipse center (seam 1 for the others).
 // Binding 1 holds the frame's SectionTransform table as it is on the CPU (112 bytes an entry,
-// std430 vec4 rows).
+// std430 vec4 rows); with TANGENTS binding 5 each entry's rest tangent in the frame of `base`
+// (SweepRig::Binding::swept_tangents or seam_tangents, zero where its primitive has none).
 struct SweepVertex {
     float base[3], weight;
     float normal[3];
@@ -72,7 +88,8 @@ static_assert(sizeof(DualQuaternion) == 17 * sizeof(float) &&
 #error "skin.comp reads glm::quat as x, y, z, w"
 #endif
 
-static_assert(sizeof(RestVertex) == 32 && sizeof(PrimitiveInfo) == 32 && sizeof(Influence) == 8 &&
-              sizeof(Delta) == 24 && sizeof(OutVertex) == 24 && sizeof(SweepVertex) == 68);
+static_assert(sizeof(RestVertex) == 32 && sizeof(PrimitiveInfo) == 36 && sizeof(Influence) == 8 &&
+              sizeof(Delta) == 24 && sizeof(TangentDelta) == 12 && sizeof(OutVertex) == 24 &&
+              sizeof(TangentOutVertex) == 40 && sizeof(SweepVertex) == 68);
 
 }  // namespace sweepskin::gpu::layout

@@ -4,16 +4,18 @@
 // written into one GL buffer that draws as a vertex buffer without a copy.
 //
 // Static data (rest mesh, skin weights, morph targets, the sweep rig's per-vertex data: each limb
-// vertex's point on the sweep as a function of its displacement) is uploaded once by create(),
-// which also evaluates the displacement lattices on the GPU (update_detail); update() uploads only
-// what the pose changes — the skin matrices (or, for dual quaternion skinning, the skins' dual
-// quaternions instead), node matrices and morph weights of the character's pose, and for the
-// sweep the frame's section table (controls and volume included) and the lower bones twisted
-// with the end joints — then dispatches one kernel over all vertices (skinning) and, for the
-// sweep, one over the limb vertices (shaders/skin.comp, shaders/sweep.comp).
+// vertex's point on the sweep as a function of its displacement; with tangents also the rest
+// tangents, the targets' tangent deltas and the rig's rest tangents in the section frames) is
+// uploaded once by create(), which also evaluates the displacement lattices on the GPU
+// (update_detail); update() uploads only what the pose changes — the skin matrices (or, for dual
+// quaternion skinning, the skins' dual quaternions instead), node matrices and morph weights of
+// the character's pose, and for the sweep the frame's section table (controls and volume
+// included) and the lower bones twisted with the end joints — then dispatches one kernel over all
+// vertices (skinning) and, for the sweep, one over the limb vertices (shaders/skin.comp,
+// shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
-// current on the calling thread. update() binds its buffers to shader storage bindings 0..7 and
+// current on the calling thread. update() binds its buffers to shader storage bindings 0..9 and
 // leaves them there, leaves no program current, and ends with a memory barrier, so the output
 // can be drawn or read at once. update() never allocates on the CPU side. The GL objects are
 // deleted with the deformer, so destroy it while its context is current.
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "sweepskin/asset.h"
 #include "sweepskin/character.h"
@@ -35,16 +38,29 @@
 namespace sweepskin::gpu {
 
 // Output layout: one interleaved record per vertex of the character, in the asset's vertex order
-// (instance by instance, primitive by primitive, as sweepskin::vertex_count counts them):
-// position xyz at byte 0, normal xyz at byte 12, stride 24, all GL_FLOAT (interleaved_layout's
-// default on the CPU). For drawing:
+// (instance by instance, primitive by primitive, as sweepskin::vertex_count counts them), all
+// GL_FLOAT: position xyz at byte 0, normal xyz at byte 12, stride 24 (interleaved_layout's default
+// on the CPU); made with DeformerOptions::tangents, also the tangent xyzw (glTF TANGENT: xyz unit,
+// w the bitangent's sign) at byte 24, stride 40, zero in the primitives that have no tangents.
+// output_stride() and tangent_offset() give a deformer's own. For drawing:
 //   glBindBuffer(GL_ARRAY_BUFFER, deformer.output_buffer());
-//   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kOutputStride, (void*)kPositionOffset);
-//   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kOutputStride, (void*)kNormalOffset);
+//   const GLsizei stride = GLsizei(deformer.output_stride());
+//   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (void*)kPositionOffset);
+//   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, (void*)kNormalOffset);
+//   glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, (void*)kTangentOffset);  // if made so
 //   glDrawElementsBaseVertex(..., deformer.first_vertex(instance, primitive));
-constexpr size_t kOutputStride = 24;
+// The same layout on the CPU: interleaved_layout(scene, deformer.output_stride(), kPositionOffset,
+// kNormalOffset, deformer.tangent_offset()).
+constexpr size_t kOutputStride = 24;  // without tangents
 constexpr size_t kPositionOffset = 0;
 constexpr size_t kNormalOffset = 12;
+constexpr size_t kTangentOutputStride = 40;  // with tangents
+constexpr size_t kTangentOffset = 24;
+
+// What create() sets up beyond positions and normals.
+struct DeformerOptions {
+    bool tangents = false;  // write tangents too (the 40-byte record above)
+};
 
 class ComputeDeformer {
   public:
@@ -58,10 +74,11 @@ class ComputeDeformer {
     // Skinning of `scene` (Deformer::lbs and dqs). On failure (no GL 4.3 context current, a joint
     // index outside its skin, morph weights that do not match the targets, out of GPU memory)
     // returns false with one sentence in `error`.
-    static bool create(const Scene& scene, ComputeDeformer* out, std::string* error);
+    static bool create(const Scene& scene, ComputeDeformer* out, std::string* error,
+                       const DeformerOptions& options = {});
     // Every deformer for a baked character; `rig` is make_sweep_rig(asset).
     static bool create(const SweepAsset& asset, const SweepRig& rig, ComputeDeformer* out,
-                       std::string* error);
+                       std::string* error, const DeformerOptions& options = {});
 
     // Re-evaluates one limb's displacement lattices on the GPU (Osd::GLComputeEvaluator) under
     // the detail weights `rig` now has (set_detail): the GPU twin of set_detail's redraw, which
@@ -79,16 +96,21 @@ class ComputeDeformer {
 
     // The GL buffer name of the output (layout above); valid while the deformer lives.
     uint32_t output_buffer() const { return buffers_[kOut]; }
+    size_t output_stride() const { return tangents_ ? kTangentOutputStride : kOutputStride; }
+    // kTangentOffset, or kNoAttribute for a deformer made without tangents.
+    size_t tangent_offset() const { return tangents_ ? kTangentOffset : kNoAttribute; }
     size_t vertex_count() const { return vertex_count_; }
     // Index in the output of the first vertex of an instance's primitive.
     size_t first_vertex(size_t instance, size_t primitive) const;
 
-    // Copies the output back (for tests and tools; this allocates and waits for the GPU).
-    bool read_back(std::vector<glm::vec3>* positions, std::vector<glm::vec3>* normals) const;
+    // Copies the output back (for tests and tools; this allocates and waits for the GPU), with
+    // the tangents where `tangents` is not null: false for a deformer made without them.
+    bool read_back(std::vector<glm::vec3>* positions, std::vector<glm::vec3>* normals,
+                   std::vector<glm::vec4>* tangents = nullptr) const;
 
   private:
-    // skin.comp's bindings 0..7 in order (7 in dual quaternion skinning only), then sweep.comp's
-    // inputs (it writes kOut too).
+    // skin.comp's bindings 0..9 in order (7 in dual quaternion skinning only, 8 and 9 with
+    // tangents only), then sweep.comp's inputs (it writes kOut too).
     enum Buffer {
         kRest,
         kPrimitives,
@@ -98,11 +120,14 @@ class ComputeDeformer {
         kWeights,
         kOut,
         kDualQuaternions,
+        kRestTangents,
+        kTangentDeltas,  // of the primitives with tangents whose targets have some
         kSweepVertices,
         kSections,
         kSweepInfluences,  // kInfluences as the sweep skins them (with the twisted lower bones)
         kDisplacements,    // per limb vertex: its layer's lattice at it, as update_detail drew it
         kResidualWeights,  // per limb: the residuals' detail weight
+        kSweepTangents,    // per kSweepVertices entry: SweepRig::Binding's rest tangent
         kBufferCount
     };
     bool create_skinning(const Scene& scene, std::string* error);
@@ -113,6 +138,7 @@ class ComputeDeformer {
 
     uint32_t buffers_[kBufferCount] = {};
     uint32_t skin_program_ = 0, dual_quaternion_program_ = 0, sweep_program_ = 0;
+    bool tangents_ = false;  // DeformerOptions::tangents
     size_t vertex_count_ = 0, sweep_vertex_count_ = 0;
     // What the poses given to update() must match.
     size_t skin_matrix_count_ = 0, model_count_ = 0, weight_count_ = 0, limb_count_ = 0;
