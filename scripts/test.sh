@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite twice: the release build, and
-# a build with AddressSanitizer + UndefinedBehaviorSanitizer. Exits non-zero on any failure.
+# a build with AddressSanitizer + UndefinedBehaviorSanitizer; then the tests that run on threads
+# (ctest label "threads") under ThreadSanitizer. Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,6 +19,10 @@ fi
 SWEEPSKIN_BUILD_DIR=build-sanitize \
   SWEEPSKIN_CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWEEPSKIN_SANITIZE=ON -DSWEEPSKIN_BUILD_BENCH=OFF" \
   scripts/setup.sh
+# The libraries and the threaded tests only (CMakeLists.txt), no GL: none of them draws.
+SWEEPSKIN_BUILD_DIR=build-tsan \
+  SWEEPSKIN_CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWEEPSKIN_TSAN=ON -DSWEEPSKIN_BUILD_GPU=OFF" \
+  scripts/setup.sh
 
 jobs=$(nproc)
 echo "== release build"
@@ -26,3 +31,6 @@ echo "== address + undefined-behavior sanitizers"
 # Tests that draw preload Mesa's driver (tests/CMakeLists.txt), so ASan's runtime is not first.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:verify_asan_link_order=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+echo "== thread sanitizer (the tests on threads)"
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+  ctest --test-dir build-tsan --output-on-failure -j"$jobs" -L threads

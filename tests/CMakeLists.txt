@@ -2,10 +2,12 @@
 include(GoogleTest)
 set(SWEEPSKIN_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# sweepskin_add_test(NAME SOURCE... [FIXTURES_REQUIRED FIXTURE...] [ENVIRONMENT VAR=VALUE...]): the fixtures are CTest tests
-# that make what the test reads (FIXTURES_SETUP).
+# sweepskin_add_test(NAME SOURCE... [THREADS] [FIXTURES_REQUIRED FIXTURE...] [ENVIRONMENT VAR=VALUE...]):
+# the fixtures are CTest tests that make what the test reads (FIXTURES_SETUP). With THREADS, the
+# program's tests named *Threads* (they run the runtime on several threads) get the label
+# "threads", and the ThreadSanitizer build (SWEEPSKIN_TSAN) registers only those.
 function(sweepskin_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "FIXTURES_REQUIRED;ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "THREADS" "" "FIXTURES_REQUIRED;ENVIRONMENT")
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE SWEEPSKIN_TEST_DATA="${SWEEPSKIN_TEST_DATA}"
@@ -18,7 +20,16 @@ function(sweepskin_add_test name)
   if(ARG_ENVIRONMENT)
     list(APPEND properties ENVIRONMENT "${ARG_ENVIRONMENT}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES ${properties})
+  if(NOT ARG_THREADS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES ${properties})
+    return()
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES TEST_FILTER "*Threads*"
+                       PROPERTIES ${properties} LABELS threads)
+  if(NOT SWEEPSKIN_TSAN)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES TEST_FILTER "-*Threads*"
+                         PROPERTIES ${properties})
+  endif()
 endfunction()
 
 # Mesa's software driver, which EGL and Xvfb's GLX load. Tests that draw preload it: Mesa unloads
@@ -45,6 +56,12 @@ add_library(sweepskin_test_support STATIC support/cpu_frame.cpp support/syntheti
 target_include_directories(sweepskin_test_support PUBLIC support)
 target_link_libraries(sweepskin_test_support PUBLIC sweepskin::runtime GTest::gtest
                                              PRIVATE sweepskin_runtime_internal)
+sweepskin_target_defaults(sweepskin_test_support)
+# The ThreadSanitizer build runs only the runtime's threaded tests (sweepskin_add_test THREADS).
+if(SWEEPSKIN_TSAN)
+  add_subdirectory(runtime)
+  return()
+endif()
 # Point clouds sampled from meshes, for the scan tests of the baker and the tool.
 add_library(sweepskin_scan_support STATIC support/scan_samples.cpp)
 target_include_directories(sweepskin_scan_support PUBLIC support)
@@ -53,7 +70,6 @@ sweepskin_target_defaults(sweepskin_scan_support)
 add_executable(sample_cloud support/sample_cloud.cpp)
 target_link_libraries(sample_cloud PRIVATE sweepskin_scan_support)
 sweepskin_target_defaults(sample_cloud)
-sweepskin_target_defaults(sweepskin_test_support)
 if(SWEEPSKIN_BUILD_GPU)
   # The headless GL context of the GPU and renderer tests (SWEEPSKIN_SKIP_WITHOUT_GL), and what
   # their ctest entries set so Mesa's driver is preloaded (above).

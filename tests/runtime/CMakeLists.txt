@@ -17,23 +17,29 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp"
      CONTENT "// Extracted from README.md by tests/runtime/CMakeLists.txt.\n#include <string>\n#include <vector>\n\n#include \"sweepskin/character.h\"\n\n@example@\n"
      @ONLY)
 
-sweepskin_add_test(runtime_tests
-  allocation_test.cpp
-  asset_test.cpp
+# The sources with tests on threads (named *Threads*), all the ThreadSanitizer build compiles.
+set(thread_sources
   character_test.cpp
-  clip_test.cpp
-  closed_surface_test.cpp
   dual_quaternion_skinning_test.cpp
-  lattice_test.cpp
-  limb_test.cpp
-  readme_example_test.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp
-  scene_test.cpp
-  skeleton_test.cpp
-  section_kernels_test.cpp
-  tangent_test.cpp
   skinning_test.cpp
   sweep_deformer_test.cpp)
+if(NOT SWEEPSKIN_TSAN)
+  set(other_sources
+    allocation_test.cpp
+    asset_test.cpp
+    clip_test.cpp
+    closed_surface_test.cpp
+    file_output_test.cpp
+    lattice_test.cpp
+    limb_test.cpp
+    readme_example_test.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp
+    scene_test.cpp
+    skeleton_test.cpp
+    section_kernels_test.cpp
+    tangent_test.cpp)
+endif()
+sweepskin_add_test(runtime_tests THREADS ${thread_sources} ${other_sources})
 # The sweep deformer is tested on assets the baker makes from real and synthetic characters.
 target_link_libraries(runtime_tests PRIVATE sweepskin::runtime sweepskin_runtime_internal sweepskin::baker sweepskin::gltf sweepskin_test_support
                                             Threads::Threads)

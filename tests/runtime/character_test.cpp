@@ -1,5 +1,6 @@
 // The whole-character API: jobs over vertex ranges across primitives write what one job over the
-// character writes, every deformer fills the caller's layout and nothing else, and validate()
+// character writes, a crowd of characters sharing one asset on threads writes what each writes
+// alone, every deformer fills the caller's layout and nothing else, and validate()
 // refuses layouts, ranges and frames that do not fit before writing anything.
 #include "sweepskin/character.h"
 
@@ -97,6 +98,37 @@ TEST(CharacterJob, RangesAcrossPrimitivesOnThreadsGiveTheWholeCharacter) {
         EXPECT_EQ(untouched, 8 * n);
         EXPECT_EQ(written, n);
     }
+}
+
+// A crowd: characters of one asset and rig, each with its own pose, shape and deformer, made,
+// updated and deformed on threads of their own at once write what each writes alone.
+TEST(Crowd, CharactersOnThreadsShareOneAssetAndRig) {
+    const Posed& p = posed();
+    const Scene& scene = p.asset.scene;
+    const std::vector<OutputPrimitive> layout = interleaved_layout(scene, kStride, 0, kNormal);
+    const auto draw = [&](size_t k, std::vector<uint8_t>* out) {
+        const Deformer deformers[] = {Deformer::sweep, Deformer::lbs, Deformer::dqs};
+        Character c;
+        std::string error;
+        ASSERT_TRUE(make_character(p.asset, p.rig, deformers[k % 3], &c, &error)) << error;
+        set_bind_pose(scene, c.pose);
+        c.pose.locals[scene.skeleton.find("lowerarm.l")].rotation *=
+            glm::angleAxis(glm::radians(15.0f * float(k)), glm::vec3(0, 0, 1));
+        c.shape.controls[k % c.shape.controls.size()].scale = 1.0f + 0.05f * float(k);
+        c.shape.keep_volume = k % 2 == 0;
+        const SweepStatePtr frame = make_sweep_state(p.asset);
+        *out = engine_buffer(scene);
+        ASSERT_TRUE(update_character(c, frame.get()));
+        EXPECT_TRUE(deform_character(c, frame.get(), layout, out->data(), out->size()));
+    };
+    constexpr size_t kCharacters = 6;
+    std::vector<std::vector<uint8_t>> alone(kCharacters), together(kCharacters);
+    for (size_t k = 0; k < kCharacters; ++k) draw(k, &alone[k]);
+    std::vector<std::thread> threads;
+    for (size_t k = 0; k < kCharacters; ++k) threads.emplace_back(draw, k, &together[k]);
+    for (std::thread& t : threads) t.join();
+    for (size_t k = 0; k < kCharacters; ++k)
+        EXPECT_TRUE(together[k] == alone[k]) << "character " << k;
 }
 
 TEST(CharacterJob, ValidateRefusesWhatDoesNotFitAndWritesNothing) {

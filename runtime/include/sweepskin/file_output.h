@@ -7,7 +7,12 @@
 
 namespace sweepskin {
 
-// Returns false and sets `error` (one sentence naming the file) if writing or renaming fails.
+// Writes `contents` to `path` through the temporary `.NAME.sweepskin-tmp.PID.N` in the target's
+// folder (NAME the target's file name, PID the writer's process id). A process killed before the
+// rename leaves its temporary behind; a later write to the same target removes those of
+// processes that no longer exist (those of live ones, and of other targets, are left alone).
+// Returns false and sets `error` (one sentence naming the file) if creating, writing, syncing or
+// renaming fails; the target is then untouched and the temporary removed.
 bool write_file_atomically(const std::string& path, const std::string& contents,
                            std::string* error);
 
