@@ -32,6 +32,12 @@ target_compile_definitions(pose_test PRIVATE
   SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")
 add_dependencies(pose_test sweepskin)
 
+# Numbers in and out of the tool: refused option values, no non-finite number in any output.
+sweepskin_add_test(numbers_test numbers_test.cpp)
+target_link_libraries(numbers_test PRIVATE sweepskin_cli nlohmann_json::nlohmann_json)
+target_compile_definitions(numbers_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>")
+add_dependencies(numbers_test sweepskin)
+
 # sweepskin render: picture sizes and contents, backends, frames, contact sheets, errors.
 sweepskin_add_test(render_test render_test.cpp)
 target_link_libraries(render_test PRIVATE sweepskin_scan_support)

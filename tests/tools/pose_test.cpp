@@ -30,12 +30,7 @@ class Pose : public sweepskin::testing::TempDirTest {
         TempDirTest::SetUp();
         asset_ = (dir_ / "q.sweep").string();
         std::string log;
-        ASSERT_EQ(sweepskin("bake " +
-                                shell_word(std::string(SWEEPSKIN_TEST_DATA) +
-                                           "/quaternius_men_casual.glb") +
-                                " -o " + shell_word(asset_),
-                            &log),
-                  0)
+        ASSERT_EQ(sweepskin::testing::bake_fixture("quaternius_men_casual.glb", asset_, &log), 0)
             << log;
     }
 
@@ -278,7 +273,7 @@ TEST_F(Pose, BadArgumentsFailWithOneSentenceAndNoOutput) {
     const std::pair<std::string, std::string> cases[] = {
         {shell_word(glb) + " --mode sweep", "needs a baked .sweep asset"},
         {shell_word(asset_) + " --mode sweep --scale elbow=2", "has no sweep limb 'elbow'"},
-        {shell_word(asset_) + " --mode sweep --scale arm_left=-1", "positive factor"},
+        {shell_word(asset_) + " --mode sweep --scale arm_left=-1", "with a factor from 0.01 to 10"},
         {shell_word(asset_) + " --scale arm_left=1.2", "with --mode sweep"},
         {shell_word(asset_) + " --mode sweep --rotate Nope=0,0,1,90", "has no joint named 'Nope'"},
         {shell_word(asset_) + " --rotate '#9999=0,0,1,90'", "has no joint named '#9999'"},

@@ -37,6 +37,13 @@ inline int sweepskin(const std::string& args, std::string* output) {
     return run(shell_word(SWEEPSKIN_BINARY) + " " + args, output);
 }
 
+// `sweepskin bake` of the fixture `name` (in tests/data) into `out`, as sweepskin() runs it.
+inline int bake_fixture(const std::string& name, const std::string& out, std::string* output) {
+    return sweepskin("bake " + shell_word(std::string(SWEEPSKIN_TEST_DATA) + "/" + name) + " -o " +
+                         shell_word(out),
+                     output);
+}
+
 // A test fixture with a fresh temporary directory `dir_`, removed afterwards.
 class TempDirTest : public ::testing::Test {
   protected:

@@ -11,8 +11,9 @@ if(NOT SWEEPSKIN_BUILD_GPU)
                       "SWEEPSKIN_BUILD_GPU=ON.")
 endif()
 # What the commands and the viewer share: opening a character, posing it with the command-line
-# options on either backend, drawing it, atomic output files.
-add_library(sweepskin_cli STATIC character_file.cpp posed_character.cpp rotate_option.cpp)
+# options on either backend and the ranges of their numbers, drawing it, atomic output files.
+add_library(sweepskin_cli STATIC character_file.cpp numbers.cpp posed_character.cpp
+                          rotate_option.cpp)
 target_include_directories(sweepskin_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sweepskin_cli PUBLIC sweepskin::gltf sweepskin::gpu sweepskin::render CLI11::CLI11
                                     PRIVATE nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "numbers.h"
 #include "scan_file.h"
 #include "sweepskin/baker/bake.h"
 #include "sweepskin/baker/retarget.h"
@@ -76,10 +77,13 @@ void run_bake(const BakeArgs& args) {
     report.section_bytes = asset_section_sizes(bytes);
     if (terminal) std::fprintf(stderr, "\r\033[K");
     for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    // The table prints the report's numbers too, so a non-finite one stops the bake before
+    // anything is written.
+    const std::string report_text = baker::report_json(report);
+    require_finite_text(report_text, args.report.empty() ? "the bake report" : args.report);
     if (!write_file_atomically(args.output, std::string(bytes.begin(), bytes.end()), &error))
         throw CommandError(error);
-    if (!args.report.empty() &&
-        !write_file_atomically(args.report, baker::report_json(report), &error))
+    if (!args.report.empty() && !write_file_atomically(args.report, report_text, &error))
         throw CommandError(error);
     std::printf("%s", baker::report_table(report).c_str());
     double total = 0;
@@ -119,7 +123,7 @@ void add_bake_command(CLI::App& app) {
            "--tolerance", a->options.tolerance,
            "adaptive levels stop once every vertex is within this fraction of the limb length")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(number_from(0.0, 1.0));
     cmd->add_option(
            "--surface-rows", a->options.surface_rows,
            "a point cloud's limbs are output as a surface grid of this many rows (0: none)")

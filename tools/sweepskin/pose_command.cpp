@@ -1,10 +1,12 @@
 // `sweepskin pose`: world-space positions and normals of every mesh primitive after posing.
+#include <cmath>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
 
 #include "character_file.h"
 #include "commands.h"
+#include "numbers.h"
 #include "posed_character.h"
 #include "sweepskin/file_output.h"
 #include "sweepskin/gltf/save.h"
@@ -21,10 +23,16 @@ struct PoseArgs {
     std::string out;
 };
 
-void append_floats(std::string& out, const float* values, size_t count) {
+// `values` as a JSON array; CommandError naming `output` and the element if one is not finite,
+// which JSON has no number for.
+void append_floats(std::string& out, const float* values, size_t count, const std::string& output,
+                   const std::string& field) {
     char buf[32];
     out += '[';
     for (size_t i = 0; i < count; ++i) {
+        if (!std::isfinite(values[i]))
+            throw CommandError(output + ": " + field + "[" + std::to_string(i) +
+                               "] is not a finite number, so nothing is written.");
         const int n = std::snprintf(buf, sizeof buf, i ? ",%.9g" : "%.9g", double(values[i]));
         out.append(buf, size_t(n));
     }
@@ -59,7 +67,9 @@ std::vector<PosedPrimitive> split_primitives(const Scene& scene,
 }
 
 // The JSON of the foundation issue: node name and index, mesh, primitive, flat xyz arrays.
-std::string posed_json(const Scene& scene, const std::vector<PosedPrimitive>& posed) {
+// `output` names where it goes, for the error.
+std::string posed_json(const Scene& scene, const std::vector<PosedPrimitive>& posed,
+                       const std::string& output) {
     std::string out = "{\"meshes\":[";
     for (size_t k = 0; k < posed.size(); ++k) {
         const MeshInstance& inst = scene.instances[posed[k].instance];
@@ -68,10 +78,13 @@ std::string posed_json(const Scene& scene, const std::vector<PosedPrimitive>& po
         out += ",\"node_index\":" + std::to_string(scene.source_nodes[inst.node]);
         out += ",\"mesh\":" + std::to_string(inst.mesh);
         out += ",\"primitive\":" + std::to_string(posed[k].primitive);
+        const std::string field = "meshes[" + std::to_string(k) + "].";
         out += ",\"positions\":";
-        append_floats(out, &posed[k].positions[0].x, 3 * posed[k].positions.size());
+        append_floats(out, &posed[k].positions[0].x, 3 * posed[k].positions.size(), output,
+                      field + "positions");
         out += ",\"normals\":";
-        append_floats(out, &posed[k].normals[0].x, 3 * posed[k].normals.size());
+        append_floats(out, &posed[k].normals[0].x, 3 * posed[k].normals.size(), output,
+                      field + "normals");
         out += '}';
     }
     out += "]}\n";
@@ -109,8 +122,11 @@ void run_pose(const PoseArgs& o) {
     posed_character.pose_at(float(o.time));
     const std::vector<PosedPrimitive> posed = split_primitives(scene, posed_character.vertices());
     const bool glb = o.out.size() > 4 && o.out.compare(o.out.size() - 4, 4, ".glb") == 0;
-    const std::string json = glb ? posed_glb(scene, posed) : posed_json(scene, posed);
-    if (o.out.empty() || o.out == "-") {
+    const bool to_stdout = o.out.empty() || o.out == "-";
+    const std::string json =
+        glb ? posed_glb(scene, posed)
+            : posed_json(scene, posed, to_stdout ? "the JSON on standard output" : o.out);
+    if (to_stdout) {
         std::fwrite(json.data(), 1, json.size(), stdout);
     } else if (!write_file_atomically(o.out, json, &error)) {
         throw CommandError(error);
@@ -128,7 +144,8 @@ void add_pose_command(CLI::App& app) {
         ->required();
     add_pose_options(cmd, o->pose);
     cmd->add_option("--time", o->time,
-                    "time in seconds on the clip's timeline; clamped to its keys");
+                    "time in seconds on the clip's timeline; clamped to its keys")
+        ->check(number_from(-kMaxFloat, kMaxFloat));
     cmd->add_option("--out,-o", o->out,
                     "output file: JSON, or a .glb of the posed meshes (default: JSON on stdout)");
     cmd->callback([o] { run_pose(*o); });

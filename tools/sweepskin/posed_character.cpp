@@ -1,11 +1,10 @@
 #include "posed_character.h"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 
 #include "commands.h"
+#include "numbers.h"
 #include "sweepskin/asset.h"
 
 namespace sweepskin::cli {
@@ -72,6 +71,11 @@ void add_pose_options(CLI::App* command, PoseOptions& o) {
 
 namespace {
 
+// The shape controls' ranges: from a hundredth to ten times the ellipse, and from nearly no
+// flesh mid-bone to ten times more (--scale); detail weighed from none to ten times (--detail).
+constexpr double kMinScale = 0.01, kMaxScale = 10.0, kMinMuscle = -0.99, kMaxMuscle = 10.0,
+                 kMaxDetail = 10.0;
+
 // The limbs that LIMB names (`all`: every one), or CommandError.
 std::vector<size_t> named_limbs(const SweepAsset& asset, const std::string& name) {
     std::vector<size_t> out;
@@ -88,51 +92,51 @@ std::vector<size_t> named_limbs(const SweepAsset& asset, const std::string& name
 
 void apply_scale(const SweepAsset& asset, const std::string& spec, SweepShape& shape) {
     const size_t eq = spec.find('=');
-    float factor, muscle = 0.0f;
-    char tail;
-    const char* value = eq == std::string::npos ? "" : spec.c_str() + eq + 1;
-    const bool parsed = std::sscanf(value, "%f%c", &factor, &tail) == 1 ||
-                        std::sscanf(value, "%f,muscle=%f%c", &factor, &muscle, &tail) == 2;
-    if (!parsed || !(factor > 0.0f) || !std::isfinite(factor) || !std::isfinite(muscle) ||
-        muscle <= -1.0f)
+    const std::vector<std::string> items =
+        split(eq == std::string::npos ? "" : spec.substr(eq + 1), ',');
+    double factor = 0.0, muscle = 0.0;
+    const bool parsed =
+        eq != std::string::npos && items.size() <= 2 &&
+        parse_number(items[0], kMinScale, kMaxScale, &factor) &&
+        (items.size() == 1 || (items[1].rfind("muscle=", 0) == 0 &&
+                               parse_number(items[1].substr(7), kMinMuscle, kMaxMuscle, &muscle)));
+    if (!parsed)
         throw CommandError("--scale '" + spec +
-                           "' is not of the form LIMB=FACTOR[,muscle=AMOUNT] with a positive "
-                           "factor and an amount above -1.");
+                           "' is not of the form LIMB=FACTOR[,muscle=AMOUNT] with a factor " +
+                           range_text(kMinScale, kMaxScale) + " and an amount " +
+                           range_text(kMinMuscle, kMaxMuscle) + ".");
     for (size_t l : named_limbs(asset, spec.substr(0, eq))) {
-        shape.controls[l].scale = factor;
-        shape.controls[l].muscle = muscle;
+        shape.controls[l].scale = float(factor);
+        shape.controls[l].muscle = float(muscle);
     }
 }
 
 void apply_detail(const SweepAsset& asset, const std::string& spec, SweepRig& rig) {
     const size_t eq = spec.find('=');
     std::vector<float> levels;
-    float residual = 1.0f;
-    bool parsed = eq != std::string::npos && eq + 1 < spec.size();
-    for (size_t at = eq + 1; parsed && at <= spec.size();) {
-        const size_t comma = std::min(spec.find(',', at), spec.size());
-        const std::string item = spec.substr(at, comma - at);
+    double residual = 1.0;
+    bool parsed = eq != std::string::npos;
+    for (const std::string& item : split(parsed ? spec.substr(eq + 1) : "", ',')) {
         const bool is_residual = item.rfind("residual=", 0) == 0;
-        const std::string number = is_residual ? item.substr(9) : item;
-        char* end = nullptr;
-        const float w = std::strtof(number.c_str(), &end);
-        parsed = !number.empty() && *end == '\0' && std::isfinite(w) && w >= 0.0f && w <= 10.0f;
+        double w = 0.0;
+        parsed = parsed && parse_number(is_residual ? item.substr(9) : item, 0.0, kMaxDetail, &w) &&
+                 (is_residual || levels.size() < 32);
         if (is_residual)
             residual = w;
         else
-            parsed = parsed && levels.size() < 32, levels.push_back(w);
-        at = comma + 1;
+            levels.push_back(float(w));
     }
     if (!parsed)
         throw CommandError("--detail '" + spec +
-                           "' is not of the form LIMB=W0,W1,...[,residual=R] with weights from 0 "
-                           "to 10.");
+                           "' is not of the form LIMB=W0,W1,...[,residual=R] with at most 32 "
+                           "weights, each " +
+                           range_text(0.0, kMaxDetail) + ".");
     // Levels past the last weight given take it, so that LIMB=0 turns them all off.
     std::vector<float> weights(32, levels.empty() ? 1.0f : levels.back());
     std::copy(levels.begin(), levels.end(), weights.begin());
     std::string error;
     for (size_t l : named_limbs(asset, spec.substr(0, eq)))
-        if (!set_detail(asset, rig, l, weights, residual, &error))
+        if (!set_detail(asset, rig, l, weights, float(residual), &error))
             throw CommandError(asset.scene.source + ": " + error + ".");
 }
 

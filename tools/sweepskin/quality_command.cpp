@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "character_file.h"
 #include "commands.h"
+#include "numbers.h"
 #include "quality.h"
 #include "rotate_option.h"
 #include "sweepskin/asset.h"
@@ -246,12 +248,13 @@ Measures measure(const Limb& limb, const LimbGeometry& g, const LimbPose& limb_p
 }
 
 // Posed / rest cross-section areas over the planes where both sections are usable: the smallest,
-// and the one at the middle joint (its bisector plane).
+// and the one at the middle joint (its bisector plane). Empty where no plane is: a limb mesh that
+// is not a closed tube, or an acute bend, where the bisector plane runs along both bones.
 struct SectionRatios {
-    double smallest = kNaN;
-    double at = kNaN;   // the smallest's rest s, as a fraction of the limb's length
-    size_t planes = 0;  // planes compared
-    double joint = kNaN;
+    std::optional<double> smallest;
+    std::optional<double> at;  // the smallest's rest s, as a fraction of the limb's length
+    size_t planes = 0;         // planes compared
+    std::optional<double> joint;
 };
 
 SectionRatios section_ratios(const Limb& limb, const Measures& posed, const Measures& rest) {
@@ -266,9 +269,14 @@ SectionRatios section_ratios(const Limb& limb, const Measures& posed, const Meas
         const float s = k == kJointPlane ? limb.rest_length[0]
                         : k == kEndPlane ? length
                                          : section_s(limb, k);
-        if (!(ratio >= out.smallest)) out.smallest = ratio, out.at = s / length;
+        if (!out.smallest || ratio < *out.smallest) out.smallest = ratio, out.at = s / length;
     }
     return out;
+}
+
+// A measure, or null where there is none.
+nlohmann::ordered_json optional_json(const std::optional<double>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
 }
 
 // A posed limb's measures against its rest ones (`rest` null: the rest limb itself).
@@ -277,9 +285,9 @@ nlohmann::ordered_json measures_json(const Limb& limb, const Measures& m, const 
     if (rest) {
         const SectionRatios sections = section_ratios(limb, m, *rest);
         j["volume_ratio"] = m.volume / rest->volume;
-        j["min_section_ratio"] = sections.smallest;
-        j["min_section_at"] = sections.at;
-        j["joint_section_ratio"] = sections.joint;
+        j["min_section_ratio"] = optional_json(sections.smallest);
+        j["min_section_at"] = optional_json(sections.at);
+        j["joint_section_ratio"] = optional_json(sections.joint);
         j["sections_compared"] = sections.planes;
     } else {
         j["volume"] = m.volume;
@@ -290,17 +298,32 @@ nlohmann::ordered_json measures_json(const Limb& limb, const Measures& m, const 
     return j;
 }
 
-void print_row(const Limb& limb, const char* mode, const Measures& m, const Measures* rest) {
-    std::printf("%-11s %-6s ", limb.name.c_str(), mode);
+// `v` with `precision` decimals, or n/a where there is none, `width` wide.
+std::string cell(const std::optional<double>& v, int width, int precision) {
+    char text[32];
+    if (v)
+        std::snprintf(text, sizeof text, "%*.*f", width, precision, *v);
+    else
+        std::snprintf(text, sizeof text, "%*s", width, "n/a");
+    return text;
+}
+
+// One row of the table.
+std::string table_row(const Limb& limb, const char* mode, const Measures& m, const Measures* rest) {
+    char row[256];
     if (rest) {
         const SectionRatios sections = section_ratios(limb, m, *rest);
-        std::printf("%8.3f %9.3f %7.2f %9.3f", m.volume / rest->volume, sections.smallest,
-                    sections.at, sections.joint);
+        std::snprintf(row, sizeof row, "%-11s %-6s %8.3f %s %s %s", limb.name.c_str(), mode,
+                      m.volume / rest->volume, cell(sections.smallest, 9, 3).c_str(),
+                      cell(sections.at, 7, 2).c_str(), cell(sections.joint, 9, 3).c_str());
     } else {
-        std::printf("%8s %9s %7s %9s", "1", "1", "-", "1");
+        std::snprintf(row, sizeof row, "%-11s %-6s %8s %9s %7s %9s", limb.name.c_str(), mode, "1",
+                      "1", "-", "1");
     }
-    std::printf(" %9zu %10.1f %10.1f\n", m.self_intersections, m.joint_jump * kDegrees,
-                m.seam_jump * kDegrees);
+    std::string out = row;
+    std::snprintf(row, sizeof row, " %9zu %10.1f %10.1f\n", m.self_intersections,
+                  m.joint_jump * kDegrees, m.seam_jump * kDegrees);
+    return out + row;
 }
 
 void run_quality(const QualityOptions& o) {
@@ -354,9 +377,11 @@ void run_quality(const QualityOptions& o) {
                                    {"keep_volume", character.shape.keep_volume},
                                    {"sections_per_limb", kSections},
                                    {"limbs", nlohmann::ordered_json::array()}};
-    if (!o.json)
-        std::printf("%-11s %-6s %8s %9s %7s %9s %9s %10s %10s\n", "limb", "mode", "volume",
-                    "min sect", "at s", "joint sct", "self-isct", "joint deg", "seam deg");
+    // The table shows numbers of the JSON, so both are written only once all are checked.
+    char line[256];
+    std::snprintf(line, sizeof line, "%-11s %-6s %8s %9s %7s %9s %9s %10s %10s\n", "limb", "mode",
+                  "volume", "min sect", "at s", "joint sct", "self-isct", "joint deg", "seam deg");
+    std::string table = line;
     for (size_t l = 0; l < asset.limbs.size(); ++l) {
         const Limb& limb = asset.limbs[l];
         const LimbGeometry g = limb_geometry(asset, l, layout, weld, rest_mesh, bind_limbs);
@@ -367,11 +392,11 @@ void run_quality(const QualityOptions& o) {
                                             {"seam_edges", g.seam_edges.size()},
                                             {"rest", measures_json(limb, rest, nullptr)},
                                             {"modes", nlohmann::ordered_json::object()}};
-        if (!o.json) print_row(limb, "rest", rest, nullptr);
+        table += table_row(limb, "rest", rest, nullptr);
         for (size_t d = 0; d < posed.size(); ++d) {
             const Measures m = measure(limb, g, limbs[l], posed[d], weld);
             limb_json["modes"][deformer_name(kDeformers[d])] = measures_json(limb, m, &rest);
-            if (!o.json) print_row(limb, deformer_name(kDeformers[d]), m, &rest);
+            table += table_row(limb, deformer_name(kDeformers[d]), m, &rest);
         }
         const size_t base = base_self_intersections(asset, *rig, state, l);
         limb_json["base_surface"] = {
@@ -382,15 +407,17 @@ void run_quality(const QualityOptions& o) {
         };
         const double bent = between(limbs[l]), bent_at_rest = between(bind_limbs[l]);
         limb_json["bend_deg"] = {{"rest", bent_at_rest}, {"posed", bent}};
-        if (!o.json) {
-            std::printf("%-11s %-6s %8s %9s %7s %9s %9zu %10s %10s\n", limb.name.c_str(), "base",
-                        "-", "-", "-", "-", base, "-", "-");
-            std::printf("%-11s %-6s %.1f degrees between the bones (%.1f at rest)\n",
-                        limb.name.c_str(), "bent", bent, bent_at_rest);
-        }
+        std::snprintf(line, sizeof line, "%-11s %-6s %8s %9s %7s %9s %9zu %10s %10s\n",
+                      limb.name.c_str(), "base", "-", "-", "-", "-", base, "-", "-");
+        table += line;
+        std::snprintf(line, sizeof line,
+                      "%-11s %-6s %.1f degrees between the bones (%.1f at rest)\n",
+                      limb.name.c_str(), "bent", bent, bent_at_rest);
+        table += line;
         json["limbs"].push_back(std::move(limb_json));
     }
-    if (o.json) std::printf("%s\n", json.dump(2).c_str());
+    require_finite(json, o.json ? "the quality JSON" : "the quality table");
+    std::printf("%s", o.json ? (json.dump(2) + "\n").c_str() : table.c_str());
 }
 
 }  // namespace

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 
 #include "commands.h"
+#include "numbers.h"
 #include "posed_character.h"
 #include "sweepskin/file_output.h"
 #include "sweepskin/gpu/context.h"
@@ -59,10 +61,11 @@ bool ends_with_png(const std::string& path) {
 
 // A:B:STEP -> A, A + STEP, ... up to B.
 std::vector<float> parse_frames(const std::string& spec) {
+    const std::vector<std::string> items = split(spec, ':');
     double a, b, step;
-    char tail;
-    if (std::sscanf(spec.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 ||
-        !std::isfinite(a) || !std::isfinite(b) || !(step > 0.0) || b < a ||
+    if (items.size() != 3 || !parse_number(items[0], -kMaxFloat, kMaxFloat, &a) ||
+        !parse_number(items[1], a, kMaxFloat, &b) ||
+        !parse_number(items[2], 0.0, kMaxFloat, &step) || !(step > 0.0) ||
         (b - a) / step >= double(kMaxFrames))
         throw CommandError("--frames '" + spec +
                            "' is not of the form START:END:STEP with START <= END, STEP > 0 and "
@@ -88,11 +91,8 @@ void parse_size(const std::string& spec, uint32_t* width, uint32_t* height) {
 // yaw=DEG,pitch=DEG,zoom=F,joint=NAME,up=AXIS in any order, each optional.
 Camera parse_camera(const std::string& spec) {
     Camera c;
-    size_t begin = 0;
-    while (!spec.empty() && begin <= spec.size()) {
-        const size_t end = std::min(spec.find(',', begin), spec.size());
-        const std::string item = spec.substr(begin, end - begin);
-        begin = end + 1;
+    if (spec.empty()) return c;
+    for (const std::string& item : split(spec, ',')) {
         const size_t eq = item.find('=');
         const std::string key = item.substr(0, eq),
                           value = eq == std::string::npos ? "" : item.substr(eq + 1);
@@ -101,19 +101,24 @@ Camera parse_camera(const std::string& spec) {
             continue;
         }
         if (key == "up" && parse_axis(value, &c.up)) continue;
-        float number;
-        char tail;
-        float* field = key == "yaw"     ? &c.yaw
-                       : key == "pitch" ? &c.pitch
-                       : key == "zoom"  ? &c.zoom
-                                        : nullptr;
-        if (!field || std::sscanf(value.c_str(), "%f%c", &number, &tail) != 1 ||
-            !std::isfinite(number) || (field == &c.zoom && !(number > 0.0f)) ||
-            (field == &c.pitch && std::fabs(number) >= 90.0f))
+        // Yaw a turn either way; pitch short of straight up or down, where the view has no up;
+        // zoom from a hundredth to a hundred times the framing.
+        const struct {
+            const char* key;
+            float* field;
+            double min, max;
+        } numbers[] = {{"yaw", &c.yaw, -kMaxDegrees, kMaxDegrees},
+                       {"pitch", &c.pitch, -89.0, 89.0},
+                       {"zoom", &c.zoom, 0.01, 100.0}};
+        const auto number = std::find_if(std::begin(numbers), std::end(numbers),
+                                         [&](const auto& n) { return key == n.key; });
+        double v;
+        if (number == std::end(numbers) || !parse_number(value, number->min, number->max, &v))
             throw CommandError("--camera '" + spec +
-                               "' is not a list of yaw=DEGREES, pitch=DEGREES (within +-90), "
-                               "zoom=FACTOR (> 0), joint=NAME and up=AXIS (x, y or z, signed).");
-        *field = number;
+                               "' is not a list of yaw=DEGREES (from -360 to 360), pitch=DEGREES "
+                               "(from -89 to 89), zoom=FACTOR (from 0.01 to 100), joint=NAME and "
+                               "up=AXIS (x, y or z, signed).");
+        *number->field = float(v);
     }
     return c;
 }
@@ -246,7 +251,8 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("input", a->input, "character file (.glb, .gltf) or baked .sweep asset")
         ->required();
     add_pose_options(cmd, a->pose);
-    cmd->add_option("--time", a->time, "one frame at this time in seconds on the clip's timeline");
+    cmd->add_option("--time", a->time, "one frame at this time in seconds on the clip's timeline")
+        ->check(number_from(-kMaxFloat, kMaxFloat));
     cmd->add_option("--frames", a->frames, "START:END:STEP: a frame every STEP seconds")
         ->excludes("--time");
     cmd->add_option("--overlay", a->overlays,

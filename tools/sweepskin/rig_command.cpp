@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "numbers.h"
 #include "scan_file.h"
 #include "sweepskin/file_output.h"
 
@@ -36,9 +37,11 @@ std::string by_rule(const std::vector<std::pair<std::string, std::string>>& plac
 
 void run_rig(const RigArgs& args) {
     const ScanRig scan = load_scan_rig(args.input, args.rig);
+    // A root joint's parent is null in the rig file.
+    const std::string json = baker::rig_json(scan.rig);
+    require_finite_text(json, args.output, "parent");
     std::string error;
-    if (!write_file_atomically(args.output, baker::rig_json(scan.rig), &error))
-        throw CommandError(error);
+    if (!write_file_atomically(args.output, json, &error)) throw CommandError(error);
     std::printf("wrote %s (%zu feature points, %zu joints; %zu %s)\n", args.output.c_str(),
                 scan.rig.feature_points.size(), scan.rig.joints.size(),
                 scan.geometry.positions.size(),

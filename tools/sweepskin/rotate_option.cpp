@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "numbers.h"
 
 namespace sweepskin::cli {
 namespace {
@@ -29,8 +30,10 @@ JointRotation joint_rotation(const Scene& scene, const std::string& joint, const
                              float deg, const std::string& what) {
     const int32_t node = find_joint(scene.skeleton, joint);
     if (node < 0) throw CommandError(scene.source + ": has no joint named '" + joint + "'.");
-    if (!(glm::length(axis) > 0.0f) || !std::isfinite(glm::length(axis)) || !std::isfinite(deg))
-        throw CommandError(what + " needs a non-zero axis and a finite angle.");
+    if (!(glm::length(axis) > 0.0f) || !std::isfinite(glm::length(axis)) ||
+        !(std::fabs(deg) <= kMaxDegrees))
+        throw CommandError(what + " needs a non-zero axis and an angle " +
+                           range_text(-kMaxDegrees, kMaxDegrees) + " degrees.");
     return {node, glm::angleAxis(glm::radians(deg), glm::normalize(axis))};
 }
 
@@ -39,22 +42,22 @@ JointRotation joint_rotation(const Scene& scene, const std::string& joint, const
 LimbMotionSpec parse_limb_motion(const SweepAsset& asset, const std::string& spec,
                                  LimbMotion motion) {
     const size_t eq = spec.rfind('=');
-    float deg;
-    char tail;
     const char* option = motion == LimbMotion::bend   ? "--bend"
                          : motion == LimbMotion::flex ? "--flex"
                                                       : "--twist";
-    if (eq == std::string::npos || std::sscanf(spec.c_str() + eq + 1, "%f%c", &deg, &tail) != 1 ||
-        !std::isfinite(deg))
+    // --flex gives the angle between the bones; the others turn a joint by an angle.
+    const double min = motion == LimbMotion::flex ? 0.0 : -kMaxDegrees,
+                 max = motion == LimbMotion::flex ? 180.0 : kMaxDegrees;
+    double deg;
+    if (eq == std::string::npos || !parse_number(spec.substr(eq + 1), min, max, &deg))
         throw CommandError(std::string(option) + " '" + spec +
-                           "' is not of the form LIMB=DEGREES.");
-    if (motion == LimbMotion::flex && !(deg >= 0.0f && deg <= 180.0f))
-        throw CommandError(std::string(option) + " '" + spec +
-                           "' needs an angle between the bones from 0 to 180 degrees.");
+                           "' is not of the form LIMB=DEGREES with an angle " +
+                           (motion == LimbMotion::flex ? "between the bones " : "") +
+                           range_text(min, max) + " degrees.");
     const std::string name = spec.substr(0, eq);
     std::string names;
     for (size_t l = 0; l < asset.limbs.size(); ++l) {
-        if (asset.limbs[l].name == name) return {l, motion, deg};
+        if (asset.limbs[l].name == name) return {l, motion, float(deg)};
         names += (names.empty() ? "" : ", ") + asset.limbs[l].name;
     }
     throw CommandError(asset.scene.source + ": has no limb named '" + name + "' (" +
@@ -76,12 +79,16 @@ void apply_limb_motion(const SweepAsset& asset, const std::string& spec, LimbMot
 
 JointRotation parse_rotation(const Scene& scene, const std::string& spec) {
     const size_t eq = spec.rfind('=');
-    float x, y, z, deg;
-    char tail;
-    if (eq == std::string::npos ||
-        std::sscanf(spec.c_str() + eq + 1, "%f,%f,%f,%f%c", &x, &y, &z, &deg, &tail) != 4)
+    const std::vector<std::string> items =
+        split(eq == std::string::npos ? "" : spec.substr(eq + 1), ',');
+    double v[4];
+    bool parsed = eq != std::string::npos && items.size() == 4;
+    for (size_t k = 0; parsed && k < 4; ++k)
+        parsed = parse_number(items[k], -kMaxFloat, kMaxFloat, &v[k]);
+    if (!parsed)
         throw CommandError("--rotate '" + spec + "' is not of the form JOINT=x,y,z,DEGREES.");
-    return joint_rotation(scene, spec.substr(0, eq), {x, y, z}, deg, "--rotate '" + spec + "'");
+    return joint_rotation(scene, spec.substr(0, eq), glm::vec3(v[0], v[1], v[2]), float(v[3]),
+                          "--rotate '" + spec + "'");
 }
 
 void apply_rotation(const JointRotation& rotation, ScenePose& pose) {
