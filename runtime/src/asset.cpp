@@ -1,7 +1,8 @@
 // The `.sweep` container (docs/design.md §4). Layout:
 //   header   (32 bytes) magic "SWEEPSK\0", u32 version, u32 flags, u32 section count,
 //            u32 reserved, u64 file size
-//   table    per section: char tag[4], u32 CRC-32 of the section, u64 offset, u64 size, u64 0
+//   table    per section: char tag[4], u32 CRC-32 of its stored bytes, u64 offset, u64 stored
+//            size, u64 inflated size (0: stored as is; else deflated by zlib, from version 5)
 //   sections each starting on a 16-byte boundary, zero padded
 // All integers and floats are little-endian; strings and arrays are a u32 count then the items.
 #include "sweepskin/asset.h"
@@ -459,6 +460,35 @@ uint32_t crc_of(const uint8_t* data, size_t size) {
     return uint32_t(crc32(0L, data, uInt(size)));
 }
 
+// A section's bytes as stored: deflated where that makes them smaller (meshes, clips and
+// bindings repeat much: a mesh's section deflates to 20-40 %), else as they are (inflated size
+// 0). zlib at a fixed level, so the same asset always gives the same bytes.
+std::vector<uint8_t> stored_bytes(const std::vector<uint8_t>& raw, uint64_t* inflated_size) {
+    uLongf size = compressBound(uLong(raw.size()));
+    std::vector<uint8_t> deflated(size);
+    *inflated_size = 0;
+    if (compress2(deflated.data(), &size, raw.data(), uLong(raw.size()), 6) != Z_OK ||
+        size >= raw.size())
+        return raw;
+    deflated.resize(size);
+    *inflated_size = raw.size();
+    return deflated;
+}
+
+// Deflate expands at most 1032 to 1, so a larger claim is damage, refused before allocating.
+constexpr uint64_t kMaxInflation = 1032;
+
+std::vector<uint8_t> inflated_bytes(const uint8_t* stored, size_t size, uint64_t inflated_size,
+                                    const std::string& tag) {
+    if (inflated_size > kMaxInflation * size || inflated_size > uint64_t(uLongf(-1)))
+        throw FormatError("has a " + tag + " section that claims to inflate past what deflate can");
+    std::vector<uint8_t> raw(inflated_size);
+    uLongf out = uLongf(inflated_size);
+    if (uncompress(raw.data(), &out, stored, uLong(size)) != Z_OK || out != inflated_size)
+        throw FormatError("has a " + tag + " section that does not inflate to its size");
+    return raw;
+}
+
 template <typename T>
 T load_le(const uint8_t* p) {
     T v;
@@ -483,15 +513,18 @@ std::vector<uint8_t> serialize_asset(const SweepAsset& asset) {
     for (size_t i = 0; i < kSectionCount; ++i) {
         Writer section;
         kSections[i].write(section, asset);
+        uint64_t inflated_size;
+        const std::vector<uint8_t> stored = stored_bytes(section.bytes, &inflated_size);
         while (out.bytes.size() % kAlign) out.bytes.push_back(0);
-        const uint64_t offset = out.bytes.size(), size = section.bytes.size();
-        const uint32_t crc = crc_of(section.bytes.data(), section.bytes.size());
-        out.bytes.insert(out.bytes.end(), section.bytes.begin(), section.bytes.end());
+        const uint64_t offset = out.bytes.size(), size = stored.size();
+        const uint32_t crc = crc_of(stored.data(), stored.size());
+        out.bytes.insert(out.bytes.end(), stored.begin(), stored.end());
         uint8_t* entry = out.bytes.data() + table + i * kEntrySize;
         std::memcpy(entry, kSections[i].tag, 4);
         std::memcpy(entry + 4, &crc, 4);
         std::memcpy(entry + 8, &offset, 8);
         std::memcpy(entry + 16, &size, 8);
+        std::memcpy(entry + 24, &inflated_size, 8);
     }
     while (out.bytes.size() % kAlign) out.bytes.push_back(0);
     const uint32_t version = kAssetVersion, flags = 0, count = kSectionCount;
@@ -537,12 +570,21 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
             if (!entry) throw FormatError("has no " + tag + " section");
             const uint32_t crc = load_le<uint32_t>(entry + 4);
             const uint64_t offset = load_le<uint64_t>(entry + 8),
-                           size = load_le<uint64_t>(entry + 16);
+                           size = load_le<uint64_t>(entry + 16),
+                           inflated_size = load_le<uint64_t>(entry + 24);
             if (offset % kAlign || offset > bytes.size() || size > bytes.size() - offset)
                 throw FormatError("has a " + tag + " section outside the file");
             if (crc_of(bytes.data() + offset, size) != crc)
                 throw FormatError("has a corrupt " + tag + " section (CRC mismatch)");
-            Reader reader(bytes.data() + offset, size, tag.c_str(), version);
+            if (inflated_size != 0 && version < 5)
+                throw FormatError("has a deflated " + tag + " section, which version " +
+                                  std::to_string(version) + " did not write");
+            const std::vector<uint8_t> raw =
+                inflated_size == 0
+                    ? std::vector<uint8_t>()
+                    : inflated_bytes(bytes.data() + offset, size, inflated_size, tag);
+            Reader reader(raw.empty() ? bytes.data() + offset : raw.data(),
+                          raw.empty() ? size : raw.size(), tag.c_str(), version);
             section.read(reader, out);
             reader.finish();
         }

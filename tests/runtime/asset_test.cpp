@@ -143,6 +143,44 @@ TEST(Asset, RejectsDamagedFiles) {
         load_error(std::vector<uint8_t>(good.begin(), good.begin() + long(n)));
 }
 
+// Sections deflate where that pays (a mesh repeats much), and a table entry whose inflated size
+// is damage (beyond deflate's ratio, or not what the bytes inflate to) is refused before or while
+// inflating, with the CRC of the stored bytes still valid.
+TEST(Asset, DeflatesSectionsAndRefusesFalseSizes) {
+    SweepAsset a = make_asset();
+    Primitive& p = a.scene.meshes[0].primitives[0];
+    for (int i = 0; i < 200; ++i) p.positions.push_back(glm::vec3(float(i % 7)));
+    p.normals.assign(p.positions.size(), glm::vec3(0, 0, 1));
+    p.tangents.assign(p.positions.size(), glm::vec4(1, 0, 0, 1));
+    p.joints.assign(4 * p.positions.size(), 0);
+    p.weights.assign(4 * p.positions.size(), 0.25f);
+    p.targets.clear();
+    a.scene.meshes[0].default_weights.clear();
+    a.scene.rest_weights.clear();
+    a.scene.instances[0].weights_count = 0;
+    const std::vector<uint8_t> bytes = serialize_asset(a);
+    // The MESH entry (the second): stored size below its inflated size.
+    const auto entry = [](std::vector<uint8_t>& b, size_t field) { return &b[32 + 32 + field]; };
+    std::vector<uint8_t> copy = bytes;
+    uint64_t stored, inflated;
+    std::memcpy(&stored, entry(copy, 16), 8), std::memcpy(&inflated, entry(copy, 24), 8);
+    ASSERT_EQ(std::string(reinterpret_cast<const char*>(entry(copy, 0)), 4), "MESH");
+    EXPECT_GT(inflated, 2 * stored);
+    SweepAsset b;
+    std::string error;
+    ASSERT_TRUE(deserialize_asset(bytes, "x.sweep", &b, &error)) << error;
+    EXPECT_EQ(b.scene.meshes[0].primitives[0].positions, p.positions);
+    const uint64_t bomb = 2000 * stored, off_by_one = inflated + 1;
+    std::memcpy(entry(copy, 24), &bomb, 8);
+    EXPECT_NE(load_error(copy).find("claims to inflate past what deflate can"), std::string::npos);
+    std::memcpy(entry(copy, 24), &off_by_one, 8);
+    EXPECT_NE(load_error(copy).find("does not inflate to its size"), std::string::npos);
+    // A version 4 file never deflated a section.
+    copy = bytes;
+    copy[8] = 4;
+    EXPECT_NE(load_error(copy).find("did not write"), std::string::npos);
+}
+
 // An asset written by format version 3 (before tangents), stored as written then: it loads, its
 // mesh is the glTF's it was baked from, it has no tangents, and it deforms as a sweep.
 TEST(Asset, LoadsTheOldestVersionItReads) {

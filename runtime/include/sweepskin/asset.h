@@ -12,8 +12,9 @@
 
 namespace sweepskin {
 
-// The format version written, and the oldest one read. 4 added the meshes' tangents (TANGENT).
-constexpr uint32_t kAssetVersion = 4;
+// The format version written, and the oldest one read. 4 added the meshes' tangents (TANGENT),
+// 5 deflated sections.
+constexpr uint32_t kAssetVersion = 5;
 constexpr uint32_t kOldestAssetVersion = 3;
 
 struct SweepAsset {
