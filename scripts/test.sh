@@ -34,3 +34,5 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:verify_asan_link_order=0 UBSAN_OPTI
 echo "== thread sanitizer (the tests on threads)"
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build-tsan --output-on-failure -j"$jobs" -L threads
+echo "== fuzzing (every target briefly, from its corpus and regression inputs)"
+scripts/fuzz.sh "${SWEEPSKIN_FUZZ_SECONDS:-10}"

@@ -87,6 +87,7 @@ add_subdirectory(runtime)
 add_subdirectory(baker)
 add_subdirectory(gltf)
 add_subdirectory(tools)
+add_subdirectory(fuzz)  # the fuzz targets' replays of their corpus and regression inputs
 if(SWEEPSKIN_BUILD_GPU)
   add_subdirectory(gpu)
   add_subdirectory(render)

@@ -71,10 +71,15 @@ class PlyReader {
                 for (size_t p = 0; p < e.properties.size(); ++p) {
                     const Property& prop = e.properties[p];
                     if (prop.is_list) {
-                        const uint64_t n = uint64_t(value(prop.count_type));
-                        if (n > 1024)
-                            throw Failure{"has a PLY face of " + std::to_string(n) + " corners"};
-                        for (uint64_t k = 0; k < n; ++k) list.push_back(int64_t(value(prop.type)));
+                        const double corners = value(prop.count_type);
+                        if (!(corners >= 0.0 && corners <= 1024.0))
+                            throw Failure{"has a PLY face whose corner count is not 0 to 1024"};
+                        for (uint64_t k = 0; k < uint64_t(corners); ++k) {
+                            const double index = value(prop.type);
+                            if (!(index >= 0.0 && index < 4294967296.0))
+                                throw Failure{"has a PLY face with a corner index out of range"};
+                            list.push_back(int64_t(index));
+                        }
                     } else {
                         values[p] = value(prop.type);
                     }

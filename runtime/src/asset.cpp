@@ -35,6 +35,15 @@ struct FormatError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// Every float of an asset is finite and at most this in magnitude: a character's numbers are
+// far smaller in any unit, and the deformers square and multiply them (a cofactor normal's
+// length is a fourth power), which stays finite in float below this.
+constexpr float kLargestValue = 1e9f;
+constexpr const char* kUnusableValue = "holds a NaN, an infinite value or one beyond 1e9";
+bool usable(float f) {
+    return std::fabs(f) <= kLargestValue;  // false for NaN too
+}
+
 class Writer {
   public:
     std::vector<uint8_t> bytes;
@@ -113,7 +122,7 @@ class Reader {
     void need(size_t n) const {
         if (n > size_ - at_) fail("is truncated");
     }
-    // Every float of the asset must be finite; T's floats are found by its layout.
+    // Every float of the asset must be usable(); T's floats are found by its layout.
     template <typename T>
     void check_finite(const T* v, size_t n) const {
         if constexpr (std::is_same_v<T, float> || std::is_same_v<T, glm::vec2> ||
@@ -121,12 +130,11 @@ class Reader {
                       std::is_same_v<T, glm::mat4> || std::is_same_v<T, KeyEllipsoid>) {
             const float* f = reinterpret_cast<const float*>(v);
             for (size_t i = 0; i < n * sizeof(T) / sizeof(float); ++i)
-                if (!std::isfinite(f[i])) fail("holds a NaN or infinite value");
+                if (!usable(f[i])) fail(kUnusableValue);
         } else if constexpr (std::is_same_v<T, LimbVertex>) {
             for (size_t i = 0; i < n; ++i)
-                if (!std::isfinite(v[i].s) || !std::isfinite(v[i].v) || !std::isfinite(v[i].u) ||
-                    !std::isfinite(v[i].residual))
-                    fail("holds a NaN or infinite value");
+                if (!usable(v[i].s) || !usable(v[i].v) || !usable(v[i].u) || !usable(v[i].residual))
+                    fail(kUnusableValue);
         }
     }
     const uint8_t* data_;
@@ -151,7 +159,7 @@ void read_skeleton(Reader& r, Scene& s) {
     for (const Transform& t : s.skeleton.rest) {
         const float* f = &t.translation.x;
         for (size_t i = 0; i < sizeof(Transform) / 4; ++i)
-            if (!std::isfinite(f[i])) r.fail("holds a NaN or infinite value");
+            if (!usable(f[i])) r.fail(kUnusableValue);
     }
     s.source_nodes = r.array<int32_t>();
     if (!s.skeleton.valid() || s.source_nodes.size() != s.skeleton.size())
@@ -574,8 +582,12 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
                            inflated_size = load_le<uint64_t>(entry + 24);
             if (offset % kAlign || offset > bytes.size() || size > bytes.size() - offset)
                 throw FormatError("has a " + tag + " section outside the file");
+#if !defined(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)  // fuzzing: mutations reach the parsers
             if (crc_of(bytes.data() + offset, size) != crc)
                 throw FormatError("has a corrupt " + tag + " section (CRC mismatch)");
+#else
+            (void)crc;
+#endif
             if (inflated_size != 0 && version < 5)
                 throw FormatError("has a deflated " + tag + " section, which version " +
                                   std::to_string(version) + " did not write");

@@ -130,7 +130,8 @@ std::vector<OutputPrimitive> planar_layout(const Scene& scene) {
 }
 
 bool CharacterJob::validate() const {
-    if (!character || !character->asset || !output ||
+    // An empty range writes nothing, so it needs no buffer (a character without vertices).
+    if (!character || !character->asset || (!output && count > 0) ||
         reinterpret_cast<uintptr_t>(output) % alignof(float) != 0)
         return false;
     const Character& c = *character;

@@ -106,8 +106,10 @@ Vec3<W> select(typename W::Mask mask, const Vec3<W>& a, const Vec3<W>& b) {
 // (about +10% here). AVX alone has no FMA, so both versions round identically. They are flattened
 // too (SWEEPSKIN_FLATTEN alone: the sweep's kernels, which pick their width themselves).
 // ThreadSanitizer builds keep one version: GCC instruments the ifunc's resolver, which runs while
-// the program is relocated, before the sanitizer's runtime is up, and crashes there.
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__GLIBC__) && !defined(__SANITIZE_THREAD__)
+// the program is relocated, before the sanitizer's runtime is up, and crashes there. So does
+// clang (the fuzz build), which does not combine target_clones with flatten.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__) && \
+    !defined(__SANITIZE_THREAD__)
 #define SWEEPSKIN_KERNEL __attribute__((target_clones("avx", "default"), flatten))
 #elif defined(__GNUC__)
 #define SWEEPSKIN_KERNEL __attribute__((flatten))

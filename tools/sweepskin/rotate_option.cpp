@@ -29,7 +29,9 @@ int32_t find_joint(const Skeleton& skeleton, const std::string& joint) {
 JointRotation joint_rotation(const Scene& scene, const std::string& joint, const glm::vec3& axis,
                              float deg, const std::string& what) {
     const int32_t node = find_joint(scene.skeleton, joint);
-    if (node < 0) throw CommandError(scene.source + ": has no joint named '" + joint + "'.");
+    if (node < 0)
+        throw CommandError(what + " names joint '" + joint + "', which " + scene.source +
+                           " does not have.");
     if (!(glm::length(axis) > 0.0f) || !std::isfinite(glm::length(axis)) ||
         !(std::fabs(deg) <= kMaxDegrees))
         throw CommandError(what + " needs a non-zero axis and an angle " +
@@ -120,13 +122,17 @@ std::vector<JointRotation> read_pose_file(const Scene& scene, const std::string&
             !r.contains("degrees") || !r["degrees"].is_number())
             throw CommandError(what +
                                " is not {\"joint\": NAME, \"axis\": [x, y, z], \"degrees\": D}.");
+        // Doubles first: a float cannot hold every number JSON can write.
+        const auto as_float = [&](const nlohmann::json& v, const char* field) {
+            const double x = v.is_number() ? v.get<double>() : NAN;
+            if (!(std::fabs(x) <= 1e30))
+                throw CommandError(what + " has a " + field + " that is not a finite number.");
+            return float(x);
+        };
         glm::vec3 axis;
-        for (int k = 0; k < 3; ++k) {
-            if (!r["axis"][k].is_number()) throw CommandError(what + " has a non-numeric axis.");
-            axis[k] = r["axis"][k].get<float>();
-        }
+        for (int k = 0; k < 3; ++k) axis[k] = as_float(r["axis"][k], "axis");
         rotations.push_back(joint_rotation(scene, r["joint"].get<std::string>(), axis,
-                                           r["degrees"].get<float>(), what));
+                                           as_float(r["degrees"], "degrees"), what));
     }
     return rotations;
 }

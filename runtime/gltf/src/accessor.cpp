@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace sweepskin::gltf {
 namespace {
@@ -174,9 +175,11 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, const ch
     const std::vector<double> d = read_doubles(model, index, what);
     std::vector<float> out(d.size());
     for (size_t i = 0; i < d.size(); ++i) {
+        // Compared as doubles: a double beyond float's range has no float to become.
+        if (!(std::fabs(d[i]) <= double(std::numeric_limits<float>::max())))
+            throw LoadError(accessor_name(index, what) +
+                            " holds a NaN, an infinite value or one beyond a float's range");
         out[i] = static_cast<float>(d[i]);
-        if (!std::isfinite(out[i]))
-            throw LoadError(accessor_name(index, what) + " holds a NaN or infinite value");
     }
     return out;
 }
@@ -185,7 +188,12 @@ std::vector<uint32_t> read_uints(const tinygltf::Model& model, int index, const 
     if (get(model, index, what).componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
         throw LoadError(accessor_name(index, what) + " must hold integers, not floats");
     const std::vector<double> d = read_doubles(model, index, what);
-    return std::vector<uint32_t>(d.begin(), d.end());
+    std::vector<uint32_t> out(d.size());
+    for (size_t i = 0; i < d.size(); ++i) {
+        if (!(d[i] >= 0.0)) throw LoadError(accessor_name(index, what) + " holds a negative index");
+        out[i] = static_cast<uint32_t>(d[i]);  // from at most 32-bit integer components
+    }
+    return out;
 }
 
 }  // namespace sweepskin::gltf

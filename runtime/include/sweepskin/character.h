@@ -96,7 +96,7 @@ struct CharacterJob {
     const SweepState* frame = nullptr;     // the sweep's, after update_character; else unused
     size_t first = 0, count = 0;
     Span<const OutputPrimitive> layout;  // one per (instance, primitive) of the scene
-    void* output = nullptr;
+    void* output = nullptr;  // may be null for an empty range
     size_t output_size = 0;  // bytes
 
     // Checks the character (and for the sweep its frame) against its asset, the range against
