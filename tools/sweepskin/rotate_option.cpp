@@ -30,8 +30,7 @@ JointRotation joint_rotation(const Scene& scene, const std::string& joint, const
                              float deg, const std::string& what) {
     const int32_t node = find_joint(scene.skeleton, joint);
     if (node < 0)
-        throw CommandError(what + " names joint '" + joint + "', which " + scene.source +
-                           " does not have.");
+        throw CommandError(what + ": " + scene.source + " has no joint named '" + joint + "'.");
     if (!(glm::length(axis) > 0.0f) || !std::isfinite(glm::length(axis)) ||
         !(std::fabs(deg) <= kMaxDegrees))
         throw CommandError(what + " needs a non-zero axis and an angle " +
