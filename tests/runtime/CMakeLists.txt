@@ -41,7 +41,7 @@ if(NOT SWEEPSKIN_TSAN)
 endif()
 sweepskin_add_test(runtime_tests THREADS ${thread_sources} ${other_sources})
 # The sweep deformer is tested on assets the baker makes from real and synthetic characters.
-target_link_libraries(runtime_tests PRIVATE sweepskin::runtime sweepskin_runtime_internal sweepskin::baker sweepskin::gltf sweepskin_test_support
+target_link_libraries(runtime_tests PRIVATE sweepskin::runtime sweepskin_runtime_internal sweepskin::baker sweepskin::gltf sweepskin_test_support ZLIB::ZLIB
                                             Threads::Threads)
 # section_kernels_test reaches the kernels' internal width switch (runtime/src/section_blend.h).
 target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)

@@ -1,13 +1,23 @@
-// The per-frame path (sample, local-to-model, skin matrices, morph, skinning) must not allocate.
-// This binary replaces the global operator new with a counting one to prove it.
+// The per-frame path (sample, local-to-model, skin matrices, morph, skinning) must not allocate,
+// and the readers refuse counts their input cannot hold before allocating for them. This binary
+// replaces the global operator new with a counting one to prove it.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <zlib.h>
 #include <cstdlib>
 #include <new>
 
+#include "sweepskin/asset.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/baker/scan.h"
 #include "sweepskin/character.h"
+#include "sweepskin/gltf/load.h"
 #include "sweepskin/internal/sweep_rig.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
@@ -15,10 +25,14 @@
 
 namespace {
 std::atomic<size_t> g_allocations{0};
-}
+std::atomic<size_t> g_largest{0};  // the largest single allocation since a test reset it
+}  // namespace
 
 void* operator new(size_t size) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
+    for (size_t seen = g_largest.load();
+         size > seen && !g_largest.compare_exchange_weak(seen, size);) {
+    }
     if (void* p = std::malloc(size ? size : 1)) return p;
     throw std::bad_alloc();
 }
@@ -180,6 +194,67 @@ TEST(Allocation, DualQuaternionsOnlyWhenAskedFor) {
     update_matrices(scene, pose);
     EXPECT_TRUE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x},
                                  {&out_n[0].x}, Deformer::dqs));
+}
+
+// Inputs claiming a billion vertices in a few bytes (a glTF accessor, a sparse one, a PLY header,
+// an asset's mesh count) are refused with their one sentence, and nothing near the claim is
+// allocated: every reader checks its counts against what the input holds first.
+TEST(Limits, HugeCountsAreRefusedBeforeAllocating) {
+    constexpr size_t kMostAllowed = 16u << 20;  // far below any claim here
+    const auto refused = [&](const char* what, auto&& load) {
+        g_largest = 0;
+        std::string error;
+        EXPECT_FALSE(load(&error)) << what;
+        EXPECT_FALSE(error.empty()) << what;
+        EXPECT_LT(g_largest.load(), kMostAllowed) << what << ": " << error;
+    };
+    const std::string triangle = R"({"asset": {"version": "2.0"}, "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" +
+                                 std::string(48, 'A') + R"("}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": COUNT, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 1]SPARSE}]})";
+    const auto gltf = [&](const std::string& count, const std::string& sparse) {
+        std::string text = triangle;
+        text.replace(text.find("COUNT"), 5, count);
+        text.replace(text.find("SPARSE"), 6, sparse);
+        return std::vector<uint8_t>(text.begin(), text.end());
+    };
+    Scene scene;
+    refused("a glTF accessor of a billion", [&](std::string* error) {
+        return gltf::load_from_memory(gltf("1000000000", ""), "huge.gltf", "", &scene, error);
+    });
+    refused("a sparse glTF accessor of a billion", [&](std::string* error) {
+        return gltf::load_from_memory(
+            gltf("3", R"(, "sparse": {"count": 1000000000, "indices": {"bufferView": 0,
+                 "componentType": 5125}, "values": {"bufferView": 0}})"),
+            "sparse.gltf", "", &scene, error);
+    });
+    const std::string ply = ::testing::TempDir() + "huge.ply";
+    std::ofstream(ply) << "ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\n"
+                          "property float y\nproperty float z\nend_header\n1 0 0\n";
+    baker::ScanGeometry scan;
+    refused("a PLY of a billion points",
+            [&](std::string* error) { return baker::load_scan(ply, &scan, error); });
+    // An asset whose MESH section claims a billion meshes: the CRC is of the bytes as written.
+    SweepAsset asset;
+    std::vector<uint8_t> bytes = serialize_asset(asset);
+    const uint32_t billion = 1000000000;
+    for (size_t entry = 32; entry < 32 + 32 * 9; entry += 32)
+        if (std::memcmp(&bytes[entry], "MESH", 4) == 0) {
+            uint64_t offset, stored, inflated = 0;
+            std::memcpy(&offset, &bytes[entry + 8], 8), std::memcpy(&stored, &bytes[entry + 16], 8);
+            std::memcpy(&bytes[entry + 24], &inflated, 8);  // store it raw
+            ASSERT_GE(stored, 4u);
+            std::memcpy(&bytes[offset], &billion, 4);
+            const uint32_t crc = uint32_t(crc32(0L, &bytes[offset], uInt(stored)));
+            std::memcpy(&bytes[entry + 4], &crc, 4);
+        }
+    SweepAsset out;
+    refused("an asset of a billion meshes", [&](std::string* error) {
+        return deserialize_asset(bytes, "huge.sweep", &out, error);
+    });
 }
 
 }  // namespace
