@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
@@ -121,17 +122,19 @@ std::vector<JointRotation> read_pose_file(const Scene& scene, const std::string&
             !r.contains("degrees") || !r["degrees"].is_number())
             throw CommandError(what +
                                " is not {\"joint\": NAME, \"axis\": [x, y, z], \"degrees\": D}.");
-        // Doubles first: a float cannot hold every number JSON can write.
-        const auto as_float = [&](const nlohmann::json& v, const char* field) {
-            const double x = v.is_number() ? v.get<double>() : NAN;
-            if (!(std::fabs(x) <= 1e30))
-                throw CommandError(what + " has a " + field + " that is not a finite number.");
-            return float(x);
+        // Doubles first, held to float's range (a float cannot hold every number JSON writes):
+        // joint_rotation then refuses what is out of its own.
+        const auto as_float = [](const nlohmann::json& v) {
+            const double most = std::numeric_limits<float>::max();
+            return float(std::clamp(v.get<double>(), -most, most));
         };
         glm::vec3 axis;
-        for (int k = 0; k < 3; ++k) axis[k] = as_float(r["axis"][k], "axis");
+        for (int k = 0; k < 3; ++k) {
+            if (!r["axis"][k].is_number()) throw CommandError(what + " has a non-numeric axis.");
+            axis[k] = as_float(r["axis"][k]);
+        }
         rotations.push_back(joint_rotation(scene, r["joint"].get<std::string>(), axis,
-                                           as_float(r["degrees"], "degrees"), what));
+                                           as_float(r["degrees"]), what));
     }
     return rotations;
 }
