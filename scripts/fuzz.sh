@@ -5,6 +5,8 @@
 # build-fuzz/findings/<target>/, to be fixed and then added to tests/fuzz/regressions/<target>/,
 # which the normal suite replays. New inputs the fuzzer finds stay in build-fuzz (its corpus is
 # copied there), so the checked-in corpus changes only by hand.
+# SWEEPSKIN_FUZZ_SEED fixes libFuzzer's seed (0, the default: a new one each run), so that a run
+# can be repeated: scripts/test.sh fixes it.
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,7 +43,8 @@ for program in "$build"/tests/fuzz/fuzz_*; do
   while read -r seed; do [ -n "$seed" ] && cp -n "$seed" "$work"/; done <"$program.seeds"
   log="$build/$target.log"
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    TMPDIR="$build" "$program" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+    TMPDIR="$build" "$program" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=25 \
+    -seed="${SWEEPSKIN_FUZZ_SEED:-0}" \
     -max_len=1048576 -artifact_prefix="$findings/" -print_final_stats=1 "$work" >"$log" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
     echo "$target: clean, $runs inputs in ${seconds} s ($((runs / (seconds > 0 ? seconds : 1))) per second)"

@@ -64,6 +64,7 @@ class PlyReader {
 
     void read(ScanGeometry& scan) {
         read_header();
+        check_counts();
         for (const Element& e : elements_) {
             for (uint64_t i = 0; i < e.count; ++i) {
                 std::vector<double> values(e.properties.size());
@@ -152,6 +153,29 @@ class PlyReader {
             }
         }
         throw Failure{"ends inside its PLY header"};
+    }
+
+    // Every element takes at least one byte per property in binary (the widths of its types) and
+    // two in ASCII (a digit and a space), so a count the rest of the file cannot hold is damage,
+    // refused before reading (or allocating) element by element; so is a counted element
+    // without properties, which no bytes could end.
+    void check_counts() {
+        const std::streampos start = in_.tellg();
+        in_.seekg(0, std::ios::end);
+        const double left = double(in_.tellg() - start);
+        in_.seekg(start);
+        double needed = 0.0;
+        for (const Element& e : elements_) {
+            if (e.count > 0 && e.properties.empty())
+                throw Failure{"has a PLY element '" + e.name + "' without properties"};
+            double bytes = 0.0;
+            for (const Property& p : e.properties)
+                bytes += format_ == Format::ascii
+                             ? 2.0
+                             : double(type_size(p.is_list ? p.count_type : p.type));
+            needed += double(e.count) * bytes;
+        }
+        if (needed > left) throw Failure{"has PLY element counts larger than its data"};
     }
 
     static void index_properties(Element& e) {

@@ -294,6 +294,14 @@ std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* e
             primitive_source.push_back({uint32_t(i), uint32_t(p)});
         }
     }
+    // A bind pose that loses a vertex (a singular or huge bind matrix) binds nothing: the welding,
+    // the planes and the volume below all need finite points.
+    for (size_t v = 0; v < rest_positions.size(); ++v)
+        if (!std::isfinite(glm::dot(rest_positions[v], rest_positions[v]))) {
+            *error = asset.scene.source + ": its bind pose puts vertex " + std::to_string(v) +
+                     " at a non-finite position.";
+            return nullptr;
+        }
     // The mesh's triangles over all primitives.
     std::vector<Triangle> triangles;
     for (size_t i = 0; i < scene.instances.size(); ++i) {

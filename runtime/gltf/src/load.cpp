@@ -103,7 +103,7 @@ void build_skeleton(const tinygltf::Model& model, Scene* scene, std::vector<int3
 
 std::vector<glm::vec3> to_vec3(const std::vector<float>& f) {
     std::vector<glm::vec3> v(f.size() / 3);
-    std::memcpy(v.data(), f.data(), v.size() * sizeof(glm::vec3));
+    if (!v.empty()) std::memcpy(v.data(), f.data(), v.size() * sizeof(glm::vec3));
     return v;
 }
 

@@ -19,7 +19,7 @@ using Triangle = std::array<uint32_t, 3>;
 // For every vertex, the lowest index of a vertex at exactly the same position. glTF splits
 // vertices along UV seams and hard edges; mapping triangles through this restores the surface's
 // connectivity, so such splits are neither open boundaries nor gaps between triangles.
-std::vector<uint32_t> weld_positions(Span<const glm::vec3> positions);
+std::vector<uint32_t> weld_positions(Span<const glm::vec3> positions);  // finite positions
 
 // Triangles (sharing indices where they share vertices) and the loops of directed boundary
 // edges that close them, each capped by a fan to its vertices' centroid oriented against it.
