@@ -17,6 +17,8 @@
 
 #include <zlib.h>
 
+#include "sweepskin/lattice_evaluator.h"
+
 namespace sweepskin {
 namespace {
 
@@ -370,12 +372,37 @@ void read_limbs(Reader& r, SweepAsset& a) {
     }
 }
 
-void write_lattice(Writer& w, const Lattice& l) {
-    w.u32(l.columns), w.u32(l.cells), w.array(l.control);
-}
-Lattice read_lattice(Reader& r) {
+// Version 3 to 5 lattices: size and float control values.
+Lattice read_float_lattice(Reader& r) {
     Lattice l;
     l.columns = r.u32(), l.cells = r.u32(), l.control = r.array<float>();
+    if (!l.valid()) r.fail("has a lattice whose size does not match its control values");
+    return l;
+}
+// From version 6 a level is its size, its step and, where the step holds every value exactly
+// (quantize), 16-bit codes; otherwise (step 0) floats.
+void write_level(Writer& w, const Lattice& l) {
+    std::vector<int16_t> codes;
+    for (float c : l.control) {
+        const long code = l.step > 0.0f ? std::lround(c / l.step) : 0;
+        if (l.step == 0.0f || std::abs(code) > 32767 || float(code) * l.step != c) break;
+        codes.push_back(int16_t(code));
+    }
+    const bool quantized = codes.size() == l.control.size();
+    w.u32(l.columns), w.u32(l.cells), w.pod(quantized ? l.step : 0.0f);
+    if (quantized)
+        w.array(codes);
+    else
+        w.array(l.control);
+}
+Lattice read_level(Reader& r) {
+    Lattice l;
+    l.columns = r.u32(), l.cells = r.u32(), l.step = r.f32();
+    if (l.step < 0.0f) r.fail("has a lattice with a negative step");
+    if (l.step > 0.0f)
+        for (int16_t code : r.array<int16_t>()) l.control.push_back(float(code) * l.step);
+    else
+        l.control = r.array<float>();
     if (!l.valid()) r.fail("has a lattice whose size does not match its control values");
     return l;
 }
@@ -385,9 +412,12 @@ void write_layers(Writer& w, const SweepAsset& a) {
         for (const DisplacementLayer& layer : l.layers) {
             w.u32(layer.instance), w.u32(layer.primitive), w.pod(layer.s_begin), w.pod(layer.s_end);
             w.array(layer.v_table);
-            write_lattice(w, layer.lattice);
-            w.u32(uint32_t(layer.levels.size()));
-            for (const Lattice& level : layer.levels) write_lattice(w, level);
+            // The collapsed lattice is the levels' sum (scale_detail), rebuilt on reading; a
+            // layer built without levels is its one level.
+            const bool one = layer.levels.empty();
+            w.u32(one ? 1u : uint32_t(layer.levels.size()));
+            if (one) write_level(w, layer.lattice);
+            for (const Lattice& level : layer.levels) write_level(w, level);
         }
     }
 }
@@ -410,9 +440,21 @@ void read_layers(Reader& r, SweepAsset& a) {
                 (layer.v_table.size() < 2 || layer.v_table.front() != 0.0f ||
                  layer.v_table.back() != 1.0f))
                 r.fail("has a v table that does not run from 0 to 1");
-            layer.lattice = read_lattice(r);
-            const uint32_t levels = r.count(12);
-            for (uint32_t k = 0; k < levels; ++k) layer.levels.push_back(read_lattice(r));
+            if (r.version < 6) {
+                layer.lattice = read_float_lattice(r);
+                const uint32_t levels = r.count(12);
+                for (uint32_t k = 0; k < levels; ++k) layer.levels.push_back(read_float_lattice(r));
+            } else {
+                const uint32_t levels = r.count(16);
+                if (levels == 0) r.fail("has a layer without a lattice");
+                for (uint32_t k = 0; k < levels; ++k) {
+                    layer.levels.push_back(read_level(r));
+                    const Lattice &fine = layer.levels.back(), &coarse = layer.levels.front();
+                    if (fine.columns != coarse.columns << k || fine.cells != coarse.cells << k)
+                        r.fail("has lattice levels that do not each double the one before");
+                }
+                layer.lattice = scale_detail(layer.levels, {});
+            }
             l.layers.push_back(std::move(layer));
         }
     }

@@ -42,6 +42,19 @@ float evaluate(const Lattice& lattice, float u, float v) {
     return sum;
 }
 
+Lattice quantize(Lattice lattice) {
+    float largest = 0.0f;
+    for (float c : lattice.control) largest = std::max(largest, std::abs(c));
+    // A step that still holds every value is kept: recomputed from values already rounded it
+    // could differ in the last bit and move every value again.
+    if (!(lattice.step > 0.0f && largest <= 32767.0f * lattice.step)) {
+        lattice.step = largest / 32767.0f;
+        if (lattice.step == 0.0f) lattice.step = 1.0f;  // all zero: any step holds them
+    }
+    for (float& c : lattice.control) c = float(std::lround(c / lattice.step)) * lattice.step;
+    return lattice;
+}
+
 Lattice refine(const Lattice& lattice) {
     const uint32_t m = lattice.columns;
     Lattice fine;

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
+#include "sweepskin/lattice_evaluator.h"
 #include "sweepskin/sweep_deformer.h"
 
 namespace sweepskin {
@@ -230,6 +232,51 @@ TEST(Asset, RejectsInconsistentContent) {
     a = make_asset();
     a.limbs[0].twist_reach = 1.5f;  // past the upper bone's 1
     EXPECT_NE(load_error(serialize_asset(a)).find("reaches past its upper bone"),
+              std::string::npos);
+}
+
+// From format 6 a layer's levels are stored in 16 bits when each is a whole multiple of its step
+// (quantize, as the baker leaves them), and the collapsed lattice is rebuilt as their sum: the
+// levels read back bit for bit, steps and all, the collapsed lattice is scale_detail's, and the
+// section is smaller than with the same levels as floats. Levels that do not each double the
+// one before are refused.
+TEST(Asset, RoundTripsQuantizedLattices) {
+    SweepAsset a = make_asset();
+    DisplacementLayer& layer = a.limbs[0].layers[0];
+    Lattice coarse = layer.lattice;
+    for (size_t i = 0; i < coarse.control.size(); ++i)
+        coarse.control[i] = 0.01f * std::sin(float(i) * 1.3f);
+    Lattice fine = refine(coarse);
+    for (size_t i = 0; i < fine.control.size(); ++i)
+        fine.control[i] = 0.002f * std::cos(float(i) * 0.7f);
+    layer.levels = {quantize(coarse), quantize(fine)};
+    layer.lattice = scale_detail(layer.levels, {});
+    const std::vector<uint8_t> bytes = serialize_asset(a);
+    SweepAsset b;
+    std::string error;
+    ASSERT_TRUE(deserialize_asset(bytes, "q.sweep", &b, &error)) << error;
+    const DisplacementLayer& read = b.limbs[0].layers[0];
+    ASSERT_EQ(read.levels.size(), 2u);
+    for (size_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(read.levels[k].control, layer.levels[k].control);
+        EXPECT_EQ(read.levels[k].step, layer.levels[k].step);
+        EXPECT_GT(read.levels[k].step, 0.0f);
+    }
+    EXPECT_EQ(read.lattice.control, layer.lattice.control);
+    EXPECT_EQ(read.lattice.columns, 8u);
+    EXPECT_EQ(serialize_asset(b), bytes);
+
+    SweepAsset floats = a;
+    for (Lattice& level : floats.limbs[0].layers[0].levels) level.step = 0.0f;
+    const auto latt = [](const std::vector<uint8_t>& file) {
+        for (const auto& [tag, size] : asset_section_sizes(file))
+            if (tag == "LATT") return size;
+        return size_t(0);
+    };
+    EXPECT_LT(latt(bytes), latt(serialize_asset(floats)));
+
+    a.limbs[0].layers[0].levels = {quantize(coarse), quantize(coarse)};
+    EXPECT_NE(load_error(serialize_asset(a)).find("do not each double the one before"),
               std::string::npos);
 }
 

@@ -13,8 +13,9 @@
 namespace sweepskin {
 
 // The format version written, and the oldest one read. 4 added the meshes' tangents (TANGENT),
-// 5 deflated sections.
-constexpr uint32_t kAssetVersion = 5;
+// 5 deflated sections, 6 stores lattice levels in 16 bits with a per-level step (their collapsed
+// sum rebuilt on reading).
+constexpr uint32_t kAssetVersion = 6;
 constexpr uint32_t kOldestAssetVersion = 3;
 
 struct SweepAsset {

@@ -14,6 +14,9 @@ struct Lattice {
     uint32_t columns = 0;        // cells (and control columns) around, >= 3
     uint32_t cells = 0;          // cells along, >= 1
     std::vector<float> control;  // (cells + 3) rows of `columns` values, row-major
+    // > 0: every control value is a whole multiple of `step` within 32767 steps of zero, so the
+    // asset stores it in 16 bits exactly (quantize); 0: any float.
+    float step = 0.0f;
 
     size_t rows() const { return size_t(cells) + 3; }
     float& at(size_t row, size_t column) { return control[row * columns + column]; }
@@ -33,6 +36,11 @@ struct LatticeCoordinate {
     float s, t;
 };
 LatticeCoordinate locate(const Lattice& lattice, float u, float v);
+
+// The lattice with each control value rounded to the nearest whole multiple of
+// step = max |control| / 32767 (16 bits with a per-lattice scale): no value moves by more than
+// step / 2, and quantizing again changes nothing.
+Lattice quantize(Lattice lattice);
 
 // The same function on a lattice with twice the cells in each direction (exact B-spline
 // refinement: masks (1, 6, 1)/8 at old knots and (1, 1)/2 at midpoints).
