@@ -6,6 +6,7 @@ add_library(sweepskin_baker STATIC
   src/displacement.cpp
   src/ellipsoid_fit.cpp
   src/feature_points.cpp
+  src/lattice_fit.cpp
   src/limb_joints.cpp
   src/mba.cpp
   src/reconstruction.cpp
@@ -18,6 +19,8 @@ add_library(sweepskin_baker STATIC
   src/twist_profile.cpp)
 add_library(sweepskin::baker ALIAS sweepskin_baker)
 target_include_directories(sweepskin_baker PUBLIC include PRIVATE src)
+# Eigen's sparse solvers fit the lattices (lattice_fit.cpp).
+find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(sweepskin_baker PUBLIC sweepskin::runtime PRIVATE sweepskin::gltf
-                      nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+                      nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader Eigen3::Eigen)
 sweepskin_target_defaults(sweepskin_baker)

@@ -25,7 +25,9 @@ namespace sweepskin::baker {
 namespace {
 
 constexpr uint32_t kMaxLevels = 10;
-constexpr size_t kControlsPerVertex = 64;
+constexpr size_t kControlsPerMbaVertex = 64;
+// A least-squares level pays for itself when it cuts a layer's largest error by a fifth.
+constexpr double kLeastLevelGain = 0.2;
 
 class StageClock {
   public:
@@ -141,18 +143,26 @@ std::string bake_limb(const BindMesh& mesh, const Skeleton& skeleton, const Limb
 
         // Lattice hierarchy (paper §4.5): 4 columns around at the coarsest level and square-ish
         // cells, doubling until the worst vertex is within the tolerance. The finest lattice
-        // stays a few times the number of vertices it fits (the sampling interval), so noise
-        // is not fitted and the map stays compact.
+        // is sized to the vertices it fits (the sampling interval), so noise is not fitted and
+        // the map stays compact: least squares stops at the first level with as many control
+        // values as vertices (and starts no denser), MBA's averaging, which leaves most control
+        // values of a level to a few vertices each, at 64 per vertex.
         const uint32_t columns0 = 4;
         const float span = layer.s_end - layer.s_begin;
-        const uint32_t cells0 =
-            std::max(1u, uint32_t(std::lround(span / (perimeter / float(columns0)))));
+        uint32_t cells0 = std::max(1u, uint32_t(std::lround(span / (perimeter / float(columns0)))));
         MbaLimits limits;
+        limits.fit = options.lattice_fit;
         limits.max_levels = options.levels ? options.levels : kMaxLevels;
         limits.tolerance = options.levels ? 0.0f : options.tolerance * length;
-        limits.max_controls =
-            options.levels ? 0 : std::max<size_t>(kControlsPerVertex * members.size(), 64);
-        MbaSamples samples;
+        if (options.lattice_fit == LatticeFit::least_squares) {
+            limits.data_density = members.size();
+            limits.least_gain = kLeastLevelGain;
+            // Level 0 no denser than the data either, down to one cell.
+            cells0 = std::clamp(uint32_t(members.size() / columns0), 4u, cells0 + 3) - 3;
+        } else if (!options.levels) {
+            limits.max_controls = std::max<size_t>(kControlsPerMbaVertex * members.size(), 64);
+        }
+        LatticeSamples samples;
         for (size_t i : members) {
             samples.u.push_back(disp.u[i]);
             samples.v.push_back(layer.v_of(segment.s[i]));
@@ -244,6 +254,7 @@ std::string metadata_json(const BakeReport& report, const BakeOptions& options) 
     j["generator"] = "sweepskin bake";
     j["source"] = std::filesystem::path(report.source).filename().string();
     j["options"] = {{"keys_per_bone", options.keys_per_bone},
+                    {"lattice_fit", lattice_fit_name(options.lattice_fit)},
                     {"levels", options.levels},
                     {"tolerance", options.tolerance},
                     {"residuals", options.residuals}};
@@ -302,10 +313,19 @@ bool measure_as_drawn(const SweepAsset& asset, BakeReport* report, std::string* 
 
 }  // namespace
 
-bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, BakeReport* report,
+const char* lattice_fit_name(LatticeFit fit) {
+    const char* names[] = {"automatic", "least_squares", "mba"};  // in LatticeFit's order
+    return names[size_t(fit)];
+}
+
+bool bake(const Scene& scene, const BakeOptions& given, SweepAsset* asset, BakeReport* report,
           std::string* error) {
+    BakeOptions options = given;
+    if (options.lattice_fit == LatticeFit::automatic)
+        options.lattice_fit = options.levels ? LatticeFit::mba : LatticeFit::least_squares;
     *report = BakeReport();
     report->source = scene.source;
+    report->lattice_fit = options.lattice_fit;
     StageClock clock(report, options);
     const BindMesh mesh = make_bind_mesh(scene);
     report->height = mesh.height;
@@ -381,6 +401,7 @@ std::string report_json(const BakeReport& report) {
     j["vertices"] = report.vertices;
     j["limb_vertices"] = report.limb_vertices;
     j["skin_disagreement"] = report.skin_disagreement;
+    j["lattice_fit"] = lattice_fit_name(report.lattice_fit);
     nlohmann::ordered_json limbs = nlohmann::ordered_json::array();
     for (const LimbReport& l : report.limbs) limbs.push_back(limb_json(l));
     j["limbs"] = limbs;

@@ -1,7 +1,7 @@
 // The offline baker: a skinned character (sweepskin::Scene) to a `.sweep` asset, following
 // Hyun, Yoon, Kim, Jüttler, "Modeling and Deformation of Arms and Legs Based on Ellipsoidal
 // Sweeping" §3-4.5. One file per stage in baker/src: skeleton (limbs), cross_section, segment,
-// ellipsoid_fit, displacement, mba.
+// ellipsoid_fit, displacement, mba (with lattice_fit).
 #pragma once
 
 #include <cstdint>
@@ -15,12 +15,25 @@
 
 namespace sweepskin::baker {
 
+// How each level of a displacement lattice is fitted to the vertices: penalized least squares
+// on lattices no denser than the data (baker/src/lattice_fit.cpp), or MBA's local averaging
+// (Lee, Wolberg, Shin 1997; baker/src/mba.cpp) on lattices up to 64 control values per vertex.
+// Least squares meets the accuracy target in a tenth of MBA's bytes or less (README, "Lattices
+// sized to the data"), but stops at the data's density; MBA gives any number of levels asked for
+// (deep hierarchies for multi-resolution editing). `automatic` takes least squares for adaptive
+// levels and MBA for a level count.
+enum class LatticeFit { automatic, least_squares, mba };
+const char* lattice_fit_name(LatticeFit fit);  // "automatic", "least_squares", "mba"
+
 struct BakeOptions {
     uint32_t keys_per_bone = 4;  // key ellipsoids per bone; one more sits on the elbow or knee
     // Lattice levels: 0 adds levels until every vertex is within tolerance * limb length or
-    // the finest lattice holds 64 control values per vertex; N > 0 fits exactly N levels.
+    // the lattice is as dense as the data (64 control values per vertex with MBA); N > 0 fits
+    // N levels (MBA exactly; least squares at most, still no denser than the data and each
+    // level paying for itself: cutting the layer's largest error by a fifth).
     uint32_t levels = 0;
     float tolerance = 0.004f;
+    LatticeFit lattice_fit = LatticeFit::automatic;
     bool residuals = true;  // keep per-vertex residuals so the rest pose is exact
     bool strict = false;    // fail when a limb cannot be modelled instead of skinning it
     // A point cloud's limbs get their reconstruction (base sweep + lattice) as a triangle grid of
@@ -68,6 +81,7 @@ struct BakeReport {
     std::string source;
     float height = 0;
     size_t vertices = 0, limb_vertices = 0;
+    LatticeFit lattice_fit = LatticeFit::least_squares;  // the fit used (never automatic)
     std::vector<LimbReport> limbs;
     // How far the skins' bind poses are apart (skin_bind_disagreement), in the character's units.
     float skin_disagreement = 0;
