@@ -353,9 +353,15 @@ void read_limbs(Reader& r, SweepAsset& a) {
         l.frame_x[0] = r.pod<glm::vec3>(), l.frame_x[1] = r.pod<glm::vec3>();
         l.rest_length[0] = r.f32(), l.rest_length[1] = r.f32();
         l.hinge_offset = r.f32(), l.s_begin = r.f32(), l.s_end = r.f32();
-        if (!(l.rest_length[0] > 0) || !(l.rest_length[1] > 0) || !(l.s_end > l.s_begin) ||
-            !(l.hinge_offset > 0))
+        // Scale-free bounds a baked limb always meets, and without which the sweep divides by
+        // nearly nothing: each bone at least 1e-3 of the limb, a hinge offset, unit frames.
+        const float length = l.rest_length[0] + l.rest_length[1];
+        if (!(l.rest_length[0] >= 1e-3f * length) || !(l.rest_length[1] >= 1e-3f * length) ||
+            !(l.s_end > l.s_begin) || !(l.hinge_offset >= 1e-6f * length))
             r.fail("has a limb with zero-length bones or an empty range");
+        for (const glm::vec3& x : l.frame_x)
+            if (!(std::fabs(glm::dot(x, x) - 1.0f) < 1e-3f))
+                r.fail("has a limb whose plane frame is not unit");
         for (CubicSpline* s :
              {&l.profile.center_x, &l.profile.center_y, &l.profile.semi_x, &l.profile.semi_y})
             *s = read_spline(r);
