@@ -5,8 +5,9 @@
 # build-fuzz/findings/<target>/, to be fixed and then added to tests/fuzz/regressions/<target>/,
 # which the normal suite replays. New inputs the fuzzer finds stay in build-fuzz (its corpus is
 # copied there), so the checked-in corpus changes only by hand.
-# SWEEPSKIN_FUZZ_SEED fixes libFuzzer's seed (0, the default: a new one each run), so that a run
-# can be repeated: scripts/test.sh fixes it.
+# SWEEPSKIN_FUZZ_SEED fixes libFuzzer's seed (0, the default: a new one each run) and
+# SWEEPSKIN_FUZZ_RUNS the number of inputs (within SECONDS), so that a run can be repeated
+# exactly on any machine: scripts/test.sh fixes both.
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -42,12 +43,14 @@ for program in "$build"/tests/fuzz/fuzz_*; do
   [ -d tests/fuzz/regressions/"$what" ] && cp -n tests/fuzz/regressions/"$what"/* "$work"/ 2>/dev/null || true
   while read -r seed; do [ -n "$seed" ] && cp -n "$seed" "$work"/; done <"$program.seeds"
   log="$build/$target.log"
+  start=$(date +%s%N)
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
     TMPDIR="$build" "$program" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=25 \
-    -seed="${SWEEPSKIN_FUZZ_SEED:-0}" \
+    -seed="${SWEEPSKIN_FUZZ_SEED:-0}" -runs="${SWEEPSKIN_FUZZ_RUNS:--1}" \
     -max_len=1048576 -artifact_prefix="$findings/" -print_final_stats=1 "$work" >"$log" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-    echo "$target: clean, $runs inputs in ${seconds} s ($((runs / (seconds > 0 ? seconds : 1))) per second)"
+    ms=$(( ($(date +%s%N) - start) / 1000000 + 1 ))
+    echo "$target: clean, $runs inputs in $((ms / 1000)).$((ms % 1000 / 100)) s ($((runs * 1000 / ms)) per second)"
   else
     echo "$target: FINDING (see $log and $findings)"
     grep -m3 -E 'ERROR|invariant|runtime error|Assertion' "$log" || true

@@ -35,4 +35,5 @@ echo "== thread sanitizer (the tests on threads)"
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build-tsan --output-on-failure -j"$jobs" -L threads
 echo "== fuzzing (every target briefly, from its corpus and regression inputs)"
-SWEEPSKIN_FUZZ_SEED=${SWEEPSKIN_FUZZ_SEED:-1} scripts/fuzz.sh "${SWEEPSKIN_FUZZ_SECONDS:-10}"
+SWEEPSKIN_FUZZ_SEED=${SWEEPSKIN_FUZZ_SEED:-1} SWEEPSKIN_FUZZ_RUNS=${SWEEPSKIN_FUZZ_RUNS:-10000} \
+  scripts/fuzz.sh "${SWEEPSKIN_FUZZ_SECONDS:-60}"
