@@ -175,7 +175,8 @@ class PlyReader {
                              : double(type_size(p.is_list ? p.count_type : p.type));
             needed += double(e.count) * bytes;
         }
-        if (needed > left) throw Failure{"has PLY element counts larger than its data"};
+        if (needed > left)
+            throw Failure{"is truncated (its PLY header counts more than its data holds)"};
     }
 
     static void index_properties(Element& e) {
