@@ -1,6 +1,6 @@
 #version 430 core
 // Skinning of every vertex of a character, one invocation per vertex: morph targets first, then
-// the blended joint matrix; the GPU twin of apply_morph_targets (runtime/src/morph.cpp) and
+// the blended joint matrix; the GPU twin of morph_into (runtime/src/morph.cpp) and
 // SkinningJob (runtime/src/skinning.cpp), which it must match. Compiled with DUAL_QUATERNIONS
 // defined, skinned vertices blend their joints' dual quaternions instead, as
 // DualQuaternionSkinningJob (runtime/src/dual_quaternion_skinning.cpp) does; rigid instances still

@@ -80,7 +80,6 @@ BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton) {
     skeleton == BindSkeleton::shared ? set_bind_pose(scene, pose)
                                      : set_bind_pose_per_skin(scene, pose);
     mesh.bind_models = pose.models;
-    std::vector<glm::vec3> scratch_p, scratch_n;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const MeshInstance& inst = scene.instances[i];
         const Mesh& m = scene.meshes[inst.mesh];
@@ -91,8 +90,7 @@ BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton) {
             mesh.surfaces.push_back({uint32_t(i), uint32_t(p)});
             mesh.positions.resize(first + n);
             mesh.normals.resize(first + n);
-            scratch_p.resize(n), scratch_n.resize(n);
-            deform_primitive(scene, pose, i, p, scratch_p, scratch_n, {&mesh.positions[first].x},
+            deform_primitive(scene, pose, i, p, {&mesh.positions[first].x},
                              {&mesh.normals[first].x});
             for (size_t v = 0; v < n; ++v) {
                 std::array<int32_t, kMaxInfluences> nodes;

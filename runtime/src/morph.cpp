@@ -1,5 +1,5 @@
-#include "sweepskin/morph.h"
-
+// Blend shapes: weighted sums of morph-target deltas, applied before skinning into the outputs,
+// which the skinning then reads in place.
 #include <algorithm>
 
 #include <glm/geometric.hpp>
@@ -7,31 +7,6 @@
 #include "vertex_stream.h"
 
 namespace sweepskin {
-
-bool apply_morph_targets(const Primitive& primitive, Span<const float> weights,
-                         Span<glm::vec3> out_positions, Span<glm::vec3> out_normals) {
-    const size_t n = primitive.positions.size();
-    const bool normals = !out_normals.empty();
-    if (weights.size != primitive.targets.size() || out_positions.size != n) return false;
-    if (normals && (out_normals.size != n || primitive.normals.size() != n)) return false;
-    std::copy(primitive.positions.begin(), primitive.positions.end(), out_positions.begin());
-    if (normals) std::copy(primitive.normals.begin(), primitive.normals.end(), out_normals.begin());
-    for (size_t t = 0; t < weights.size; ++t) {
-        const float w = weights[t];
-        if (w == 0.0f) continue;
-        const MorphTarget& target = primitive.targets[t];
-        if (target.positions.size() == n)
-            for (size_t i = 0; i < n; ++i) out_positions[i] += w * target.positions[i];
-        if (normals && target.normals.size() == n)
-            for (size_t i = 0; i < n; ++i) out_normals[i] += w * target.normals[i];
-    }
-    if (normals)
-        for (glm::vec3& nrm : out_normals) {
-            const float len = glm::length(nrm);
-            if (len > 0.0f) nrm /= len;
-        }
-    return true;
-}
 
 namespace detail {
 

@@ -8,7 +8,6 @@
 
 #include <glm/matrix.hpp>
 
-#include "sweepskin/morph.h"
 #include "vertex_stream.h"
 
 namespace sweepskin {
@@ -290,26 +289,17 @@ bool parse_deformer(const std::string& name, Deformer* out) {
 }
 
 bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance, size_t primitive,
-                      Span<glm::vec3> scratch_positions, Span<glm::vec3> scratch_normals,
                       VertexOutput out_positions, VertexOutput out_normals, Deformer deformer) {
     if (instance >= scene.instances.size() || deformer == Deformer::sweep) return false;
     const MeshInstance& inst = scene.instances[instance];
     const Mesh& mesh = scene.meshes[inst.mesh];
-    if (primitive >= mesh.primitives.size()) return false;
-    const Primitive& prim = mesh.primitives[primitive];
-
-    const glm::vec3* positions = prim.positions.data();
-    const glm::vec3* normals = prim.normals.data();
-    const Span<const float> weights(pose.weights.data() + inst.weights_offset, inst.weights_count);
-    if (detail::morphs(prim, weights)) {
-        if (!apply_morph_targets(prim, weights, scratch_positions, scratch_normals)) return false;
-        positions = scratch_positions.data;
-        normals = scratch_normals.data;
-    }
-    return detail::skin_range(
-        scene, pose, deformer, instance, primitive, 0, prim.positions.size(),
-        {{&positions->x, sizeof(glm::vec3)}, {&normals->x, sizeof(glm::vec3)}, {}},
-        {out_positions, out_normals, {}});
+    if (primitive >= mesh.primitives.size() ||
+        inst.weights_count != mesh.primitives[primitive].targets.size() ||
+        size_t(inst.weights_offset) + inst.weights_count > pose.weights.size())
+        return false;
+    return detail::deform_range(scene, pose, deformer, instance, primitive, 0,
+                                mesh.primitives[primitive].positions.size(),
+                                {out_positions, out_normals, {}});
 }
 
 namespace detail {

@@ -289,9 +289,8 @@ Deformed deform(const Scene& scene, const ScenePose& pose, size_t instance, size
         scene.meshes.at(scene.instances.at(instance).mesh).primitives.at(primitive);
     const size_t n = prim.positions.size();
     Deformed out{std::vector<glm::vec3>(n), std::vector<glm::vec3>(n)};
-    std::vector<glm::vec3> scratch_positions(n), scratch_normals(n);
-    EXPECT_TRUE(deform_primitive(scene, pose, instance, primitive, scratch_positions,
-                                 scratch_normals, {as_floats(out.positions), sizeof(glm::vec3)},
+    EXPECT_TRUE(deform_primitive(scene, pose, instance, primitive,
+                                 {as_floats(out.positions), sizeof(glm::vec3)},
                                  {as_floats(out.normals), sizeof(glm::vec3)}))
         << "instance " << instance << " primitive " << primitive;
     return out;

@@ -94,17 +94,14 @@ Scene make_scene() {
 TEST(Allocation, PerFramePathDoesNotAllocate) {
     const Scene scene = make_scene();
     ScenePose pose = make_pose(scene);
-    std::vector<glm::vec3> scratch_p(4), scratch_n(4), quad_p(4), quad_n(4), tri_p(3), tri_n(3);
+    std::vector<glm::vec3> quad_p(4), quad_n(4), tri_p(3), tri_n(3);
     const size_t before = g_allocations.load();
     for (int frame = 0; frame < 10; ++frame) {
         set_rest_pose(scene, pose);  // copies into existing capacity
         sample(scene.clips[0], float(frame) / 9.0f, pose.locals, pose.weights);
         update_matrices(scene, pose);
-        ASSERT_TRUE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&quad_p[0].x},
-                                     {&quad_n[0].x}));
-        ASSERT_TRUE(deform_primitive(scene, pose, 1, 0, Span<glm::vec3>(scratch_p.data(), 3),
-                                     Span<glm::vec3>(scratch_n.data(), 3), {&tri_p[0].x},
-                                     {&tri_n[0].x}));
+        ASSERT_TRUE(deform_primitive(scene, pose, 0, 0, {&quad_p[0].x}, {&quad_n[0].x}));
+        ASSERT_TRUE(deform_primitive(scene, pose, 1, 0, {&tri_p[0].x}, {&tri_n[0].x}));
     }
     EXPECT_EQ(g_allocations.load(), before);
     // And it did real work: the morph weight pushed the skinned quad out of its plane.
@@ -155,21 +152,20 @@ TEST(Allocation, DualQuaternionSkinningDoesNotAllocate) {
     const Scene scene = make_scene();
     ScenePose pose = make_pose(scene);
     pose.dual_quaternions = true;
-    std::vector<glm::vec3> scratch_p(4), scratch_n(4), dqs_p(4), dqs_n(4), lbs_p(4), lbs_n(4);
+    std::vector<glm::vec3> dqs_p(4), dqs_n(4), lbs_p(4), lbs_n(4);
     const size_t before = g_allocations.load();
     for (int frame = 0; frame < 10; ++frame) {
         set_rest_pose(scene, pose);
         sample(scene.clips[0], float(frame) / 9.0f, pose.locals, pose.weights);
         update_matrices(scene, pose);
-        ASSERT_TRUE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&dqs_p[0].x},
-                                     {&dqs_n[0].x}, Deformer::dqs));
+        ASSERT_TRUE(
+            deform_primitive(scene, pose, 0, 0, {&dqs_p[0].x}, {&dqs_n[0].x}, Deformer::dqs));
     }
     EXPECT_EQ(g_allocations.load(), before);
     // And it did real work. Joint b's final skin matrix turns 90 degrees about the z axis through
     // (-0.5, 0.5); vertex 0, half on b, half on the still joint a, turns 45 degrees about it and
     // keeps its distance from it, where LBS pulls it in. Vertices 2 and 3 follow a alone.
-    ASSERT_TRUE(
-        deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&lbs_p[0].x}, {&lbs_n[0].x}));
+    ASSERT_TRUE(deform_primitive(scene, pose, 0, 0, {&lbs_p[0].x}, {&lbs_n[0].x}));
     const auto from_centre = [](const glm::vec3& p) {
         return glm::length(glm::vec2(p) - glm::vec2(-0.5f, 0.5f));
     };
@@ -185,15 +181,12 @@ TEST(Allocation, DualQuaternionsOnlyWhenAskedFor) {
     const Scene scene = make_scene();
     ScenePose pose = make_pose(scene);
     update_matrices(scene, pose);
-    std::vector<glm::vec3> scratch_p(4), scratch_n(4), out_p(4), out_n(4);
-    EXPECT_TRUE(
-        deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x}, {&out_n[0].x}));
-    EXPECT_FALSE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x},
-                                  {&out_n[0].x}, Deformer::dqs));
+    std::vector<glm::vec3> out_p(4), out_n(4);
+    EXPECT_TRUE(deform_primitive(scene, pose, 0, 0, {&out_p[0].x}, {&out_n[0].x}));
+    EXPECT_FALSE(deform_primitive(scene, pose, 0, 0, {&out_p[0].x}, {&out_n[0].x}, Deformer::dqs));
     pose.dual_quaternions = true;
     update_matrices(scene, pose);
-    EXPECT_TRUE(deform_primitive(scene, pose, 0, 0, scratch_p, scratch_n, {&out_p[0].x},
-                                 {&out_n[0].x}, Deformer::dqs));
+    EXPECT_TRUE(deform_primitive(scene, pose, 0, 0, {&out_p[0].x}, {&out_n[0].x}, Deformer::dqs));
 }
 
 // Inputs claiming a billion vertices in a few bytes (a glTF accessor, a sparse one, a PLY header,

@@ -18,10 +18,8 @@ std::vector<std::vector<glm::vec3>> deform_instances(const Scene& scene, const S
     std::vector<std::vector<glm::vec3>> out;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Primitive& prim = scene.meshes[scene.instances[i].mesh].primitives[0];
-        std::vector<glm::vec3> positions(prim.positions.size()), normals(positions.size()),
-            scratch_p(positions.size()), scratch_n(positions.size());
-        EXPECT_TRUE(deform_primitive(scene, pose, i, 0, scratch_p, scratch_n, {&positions[0].x},
-                                     {&normals[0].x}));
+        std::vector<glm::vec3> positions(prim.positions.size()), normals(positions.size());
+        EXPECT_TRUE(deform_primitive(scene, pose, i, 0, {&positions[0].x}, {&normals[0].x}));
         out.push_back(positions);
     }
     return out;

@@ -204,7 +204,7 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
                 rest.push_back(r);
             }
             // Dense deltas, zero where a target lacks positions or normals: adding zero is what
-            // apply_morph_targets does by skipping them.
+            // morph_into does by skipping them.
             for (const MorphTarget& target : prim.targets)
                 for (size_t v = 0; v < n; ++v) {
                     layout::Delta delta = {};

@@ -92,13 +92,13 @@ enum class Deformer : uint8_t {
 const char* deformer_name(Deformer deformer);
 bool parse_deformer(const std::string& name, Deformer* out);
 
-// World-space positions and normals of one instance's primitive under `pose` by linear blend or
-// dual quaternion skinning, written to caller-owned streams with primitive.positions.size()
-// entries. Morph targets are applied into the caller's scratch spans (same size; unused when the
-// primitive has no targets). Dual quaternion skinning needs pose.dual_quaternions set before
-// update_matrices; false for it without them, and for Deformer::sweep (CharacterJob draws it).
+// World-space positions and normals (out_normals.data may be null) of one instance's primitive
+// under `pose` by linear blend or dual quaternion skinning, written to caller-owned streams with
+// primitive.positions.size() entries; morph targets are applied in the outputs, which the
+// skinning then reads in place (as CharacterJob does). Dual quaternion skinning needs
+// pose.dual_quaternions set before update_matrices; false for it without them, for morph weights
+// that do not match the targets, and for Deformer::sweep (CharacterJob draws it). No allocation.
 bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance, size_t primitive,
-                      Span<glm::vec3> scratch_positions, Span<glm::vec3> scratch_normals,
                       VertexOutput out_positions, VertexOutput out_normals,
                       Deformer deformer = Deformer::lbs);
 
