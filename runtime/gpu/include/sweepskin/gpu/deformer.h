@@ -127,7 +127,7 @@ class ComputeDeformer {
         kSweepInfluences,  // kInfluences as the sweep skins them (with the twisted lower bones)
         kDisplacements,    // per limb vertex: its layer's lattice at it, as update_detail drew it
         kResidualWeights,  // per limb: the residuals' detail weight
-        kSweepTangents,    // per kSweepVertices entry: SweepRig::Binding's rest tangent
+        kSweepTangents,    // per kSweepVertices entry: its rest tangent in its plane frame
         kBufferCount
     };
     bool create_skinning(const Scene& scene, std::string* error);
