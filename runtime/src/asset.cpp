@@ -592,11 +592,11 @@ std::vector<uint8_t> serialize_asset(const SweepAsset& asset) {
     return out.bytes;
 }
 
-bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& name,
-                       SweepAsset* asset, std::string* error) {
+bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, SweepAsset* asset,
+                       std::string* error) {
     try {
         if (!little_endian()) throw FormatError("cannot be read on a big-endian machine");
-        if (bytes.size() < kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
+        if (bytes.size < kHeaderSize || std::memcmp(bytes.data, kMagic, 8) != 0)
             throw FormatError("is not a .sweep asset (wrong magic)");
         const uint32_t version = load_le<uint32_t>(&bytes[8]);
         if (version > kAssetVersion)
@@ -611,10 +611,10 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
                               std::to_string(kAssetVersion) + "); bake it again");
         const uint32_t count = load_le<uint32_t>(&bytes[16]);
         const uint64_t file_size = load_le<uint64_t>(&bytes[24]);
-        if (file_size != bytes.size())
+        if (file_size != bytes.size)
             throw FormatError("is truncated or padded (header says " + std::to_string(file_size) +
-                              " bytes, file has " + std::to_string(bytes.size()) + ")");
-        if (count > (bytes.size() - kHeaderSize) / kEntrySize)
+                              " bytes, file has " + std::to_string(bytes.size) + ")");
+        if (count > (bytes.size - kHeaderSize) / kEntrySize)
             throw FormatError("has a section table past the end");
         SweepAsset out;
         for (const Section& section : kSections) {
@@ -628,10 +628,10 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
             const uint64_t offset = load_le<uint64_t>(entry + 8),
                            size = load_le<uint64_t>(entry + 16),
                            inflated_size = load_le<uint64_t>(entry + 24);
-            if (offset % kAlign || offset > bytes.size() || size > bytes.size() - offset)
+            if (offset % kAlign || offset > bytes.size || size > bytes.size - offset)
                 throw FormatError("has a " + tag + " section outside the file");
 #if !defined(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)  // fuzzing: mutations reach the parsers
-            if (crc_of(bytes.data() + offset, size) != crc)
+            if (crc_of(bytes.data + offset, size) != crc)
                 throw FormatError("has a corrupt " + tag + " section (CRC mismatch)");
 #else
             (void)crc;
@@ -640,10 +640,9 @@ bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& nam
                 throw FormatError("has a deflated " + tag + " section, which version " +
                                   std::to_string(version) + " did not write");
             const std::vector<uint8_t> raw =
-                inflated_size == 0
-                    ? std::vector<uint8_t>()
-                    : inflated_bytes(bytes.data() + offset, size, inflated_size, tag);
-            Reader reader(raw.empty() ? bytes.data() + offset : raw.data(),
+                inflated_size == 0 ? std::vector<uint8_t>()
+                                   : inflated_bytes(bytes.data + offset, size, inflated_size, tag);
+            Reader reader(raw.empty() ? bytes.data + offset : raw.data(),
                           raw.empty() ? size : raw.size(), tag.c_str(), version);
             section.read(reader, out);
             reader.finish();

@@ -9,6 +9,7 @@
 
 #include "sweepskin/limb.h"
 #include "sweepskin/scene.h"
+#include "sweepskin/span.h"
 
 namespace sweepskin {
 
@@ -33,9 +34,9 @@ std::vector<uint8_t> serialize_asset(const SweepAsset& asset);
 
 // Checks magic, version, every offset, count and index against the data, CRCs and NaN/Inf, and
 // never reads past the end. On failure returns false with one sentence naming `name`; on
-// success the scene's `source` is `name`.
-bool deserialize_asset(const std::vector<uint8_t>& bytes, const std::string& name,
-                       SweepAsset* asset, std::string* error);
+// success the scene's `source` is `name`. Reads `bytes` in place (a std::vector converts).
+bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, SweepAsset* asset,
+                       std::string* error);
 bool load_asset(const std::string& path, SweepAsset* asset, std::string* error);
 
 // Size in bytes of each section of serialize_asset(asset), by tag, for reports.
