@@ -23,13 +23,32 @@ glm::vec3 perpendicular_unit(const glm::vec3& v, const glm::vec3& axis, const gl
     return len > 1e-6f ? p / len : fallback;
 }
 
-// Rotation part of a model matrix relative to its bind matrix, as a unit quaternion.
+// Rotation part of a model matrix relative to its bind matrix, as a unit quaternion, robust to
+// joints scaled to (nearly) nothing, as animations hide parts: a flattened axis is rebuilt from
+// the others, and a joint of no size at all has no rotation, so that its limb collapses as
+// skinning collapses it rather than turning to NaN.
 glm::quat delta_rotation(const glm::mat4& model, const glm::mat4& bind) {
     const glm::mat3 d = glm::mat3(model) * glm::inverse(glm::mat3(bind));
+    const float size = std::max({glm::length(d[0]), glm::length(d[1]), glm::length(d[2])});
+    if (!(size > 1e-20f)) return glm::quat(1, 0, 0, 0);
+    const auto usable = [&](const glm::vec3& v) { return glm::length(v) > 1e-4f * size; };
+    const int first = usable(d[0]) ? 0 : usable(d[1]) ? 1 : 2;
+    const glm::vec3 a = glm::normalize(d[first]);
+    const glm::vec3 b = d[(first + 1) % 3] - glm::dot(d[(first + 1) % 3], a) * a;
+    const glm::vec3 c = d[(first + 2) % 3] - glm::dot(d[(first + 2) % 3], a) * a;
     glm::mat3 r;
-    r[0] = glm::normalize(d[0]);
-    r[1] = glm::normalize(d[1] - glm::dot(d[1], r[0]) * r[0]);
-    r[2] = glm::cross(r[0], r[1]);
+    r[first] = a;
+    if (usable(b)) {
+        r[(first + 1) % 3] = glm::normalize(b);
+        r[(first + 2) % 3] = glm::cross(a, r[(first + 1) % 3]);
+    } else if (usable(c)) {
+        r[(first + 2) % 3] = glm::normalize(c);
+        r[(first + 1) % 3] = glm::cross(r[(first + 2) % 3], a);
+    } else {  // one axis left: the shortest turn onto it
+        glm::vec3 axis(0.0f);
+        axis[first] = 1.0f;
+        return glm::quat(axis, a);
+    }
     return glm::normalize(glm::quat_cast(r));
 }
 

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <functional>
 #include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -129,6 +131,49 @@ TEST(Crowd, CharactersOnThreadsShareOneAssetAndRig) {
     for (std::thread& t : threads) t.join();
     for (size_t k = 0; k < kCharacters; ++k)
         EXPECT_TRUE(together[k] == alone[k]) << "character " << k;
+}
+
+// Degenerate joints an animation can give: a limb joint scaled to nothing or flattened (a hidden
+// hand, a fuzzed file) and a bone of no length (two joints at one place). Every deformer collapses
+// such a limb to finite positions and normals, never NaN.
+TEST(Character, DegenerateJointsDeformToFiniteVertices) {
+    const Posed& p = posed();
+    const Scene& scene = p.asset.scene;
+    const std::vector<OutputPrimitive> layout = interleaved_layout(scene, kStride, 0, kNormal);
+    const SweepStatePtr frame = make_sweep_state(p.asset);
+    const auto finite_after = [&](Deformer deformer, const std::function<void(ScenePose&)>& edit) {
+        Character c = bent(deformer, frame.get());
+        edit(c.pose);
+        EXPECT_TRUE(update_character(c, frame.get()));
+        std::vector<uint8_t> buffer = engine_buffer(scene);
+        EXPECT_TRUE(deform_character(c, frame.get(), layout, buffer.data(), buffer.size()));
+        for (size_t v = 0; v < vertex_count(scene); ++v) {
+            float record[kStride / sizeof(float)];
+            std::memcpy(record, buffer.data() + v * kStride, kStride);
+            for (const int i : {0, 1, 2, 4, 5, 6})
+                if (!std::isfinite(record[i])) return false;
+        }
+        return true;
+    };
+    for (const Deformer deformer : {Deformer::sweep, Deformer::lbs, Deformer::dqs}) {
+        SCOPED_TRACE(::testing::Message() << "deformer " << int(deformer));
+        for (const char* joint :
+             {"upperarm.l", "lowerarm.l", "hand.l", "thigh.r", "calf.r", "foot.r"})
+            for (const glm::vec3 scale :
+                 {glm::vec3(0.0f), glm::vec3(1e-30f), glm::vec3(1, 0, 1), glm::vec3(0, 0, 1)})
+                EXPECT_TRUE(finite_after(deformer,
+                                         [&](ScenePose& pose) {
+                                             pose.locals[scene.skeleton.find(joint)].scale = scale;
+                                         }))
+                    << joint << " scaled by " << scale.x << ", " << scale.y << ", " << scale.z;
+        for (const char* joint : {"lowerarm.l", "hand.l", "calf.r", "foot.r"})
+            EXPECT_TRUE(finite_after(deformer,
+                                     [&](ScenePose& pose) {
+                                         pose.locals[scene.skeleton.find(joint)].translation =
+                                             glm::vec3(0.0f);
+                                     }))
+                << joint << " at its parent";
+    }
 }
 
 TEST(CharacterJob, ValidateRefusesWhatDoesNotFitAndWritesNothing) {
