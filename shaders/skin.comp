@@ -37,25 +37,29 @@ struct Delta {
     float px, py, pz, nx, ny, nz;
 };
 
-#ifdef TANGENTS
-struct OutVertex {
-    float px, py, pz, nx, ny, nz, tx, ty, tz, tw;
-};
-#else
-struct OutVertex {
-    float px, py, pz, nx, ny, nz;
-};
-#endif
-
 layout(std430, binding = 0) readonly buffer RestBuffer { RestVertex rest[]; };
 layout(std430, binding = 1) readonly buffer PrimitiveBuffer { PrimitiveInfo primitives[]; };
 layout(std430, binding = 2) readonly buffer InfluenceBuffer { Influence influences[]; };
 layout(std430, binding = 3) readonly buffer DeltaBuffer { Delta deltas[]; };
 layout(std430, binding = 4) readonly buffer MatrixBuffer { mat4 matrices[]; };  // per frame
 layout(std430, binding = 5) readonly buffer WeightBuffer { float weights[]; };  // per frame
-layout(std430, binding = 6) writeonly buffer OutBuffer { OutVertex out_vertices[]; };
+// Vertex i's record starts at float out_first + i * out_stride (ComputeDeformer::bind_output):
+// position, normal, and with TANGENTS the tangent; the record's other floats are not written.
+layout(std430, binding = 6) writeonly buffer OutBuffer { float out_floats[]; };
 
 layout(location = 0) uniform uint vertex_count;
+layout(location = 3) uniform uint out_first;
+layout(location = 4) uniform uint out_stride;
+
+void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
+    const uint b = out_first + i * out_stride;
+    out_floats[b] = p.x, out_floats[b + 1u] = p.y, out_floats[b + 2u] = p.z;
+    out_floats[b + 3u] = n.x, out_floats[b + 4u] = n.y, out_floats[b + 5u] = n.z;
+#ifdef TANGENTS
+    out_floats[b + 6u] = t.x, out_floats[b + 7u] = t.y, out_floats[b + 8u] = t.z;
+    out_floats[b + 9u] = t.w;
+#endif
+}
 
 // Without TANGENTS every tangent is zero and goes unwritten, so its arithmetic compiles away.
 #ifdef TANGENTS
@@ -74,10 +78,6 @@ vec3 tangent_delta(const PrimitiveInfo prim, const uint t, const uint local) {
     const TangentDelta d = tangent_deltas[prim.first_tangent_delta + t * prim.vertex_count + local];
     return vec3(d.x, d.y, d.z);
 }
-
-void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
-    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y, t.z, t.w);
-}
 #else
 vec4 rest_tangent(const uint i) {
     return vec4(0.0);
@@ -85,10 +85,6 @@ vec4 rest_tangent(const uint i) {
 
 vec3 tangent_delta(const PrimitiveInfo prim, const uint t, const uint local) {
     return vec3(0.0);
-}
-
-void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
-    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
 }
 #endif
 

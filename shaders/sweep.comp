@@ -22,24 +22,15 @@ struct SweepVertex {
     uint displacement;  // its lattice value in displacements
 };
 
-#ifdef TANGENTS
-struct OutVertex {
-    float px, py, pz, nx, ny, nz, tx, ty, tz, tw;
-};
-#else
-struct OutVertex {
-    float px, py, pz, nx, ny, nz;
-};
-#endif
-
 layout(std430, binding = 0) readonly buffer SweepVertexBuffer {
     SweepVertex vertices[];
 };
 layout(std430, binding = 1) readonly buffer SectionBuffer {  // per frame
     Section sections[];
 };
+// skin.comp's output, read at the seams and written (its out_first, out_stride).
 layout(std430, binding = 2) buffer OutBuffer {
-    OutVertex out_vertices[];
+    float out_floats[];
 };
 layout(std430, binding = 3) readonly buffer DisplacementBuffer {  // OpenSubdiv's lattice values
     float displacements[];
@@ -51,6 +42,22 @@ layout(location = 1) uniform uint sections_per_limb;
 layout(location = 2) uniform uint limb_count;  // a table's limbs (there may be several tables)
 
 layout(location = 0) uniform uint vertex_count;
+layout(location = 3) uniform uint out_first;
+layout(location = 4) uniform uint out_stride;
+
+vec3 out_vec3(const uint b) {
+    return vec3(out_floats[b], out_floats[b + 1u], out_floats[b + 2u]);
+}
+
+void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
+    const uint b = out_first + i * out_stride;
+    out_floats[b] = p.x, out_floats[b + 1u] = p.y, out_floats[b + 2u] = p.z;
+    out_floats[b + 3u] = n.x, out_floats[b + 4u] = n.y, out_floats[b + 5u] = n.z;
+#ifdef TANGENTS
+    out_floats[b + 6u] = t.x, out_floats[b + 7u] = t.y, out_floats[b + 8u] = t.z;
+    out_floats[b + 9u] = t.w;
+#endif
+}
 
 // Without TANGENTS every tangent is zero and goes unwritten, so its arithmetic compiles away.
 #ifdef TANGENTS
@@ -62,24 +69,16 @@ vec4 rest_tangent(const uint i) {
     return rest_tangents[i];
 }
 
-vec3 skinned_tangent(const OutVertex o) {
-    return vec3(o.tx, o.ty, o.tz);
-}
-
-void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
-    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y, t.z, t.w);
+vec3 skinned_tangent(const uint b) {
+    return out_vec3(b + 6u);
 }
 #else
 vec4 rest_tangent(const uint i) {
     return vec4(0.0);
 }
 
-vec3 skinned_tangent(const OutVertex o) {
+vec3 skinned_tangent(const uint b) {
     return vec3(0.0);
-}
-
-void store(const uint i, const vec3 p, const vec3 n, const vec4 t) {
-    out_vertices[i] = OutVertex(p.x, p.y, p.z, n.x, n.y, n.z);
 }
 #endif
 
@@ -99,10 +98,10 @@ void main() {
     vec3 p = posed.p, n = posed.n;
     vec3 skinned_t = vec3(0.0);
     if (v.seam < 1.0f) {  // in the torso's seam band: blend from skin.comp's skinning
-        const OutVertex o = out_vertices[v.index];
-        p = seam_point(t, vec2(v.center_x, v.center_y), v.seam, vec3(o.px, o.py, o.pz), p);
-        n = seam_normal(vec3(o.nx, o.ny, o.nz), n, v.seam);
-        skinned_t = skinned_tangent(o);
+        const uint b = out_first + v.index * out_stride;
+        p = seam_point(t, vec2(v.center_x, v.center_y), v.seam, out_vec3(b), p);
+        n = seam_normal(out_vec3(b + 3u), n, v.seam);
+        skinned_t = skinned_tangent(b);
     }
     // Made perpendicular to the normal written, as on the CPU.
     vec4 tangent = swept_tangent(t, bound, d * ray.xy, rest_tangent(i), n);

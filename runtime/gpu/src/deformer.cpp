@@ -17,6 +17,9 @@ namespace {
 constexpr GLuint kGroupSize = 64;         // local_size_x of both kernels
 constexpr GLuint kMaxGroupsX = 65535;     // GL's minimum for GL_MAX_COMPUTE_WORK_GROUP_COUNT
 constexpr GLsizeiptr kMinimumBytes = 16;  // no zero-sized buffers: they cannot be bound
+constexpr GLint kOutFirstLocation = 3, kOutStrideLocation = 4;  // both kernels' uniforms
+constexpr GLuint kOutBinding = 6, kSweepOutBinding = 2;
+constexpr GLuint kStorageBindings = 10;  // the most a kernel (or OpenSubdiv's evaluator) binds
 static_assert(sizeof(layout::OutVertex) == kOutputStride &&
                   sizeof(layout::TangentOutVertex) == kTangentOutputStride &&
                   offsetof(layout::TangentOutVertex, normal) == kNormalOffset &&
@@ -52,14 +55,54 @@ void dispatch(size_t items) {
     glDispatchCompute(GLuint(x), GLuint((groups + x - 1) / x), 1);
 }
 
-// Makes the output visible to what follows (the next kernel, drawing, reading back) and leaves
-// no program current, as OpenSubdiv's evaluators do: a program deleted while current lives on,
-// and on Mesa 22 OpenSubdiv's next evaluation then failed (GL_INVALID_VALUE in glUseProgram).
+// Makes the output visible to what follows (the next kernel, drawing, reading back).
 void finish_dispatch() {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT |
                     GL_BUFFER_UPDATE_BARRIER_BIT);
-    glUseProgram(0);
 }
+
+// The GL state the deformer's calls change (deformer.h), saved while one runs and put back when
+// it returns, so that the engine's own bindings survive it. None of our programs is left current
+// either: a program deleted while current lives on, and on Mesa 22 OpenSubdiv's next evaluation
+// then failed (GL_INVALID_VALUE in glUseProgram).
+class RestoredState {
+  public:
+    RestoredState() {
+        for (GLuint i = 0; i < kStorageBindings; ++i) {
+            glGetIntegeri_v(GL_SHADER_STORAGE_BUFFER_BINDING, i, &storage_[i].buffer);
+            glGetInteger64i_v(GL_SHADER_STORAGE_BUFFER_START, i, &storage_[i].start);
+            glGetInteger64i_v(GL_SHADER_STORAGE_BUFFER_SIZE, i, &storage_[i].size);
+        }
+        glGetIntegerv(GL_SHADER_STORAGE_BUFFER_BINDING, &storage_buffer_);
+        glGetIntegerv(GL_COPY_READ_BUFFER_BINDING, &copy_read_);
+        glGetIntegerv(GL_COPY_WRITE_BUFFER_BINDING, &copy_write_);
+        glGetIntegerv(GL_CURRENT_PROGRAM, &program_);
+    }
+    ~RestoredState() {
+        for (GLuint i = 0; i < kStorageBindings; ++i) {
+            const Binding& b = storage_[i];
+            if (b.buffer && b.size > 0)  // a range; size 0 is a glBindBufferBase of the whole
+                glBindBufferRange(GL_SHADER_STORAGE_BUFFER, i, GLuint(b.buffer), GLintptr(b.start),
+                                  GLsizeiptr(b.size));
+            else
+                glBindBufferBase(GL_SHADER_STORAGE_BUFFER, i, GLuint(b.buffer));
+        }
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, GLuint(storage_buffer_));  // after: Base sets it
+        glBindBuffer(GL_COPY_READ_BUFFER, GLuint(copy_read_));
+        glBindBuffer(GL_COPY_WRITE_BUFFER, GLuint(copy_write_));
+        glUseProgram(GLuint(program_));
+    }
+    RestoredState(const RestoredState&) = delete;
+    RestoredState& operator=(const RestoredState&) = delete;
+
+  private:
+    struct Binding {
+        GLint buffer = 0;
+        GLint64 start = 0, size = 0;
+    };
+    Binding storage_[kStorageBindings];
+    GLint storage_buffer_ = 0, copy_read_ = 0, copy_write_ = 0, program_ = 0;
+};
 
 void copy3(float out[3], const glm::vec3& v) {
     out[0] = v.x, out[1] = v.y, out[2] = v.z;
@@ -80,6 +123,7 @@ ComputeDeformer& ComputeDeformer::operator=(ComputeDeformer&& other) noexcept {
         release();
         std::copy(std::begin(other.buffers_), std::end(other.buffers_), std::begin(buffers_));
         std::fill(std::begin(other.buffers_), std::end(other.buffers_), 0u);
+        output_ = std::exchange(other.output_, {});
         skin_program_ = std::exchange(other.skin_program_, 0u);
         dual_quaternion_program_ = std::exchange(other.dual_quaternion_program_, 0u);
         sweep_program_ = std::exchange(other.sweep_program_, 0u);
@@ -107,11 +151,13 @@ void ComputeDeformer::release() {
     for (GLuint program : {skin_program_, dual_quaternion_program_, sweep_program_})
         if (program) glDeleteProgram(program);
     std::fill(std::begin(buffers_), std::end(buffers_), 0u);
+    output_ = {};
     skin_program_ = dual_quaternion_program_ = sweep_program_ = 0;
 }
 
 bool ComputeDeformer::create(const Scene& scene, ComputeDeformer* out, std::string* error,
                              const DeformerOptions& options) {
+    const RestoredState restored;
     ComputeDeformer d;
     d.tangents_ = options.tangents;
     if (!d.create_skinning(scene, error)) return false;
@@ -121,6 +167,7 @@ bool ComputeDeformer::create(const Scene& scene, ComputeDeformer* out, std::stri
 
 bool ComputeDeformer::create(const SweepAsset& asset, const SweepRig& rig, ComputeDeformer* out,
                              std::string* error, const DeformerOptions& options) {
+    const RestoredState restored;
     ComputeDeformer d;
     d.tangents_ = options.tangents;
     if (!d.create_skinning(asset.scene, error) || !d.create_sweep(asset, rig, error)) return false;
@@ -248,7 +295,7 @@ bool ComputeDeformer::create_skinning(const Scene& scene, std::string* error) {
     allocate(buffers_[kDualQuaternions], skin_matrix_count_ * sizeof(DualQuaternion),
              GL_STREAM_DRAW);
     allocate(buffers_[kOut], vertex_count_ * output_stride(), GL_DYNAMIC_COPY);
-    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
+    output_ = own_output();
     if (glGetError() != GL_NO_ERROR)
         return fail(error, "The GPU deformer's buffers could not be allocated.");
     return true;
@@ -419,7 +466,6 @@ bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
     sweep_vertex_count_ = vertices.size();
     upload(buffers_[kSweepVertices], vertices, GL_STATIC_DRAW);
     upload(buffers_[kSweepTangents], tangents, GL_STATIC_DRAW);
-    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     if (glGetError() != GL_NO_ERROR)
         return fail(error, "The GPU deformer's buffers could not be allocated.");
     for (size_t l = 0; l < limb_count_; ++l)
@@ -430,6 +476,7 @@ bool ComputeDeformer::create_sweep(const SweepAsset& asset, const SweepRig& rig,
 bool ComputeDeformer::update_detail(const SweepAsset& asset, const SweepRig& rig, size_t limb_index,
                                     std::string* error) {
     if (!sweep_program_) return fail(error, "The GPU deformer was made without a sweep rig.");
+    const RestoredState restored;
     if (limb_index >= limb_count_ || asset.limbs.size() != limb_count_ ||
         rig.detail_weights.size() != limb_count_ ||
         asset.limbs[limb_index].layers.size() != detail_layers_[limb_index].size())
@@ -446,8 +493,6 @@ bool ComputeDeformer::update_detail(const SweepAsset& asset, const SweepRig& rig
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kResidualWeights]);
     glBufferSubData(GL_COPY_WRITE_BUFFER, GLintptr(limb_index * sizeof(float)), sizeof(float),
                     &weights.residual);
-    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
-    glUseProgram(0);
     return true;
 }
 
@@ -455,7 +500,61 @@ size_t ComputeDeformer::first_vertex(size_t instance, size_t primitive) const {
     return primitive_first_[first_primitive_[instance] + primitive];
 }
 
+ComputeDeformer::OutputBinding ComputeDeformer::own_output() const {
+    return {buffers_[kOut], 0, vertex_count_ * output_stride(), 0, uint32_t(output_stride() / 4)};
+}
+
+bool ComputeDeformer::bind_output(unsigned buffer, size_t offset, size_t stride,
+                                  std::string* error) {
+    if (!buffers_[kOut]) return fail(error, "The GPU deformer was not created.");
+    if (buffer == 0) {
+        output_ = own_output();
+        return true;
+    }
+    const std::string name = "GL buffer " + std::to_string(buffer);
+    if (offset % 4 != 0 || stride % 4 != 0 || stride < output_stride())
+        return fail(error, "The output into " + name +
+                               " needs an offset and a stride that are "
+                               "multiples of 4 bytes, the stride at least " +
+                               std::to_string(output_stride()) + " bytes, not " +
+                               std::to_string(offset) + " and " + std::to_string(stride) + ".");
+    const RestoredState restored;
+    if (!glIsBuffer(buffer)) return fail(error, name + " is not a buffer of the current context.");
+    GLint64 size = 0, largest_block = 0;
+    glBindBuffer(GL_COPY_WRITE_BUFFER, buffer);
+    glGetBufferParameteri64v(GL_COPY_WRITE_BUFFER, GL_BUFFER_SIZE, &size);
+    GLint alignment = 1;
+    glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &alignment);
+    glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &largest_block);
+    const bool fits = vertex_count_ == 0 || stride <= (SIZE_MAX - offset) / vertex_count_;
+    const size_t needed = fits ? offset + vertex_count_ * stride : SIZE_MAX;
+    if (!fits || size_t(size) < needed)
+        return fail(error, name + " holds " + std::to_string(size) + " bytes, too few for " +
+                               std::to_string(vertex_count_) + " vertex records of " +
+                               std::to_string(stride) + " bytes from byte " +
+                               std::to_string(offset) + ".");
+    OutputBinding out;
+    out.buffer = buffer;
+    out.start = offset - offset % size_t(std::max(alignment, 1));
+    out.size = needed - out.start;
+    out.first = uint32_t((offset - out.start) / 4), out.stride = uint32_t(stride / 4);
+    if (out.size > size_t(largest_block))
+        return fail(error, "The output into " + name + " spans " + std::to_string(out.size) +
+                               " bytes, more than the driver's largest shader storage block (" +
+                               std::to_string(largest_block) + " bytes).");
+    output_ = out;
+    return true;
+}
+
+void ComputeDeformer::bind_output_to(unsigned binding) const {
+    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, binding, output_.buffer, GLintptr(output_.start),
+                      GLsizeiptr(output_.size));
+    glUniform1ui(kOutFirstLocation, output_.first);
+    glUniform1ui(kOutStrideLocation, output_.stride);
+}
+
 bool ComputeDeformer::update(const Character& character, const SweepState* frame) {
+    const RestoredState restored;
     if (character.deformer != Deformer::sweep)
         return skin(character.pose, character.deformer == Deformer::dqs, nullptr);
     if (!frame) return false;
@@ -478,13 +577,16 @@ bool ComputeDeformer::update(const Character& character, const SweepState* frame
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kSections]);
     glBufferData(GL_COPY_WRITE_BUFFER, bytes, nullptr, GL_STREAM_DRAW);
     glBufferSubData(GL_COPY_WRITE_BUFFER, 0, bytes, state.sections.data());
-    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
     glUseProgram(sweep_program_);
-    const GLuint bindings[] = {
-        buffers_[kSweepVertices], buffers_[kSections],        buffers_[kOut],
-        buffers_[kDisplacements], buffers_[kResidualWeights], buffers_[kSweepTangents]};
-    for (GLuint b = 0; b < 6; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b, bindings[b]);
+    const std::pair<GLuint, Buffer> inputs[] = {{0, kSweepVertices},
+                                                {1, kSections},
+                                                {3, kDisplacements},
+                                                {4, kResidualWeights},
+                                                {5, kSweepTangents}};
+    for (const auto& [binding, buffer] : inputs)
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, buffers_[buffer]);
+    bind_output_to(kSweepOutBinding);
     glUniform1ui(0, GLuint(sweep_vertex_count_));
     glUniform1ui(1, GLuint(kSectionsPerLimb));
     glUniform1ui(2, GLuint(limb_count_));
@@ -500,6 +602,7 @@ bool ComputeDeformer::skin(const ScenePose& pose, bool dual_quaternions, const S
     if (dual_quaternions && ((skin_matrix_count_ > 0 && !pose.dual_quaternions) ||
                              pose.skin_dual_quaternions.size() != skin_matrix_count_))
         return false;
+    if (vertex_count_ == 0) return true;  // nothing to write, and no empty range can be bound
     // Each skinning reads only its own form of the joints: the other is not uploaded.
     const GLsizeiptr skin_bytes = GLsizeiptr(skin_matrix_count_ * sizeof(glm::mat4));
     if (dual_quaternions) {
@@ -524,11 +627,12 @@ bool ComputeDeformer::skin(const ScenePose& pose, bool dual_quaternions, const S
     glBindBuffer(GL_COPY_WRITE_BUFFER, buffers_[kWeights]);
     glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(weight_count_ * sizeof(float)),
                     pose.weights.data());
-    glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
 
     glUseProgram(dual_quaternions ? dual_quaternion_program_ : skin_program_);
+    static_assert(GLuint(kOut - kRest) == kOutBinding, "skin.comp's bindings are the Buffer order");
     for (GLuint b = kRest; b <= kTangentDeltas; ++b)
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b - kRest, buffers_[b]);
+        if (b != kOut) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, b - kRest, buffers_[b]);
+    bind_output_to(kOutBinding);
     if (sweep)
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kInfluences - kRest, buffers_[kSweepInfluences]);
     glUniform1ui(0, GLuint(vertex_count_));
@@ -545,10 +649,11 @@ bool ComputeDeformer::read_back(std::vector<glm::vec3>* positions, std::vector<g
     normals->resize(vertex_count_);
     if (tangents) tangents->resize(vertex_count_);
     if (vertex_count_ == 0) return true;  // a mapping cannot be empty
-    glBindBuffer(GL_COPY_READ_BUFFER, buffers_[kOut]);
-    const size_t stride = output_stride();
+    const RestoredState restored;
+    glBindBuffer(GL_COPY_READ_BUFFER, output_.buffer);
+    const size_t first = output_.start + 4 * size_t(output_.first), stride = 4 * output_.stride;
     const auto* out = static_cast<const char*>(glMapBufferRange(
-        GL_COPY_READ_BUFFER, 0, GLsizeiptr(vertex_count_ * stride), GL_MAP_READ_BIT));
+        GL_COPY_READ_BUFFER, GLintptr(first), GLsizeiptr(vertex_count_ * stride), GL_MAP_READ_BIT));
     if (!out) return false;
     for (size_t i = 0; i < vertex_count_; ++i) {
         const char* record = out + i * stride;
@@ -557,7 +662,6 @@ bool ComputeDeformer::read_back(std::vector<glm::vec3>* positions, std::vector<g
         if (tangents) std::memcpy(&(*tangents)[i], record + kTangentOffset, sizeof(glm::vec4));
     }
     glUnmapBuffer(GL_COPY_READ_BUFFER);
-    glBindBuffer(GL_COPY_READ_BUFFER, 0);
     return true;
 }
 

@@ -51,8 +51,9 @@ struct TangentDelta {
     float tangent[3];
 };
 
-// skin.comp binding 6 and sweep.comp binding 2: the output, drawable as a vertex buffer, and the
-// same with TANGENTS.
+// The record each vertex gets in the output (skin.comp binding 6, sweep.comp binding 2), and the
+// same with TANGENTS: the kernels write its floats from out_first + i * out_stride of the bound
+// range (ComputeDeformer::bind_output), so a caller's longer record keeps its other bytes.
 struct OutVertex {
     float position[3], normal[3];
 };

@@ -15,10 +15,13 @@
 // shaders/sweep.comp).
 //
 // GL state: every call needs the context that created the deformer (or one sharing with it)
-// current on the calling thread. update() binds its buffers to shader storage bindings 0..9 and
-// leaves them there, leaves no program current, and ends with a memory barrier, so the output
-// can be drawn or read at once. update() never allocates on the CPU side. The GL objects are
-// deleted with the deformer, so destroy it while its context is current.
+// current on the calling thread. The calls change the shader storage buffer bindings 0..9 (and
+// the generic one), the copy read and write buffer bindings and the current program while they
+// run, and put back what they found before they return (queried with glGet*, which a driver with
+// a threaded front end answers by waiting for it); the deformer's own programs keep their
+// uniforms. update() ends with a memory barrier (shader storage, vertex attribute and buffer
+// update), so the output can be drawn or read at once, and never allocates on the CPU side. The
+// GL objects are deleted with the deformer, so destroy it while its context is current.
 #pragma once
 
 #include <cstddef>
@@ -94,7 +97,19 @@ class ComputeDeformer {
     // without a rig, and for dqs when its pose lacks current dual quaternions.
     bool update(const Character& character, const SweepState* frame);
 
-    // The GL buffer name of the output (layout above); valid while the deformer lives.
+    // Writes update()'s output into the caller's GL buffer `buffer` from byte `offset`, vertex
+    // records `stride` bytes apart (a multiple of 4, at least output_stride(); position at +0,
+    // normal at +12, tangent at +24 if made with tangents; the other bytes of each record are left
+    // as they are), instead of the deformer's own buffer; buffer 0 returns to the deformer's own.
+    // False with one sentence, the output unchanged, if the buffer is too small for
+    // vertex_count() records from offset, or offset/stride are misaligned. Any offset that is a
+    // multiple of 4 works (the kernels take it as a uniform, not a binding offset). The buffer
+    // must keep its size while bound here, and outlive that; deformers over disjoint records may
+    // share it.
+    bool bind_output(unsigned buffer, size_t offset, size_t stride, std::string* error);
+
+    // The deformer's own output buffer (layout above), where update() writes unless bind_output
+    // named another; valid while the deformer lives.
     uint32_t output_buffer() const { return buffers_[kOut]; }
     size_t output_stride() const { return tangents_ ? kTangentOutputStride : kOutputStride; }
     // kTangentOffset, or kNoAttribute for a deformer made without tangents.
@@ -103,8 +118,9 @@ class ComputeDeformer {
     // Index in the output of the first vertex of an instance's primitive.
     size_t first_vertex(size_t instance, size_t primitive) const;
 
-    // Copies the output back (for tests and tools; this allocates and waits for the GPU), with
-    // the tangents where `tangents` is not null: false for a deformer made without them.
+    // Copies the output back from where update() writes it (for tests and tools; this allocates
+    // and waits for the GPU), with the tangents where `tangents` is not null: false for a
+    // deformer made without them.
     bool read_back(std::vector<glm::vec3>* positions, std::vector<glm::vec3>* normals,
                    std::vector<glm::vec4>* tangents = nullptr) const;
 
@@ -130,13 +146,25 @@ class ComputeDeformer {
         kSweepTangents,    // per kSweepVertices entry: its rest tangent in its plane frame
         kBufferCount
     };
+    // Where update() writes: the bound range of a GL buffer and, within it, vertex 0's first
+    // float and the record's stride in floats (the kernels' out_first and out_stride).
+    struct OutputBinding {
+        uint32_t buffer = 0;
+        size_t start = 0, size = 0;  // bytes
+        uint32_t first = 0, stride = 0;
+    };
+
     bool create_skinning(const Scene& scene, std::string* error);
     bool create_sweep(const SweepAsset& asset, const SweepRig& rig, std::string* error);
     // The skinning of every vertex, or with `sweep` the skinning that the sweep reads.
     bool skin(const ScenePose& pose, bool dual_quaternions, const SweepState* sweep);
+    OutputBinding own_output() const;
+    // Binds the output to the current kernel's storage binding `binding` and sets its uniforms.
+    void bind_output_to(unsigned binding) const;
     void release();
 
     uint32_t buffers_[kBufferCount] = {};
+    OutputBinding output_;
     uint32_t skin_program_ = 0, dual_quaternion_program_ = 0, sweep_program_ = 0;
     bool tangents_ = false;  // DeformerOptions::tangents
     size_t vertex_count_ = 0, sweep_vertex_count_ = 0;
