@@ -72,6 +72,7 @@ if(NOT SWEEPSKIN_TSAN AND NOT SWEEPSKIN_FUZZ)
   add_subdirectory(tools/sweepskin)
   if(SWEEPSKIN_BUILD_GPU)
     add_subdirectory(samples/viewer)
+    add_subdirectory(samples/engine_loop)
   endif()
 endif()
 

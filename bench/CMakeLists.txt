@@ -1,6 +1,8 @@
 # Benchmarks (Google Benchmark): per-frame costs, peers measured in the same run.
 add_executable(sweepskin_bench skinning_bench.cpp sweep_bench.cpp)
 target_link_libraries(sweepskin_bench PRIVATE sweepskin::gltf sweepskin::baker benchmark::benchmark)
+# The engine loop's worker pool (frame_pool.h), which the crowd benchmarks use too.
+target_include_directories(sweepskin_bench PRIVATE ${PROJECT_SOURCE_DIR}/samples/engine_loop)
 if(SWEEPSKIN_BUILD_GPU)
   # The compute deformer timed with GL timer queries (skips at run time without a GL 4.3 context).
   target_sources(sweepskin_bench PRIVATE gpu_bench.cpp)

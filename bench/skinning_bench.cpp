@@ -19,7 +19,7 @@
 
 namespace {
 
-using sweepskin::bench::FramePool;
+using sweepskin::engine_loop::FramePool;
 
 struct Crowd {
     std::vector<glm::mat4> joints;

@@ -25,7 +25,7 @@
 namespace {
 
 using Asset = sweepskin::bench::BakedCharacter;
-using sweepskin::bench::FramePool;
+using sweepskin::engine_loop::FramePool;
 using sweepskin::bench::mannequiny;
 
 // How a crowd is deformed: by one of the deformers, the sweep also without its volume pass,

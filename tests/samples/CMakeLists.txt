@@ -8,3 +8,14 @@ target_compile_definitions(viewer_test PRIVATE
   SWEEPSKIN_MESA_DRIVER="${SWEEPSKIN_MESA_DRIVER}")
 target_include_directories(viewer_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/tools ${STB_INCLUDE_DIR})
 add_dependencies(viewer_test sweepskin sweepskin-viewer)
+
+# The engine loop's crowd on both backends against each character deformed alone, and its
+# executable (GPU parts skip without a GL 4.3 context).
+sweepskin_add_test(engine_loop_test engine_loop_test.cpp THREADS ${SWEEPSKIN_GL_TEST_ENVIRONMENT})
+target_link_libraries(engine_loop_test PRIVATE sweepskin_engine_loop sweepskin_gl_test_support
+                                               PkgConfig::EPOXY)
+target_compile_definitions(engine_loop_test PRIVATE
+  SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
+  SWEEPSKIN_ENGINE_LOOP="$<TARGET_FILE:sweepskin-engine-loop>")
+target_include_directories(engine_loop_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/tools)
+add_dependencies(engine_loop_test sweepskin-engine-loop)

@@ -1,4 +1,5 @@
-// The benchmarks' thread pool for per-frame work split across all hardware threads.
+// The engine loop's worker pool, which the benchmarks use too: per-frame work split across threads
+// that start once.
 #pragma once
 
 #include <condition_variable>
@@ -8,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace sweepskin::bench {
+namespace sweepskin::engine_loop {
 
 // A persistent fork-join pool, as a game's job system would keep: the workers start once, outside
 // the timed loop, and each frame wakes them, runs task(0) on the caller and waits for the rest.
@@ -69,4 +70,4 @@ class FramePool {
     bool stop_ = false;
 };
 
-}  // namespace sweepskin::bench
+}  // namespace sweepskin::engine_loop
