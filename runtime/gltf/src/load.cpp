@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +17,7 @@
 #include "animation.h"
 #include "compression.h"
 #include "glb.h"
+#include "sweep_extension_reader.h"
 
 namespace sweepskin::gltf {
 namespace {
@@ -405,6 +405,19 @@ std::string display_name(const std::string& path) {
     return path.empty() ? "<memory>" : path;
 }
 
+bool read_input(const std::string& path, std::vector<uint8_t>* bytes, std::string* error) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(path, ec) && read_file(path, bytes)) return true;
+    *error = display_name(path) + ": cannot read the file.";
+    return false;
+}
+
+// Where a .gltf's external buffers are looked up.
+std::string folder_of(const std::string& path) {
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    return dir.empty() ? "." : dir;
+}
+
 // The extensions the file requires, from its JSON alone: a file that requires one sweepskin lacks
 // may be unreadable to tinygltf too, and the extension is then the better reason to give.
 std::vector<std::string> required_extensions_in_json(const std::vector<uint8_t>& bytes) {
@@ -431,18 +444,17 @@ const std::vector<std::string>& supported_required_extensions() {
 bool load(const std::string& path, Scene* scene, std::string* error,
           std::vector<std::string>* warnings) {
     std::vector<uint8_t> bytes;
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec) || !read_file(path, &bytes)) {
-        *error = display_name(path) + ": cannot read the file.";
-        return false;
-    }
-    const std::string dir = std::filesystem::path(path).parent_path().string();
-    return load_from_memory(bytes, path, dir.empty() ? "." : dir, scene, error, warnings);
+    if (!read_input(path, &bytes, error)) return false;
+    return load_from_memory(bytes, path, folder_of(path), scene, error, warnings);
 }
 
-bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name,
-                      const std::string& base_dir, Scene* scene, std::string* error,
-                      std::vector<std::string>* warnings) {
+namespace {
+
+// load_from_memory into asset->scene, and where `baked` is given the sweep the file carries
+// (sweep_extension.h) too, `*baked` saying whether it carries one.
+bool load_gltf(const std::vector<uint8_t>& bytes, const std::string& name,
+               const std::string& base_dir, SweepAsset* asset, bool* baked, std::string* error,
+               std::vector<std::string>* warnings) {
     const std::string shown = display_name(name);
     // Name the file in this load's warnings only; the caller may collect several files' worth.
     const size_t earlier_warnings = warnings ? warnings->size() : 0;
@@ -485,9 +497,12 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
         out.skins = read_skins(model, to_skeleton);
         read_instances(model, to_skeleton, &out);
         out.clips = read_clips(model, to_skeleton, out, warnings);
-        *scene = std::move(out);
+        SweepAsset loaded;
+        loaded.scene = std::move(out);
+        const bool read = !baked || read_sweep_extension(input, model, shown, &loaded, baked, error);
+        if (read) *asset = std::move(loaded);
         name_new_warnings();
-        return true;
+        return read;
     } catch (const std::exception& e) {
         *error = shown + ": " + e.what() + ".";
         name_new_warnings();
@@ -495,16 +510,32 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
     }
 }
 
+}  // namespace
+
+bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name,
+                      const std::string& base_dir, Scene* scene, std::string* error,
+                      std::vector<std::string>* warnings) {
+    SweepAsset asset;
+    if (!load_gltf(bytes, name, base_dir, &asset, nullptr, error, warnings)) return false;
+    *scene = std::move(asset.scene);
+    return true;
+}
+
 bool load_character(const std::string& path, SweepAsset* asset, bool* baked, std::string* error,
                     std::vector<std::string>* warnings) {
-    char magic[8] = {};
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    const bool sweep =
-        f && std::fread(magic, 1, 8, f) == 8 && std::memcmp(magic, "SWEEPSK", 8) == 0;
-    if (f) std::fclose(f);
-    *baked = sweep;
+    std::vector<uint8_t> bytes;
+    if (!read_input(path, &bytes, error)) return false;
+    return load_character_from_memory(bytes, path, asset, baked, error, warnings);
+}
+
+bool load_character_from_memory(Span<const uint8_t> bytes, const std::string& name,
+                                SweepAsset* asset, bool* baked, std::string* error,
+                                std::vector<std::string>* warnings) {
+    *baked = bytes.size >= 8 && std::memcmp(bytes.data, "SWEEPSK", 8) == 0;
     *asset = SweepAsset();
-    return sweep ? load_asset(path, asset, error) : load(path, &asset->scene, error, warnings);
+    if (*baked) return deserialize_asset(bytes, name, asset, error);
+    return load_gltf(std::vector<uint8_t>(bytes.begin(), bytes.end()), name, folder_of(name), asset,
+                     baked, error, warnings);
 }
 
 }  // namespace sweepskin::gltf

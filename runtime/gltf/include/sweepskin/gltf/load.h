@@ -7,6 +7,7 @@
 
 #include "sweepskin/asset.h"
 #include "sweepskin/scene.h"
+#include "sweepskin/span.h"
 
 namespace sweepskin::gltf {
 
@@ -33,5 +34,11 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
 // Errors and warnings as load's.
 bool load_character(const std::string& path, SweepAsset* asset, bool* baked, std::string* error,
                     std::vector<std::string>* warnings = nullptr);
+// The same from bytes in memory, read during the call only (a .sweep in place; a glTF file is
+// copied for tinygltf). `name` is used in messages, and its folder resolves a .gltf's external
+// buffers.
+bool load_character_from_memory(Span<const uint8_t> bytes, const std::string& name,
+                                SweepAsset* asset, bool* baked, std::string* error,
+                                std::vector<std::string>* warnings = nullptr);
 
 }  // namespace sweepskin::gltf
