@@ -10,6 +10,11 @@ if(SWEEPSKIN_BUILD_GPU)
 endif()
 target_compile_definitions(sweepskin_bench PRIVATE SWEEPSKIN_BENCH_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 sweepskin_target_defaults(sweepskin_bench)
+# The engine loop of samples/engine_loop, when the samples are built.
+if(TARGET sweepskin_engine_loop)
+  target_sources(sweepskin_bench PRIVATE engine_loop_bench.cpp)
+  target_link_libraries(sweepskin_bench PRIVATE sweepskin_engine_loop)
+endif()
 # The tests' synthetic humanoid (nearly all limbs) when the tests are built.
 if(TARGET sweepskin_test_support)
   target_link_libraries(sweepskin_bench PRIVATE sweepskin_test_support)
