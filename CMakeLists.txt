@@ -67,6 +67,7 @@ if(SWEEPSKIN_BUILD_GPU)
   add_subdirectory(render)
 endif()
 add_subdirectory(baker)
+add_subdirectory(capi)
 # No threads of ours in the tool or the viewer, so the ThreadSanitizer build leaves them out.
 if(NOT SWEEPSKIN_TSAN AND NOT SWEEPSKIN_FUZZ)
   add_subdirectory(tools/sweepskin)

@@ -9,6 +9,7 @@ packages=(
   libglm-dev libtinygltf-dev libdraco-dev libmeshoptimizer-dev libtinyobjloader-dev nlohmann-json3-dev libstb-dev libcli11-dev libeigen3-dev zlib1g-dev
   libosd-dev libglfw3-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3  # the C API from ctypes (tests/capi/test_capi.py)
   xvfb xauth
 )
 missing=()

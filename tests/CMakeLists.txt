@@ -57,9 +57,11 @@ target_include_directories(sweepskin_test_support PUBLIC support)
 target_link_libraries(sweepskin_test_support PUBLIC sweepskin::runtime GTest::gtest
                                              PRIVATE sweepskin_runtime_internal)
 sweepskin_target_defaults(sweepskin_test_support)
-# The ThreadSanitizer build runs only the runtime's threaded tests (sweepskin_add_test THREADS).
+# The ThreadSanitizer build runs only the runtime's and the C API's threaded tests
+# (sweepskin_add_test THREADS).
 if(SWEEPSKIN_TSAN)
   add_subdirectory(runtime)
+  add_subdirectory(capi)
   return()
 endif()
 # Point clouds sampled from meshes, for the scan tests of the baker and the tool.
@@ -86,6 +88,7 @@ endif()
 add_subdirectory(runtime)
 add_subdirectory(baker)
 add_subdirectory(gltf)
+add_subdirectory(capi)
 add_subdirectory(tools)
 add_subdirectory(fuzz)  # the fuzz targets' replays of their corpus and regression inputs
 if(SWEEPSKIN_BUILD_GPU)
