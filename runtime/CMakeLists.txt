@@ -51,6 +51,7 @@ add_library(sweepskin_gltf STATIC
   gltf/src/glb.cpp
   gltf/src/load.cpp
   gltf/src/save.cpp
+  gltf/src/sweep_extension.cpp
   gltf/src/tiny_gltf.cpp)
 add_library(sweepskin::gltf ALIAS sweepskin_gltf)
 # tinygltf's header only (see tiny_gltf.cpp for why not its library); images are neither decoded

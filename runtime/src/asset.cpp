@@ -1,5 +1,6 @@
 // The `.sweep` container (docs/design.md §4). Layout:
-//   header   (32 bytes) magic "SWEEPSK\0", u32 version, u32 flags, u32 section count,
+//   header   (32 bytes) magic "SWEEPSK\0", u32 version, u32 flags (bit 0: no scene sections,
+//            serialize_sweep), u32 section count,
 //            u32 reserved, u64 file size
 //   table    per section: char tag[4], u32 CRC-32 of its stored bytes, u64 offset, u64 stored
 //            size, u64 inflated size (0: stored as is; else deflated by zlib, from version 5)
@@ -511,6 +512,9 @@ const Section kSections[] = {
      [](Reader& r, SweepAsset& a) { a.metadata = r.str(); }},
 };
 constexpr size_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);
+// The sections after the scene's: what serialize_sweep writes, the header flagging it.
+constexpr size_t kFirstSweepSection = 5;
+constexpr uint32_t kSceneOmitted = 1;
 
 uint32_t crc_of(const uint8_t* data, size_t size) {
     return uint32_t(crc32(0L, data, uInt(size)));
@@ -552,23 +556,16 @@ T load_le(const uint8_t* p) {
     return v;
 }
 
-}  // namespace
-
-size_t vertex_count(const Scene& scene) {
-    size_t n = 0;
-    for (const MeshInstance& inst : scene.instances)
-        for (const Primitive& p : scene.meshes[inst.mesh].primitives) n += p.positions.size();
-    return n;
-}
-
-std::vector<uint8_t> serialize_asset(const SweepAsset& asset) {
+// The header, the table and sections `first` on; `flags` says which were left out.
+std::vector<uint8_t> write_sections(const SweepAsset& asset, size_t first, uint32_t flags) {
     Writer out;
-    const size_t table = kHeaderSize, first = table + kSectionCount * kEntrySize;
-    out.bytes.assign(first, 0);
+    const size_t count = kSectionCount - first, table = kHeaderSize;
+    out.bytes.assign(table + count * kEntrySize, 0);
     std::memcpy(out.bytes.data(), kMagic, 8);
-    for (size_t i = 0; i < kSectionCount; ++i) {
+    for (size_t i = 0; i < count; ++i) {
+        const Section& kind = kSections[first + i];
         Writer section;
-        kSections[i].write(section, asset);
+        kind.write(section, asset);
         uint64_t inflated_size;
         const std::vector<uint8_t> stored = stored_bytes(section.bytes, &inflated_size);
         while (out.bytes.size() % kAlign) out.bytes.push_back(0);
@@ -576,24 +573,29 @@ std::vector<uint8_t> serialize_asset(const SweepAsset& asset) {
         const uint32_t crc = crc_of(stored.data(), stored.size());
         out.bytes.insert(out.bytes.end(), stored.begin(), stored.end());
         uint8_t* entry = out.bytes.data() + table + i * kEntrySize;
-        std::memcpy(entry, kSections[i].tag, 4);
+        std::memcpy(entry, kind.tag, 4);
         std::memcpy(entry + 4, &crc, 4);
         std::memcpy(entry + 8, &offset, 8);
         std::memcpy(entry + 16, &size, 8);
         std::memcpy(entry + 24, &inflated_size, 8);
     }
     while (out.bytes.size() % kAlign) out.bytes.push_back(0);
-    const uint32_t version = kAssetVersion, flags = 0, count = kSectionCount;
+    const uint32_t version = kAssetVersion, sections = uint32_t(count);
     const uint64_t file_size = out.bytes.size();
     std::memcpy(out.bytes.data() + 8, &version, 4);
     std::memcpy(out.bytes.data() + 12, &flags, 4);
-    std::memcpy(out.bytes.data() + 16, &count, 4);
+    std::memcpy(out.bytes.data() + 16, &sections, 4);
     std::memcpy(out.bytes.data() + 24, &file_size, 8);
     return out.bytes;
 }
 
-bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, SweepAsset* asset,
-                       std::string* error) {
+// Sections `first` on into `asset`; from kFirstSweepSection on they are read against the scene
+// `asset` holds, which is kept (and left as it was on failure).
+bool read_sections(Span<const uint8_t> bytes, const std::string& name, size_t first,
+                   SweepAsset* asset, std::string* error) {
+    const bool sweep_only = first == kFirstSweepSection;
+    SweepAsset out;
+    if (sweep_only) out.scene = std::move(asset->scene);
     try {
         if (!little_endian()) throw FormatError("cannot be read on a big-endian machine");
         if (bytes.size < kHeaderSize || std::memcmp(bytes.data, kMagic, 8) != 0)
@@ -609,6 +611,11 @@ bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, Sweep
                               ", older than this build reads (" +
                               std::to_string(kOldestAssetVersion) + " to " +
                               std::to_string(kAssetVersion) + "); bake it again");
+        const uint32_t flags = load_le<uint32_t>(&bytes[12]);
+        if (sweep_only && !(flags & kSceneOmitted))
+            throw FormatError("is a whole .sweep asset, not the sweep alone");
+        if (!sweep_only && (flags & kSceneOmitted))
+            throw FormatError("holds the sweep alone (a glTF extension's payload), not its scene");
         const uint32_t count = load_le<uint32_t>(&bytes[16]);
         const uint64_t file_size = load_le<uint64_t>(&bytes[24]);
         if (file_size != bytes.size)
@@ -616,8 +623,8 @@ bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, Sweep
                               " bytes, file has " + std::to_string(bytes.size) + ")");
         if (count > (bytes.size - kHeaderSize) / kEntrySize)
             throw FormatError("has a section table past the end");
-        SweepAsset out;
-        for (const Section& section : kSections) {
+        for (size_t k = first; k < kSectionCount; ++k) {
+            const Section& section = kSections[k];
             const uint8_t* entry = nullptr;
             for (uint32_t i = 0; i < count && !entry; ++i)
                 if (std::memcmp(&bytes[kHeaderSize + i * kEntrySize], section.tag, 4) == 0)
@@ -647,16 +654,43 @@ bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, Sweep
             section.read(reader, out);
             reader.finish();
         }
-        out.scene.source = name;
+        if (!sweep_only) out.scene.source = name;
         *asset = std::move(out);
         return true;
     } catch (const FormatError& e) {
         *error = name + ": " + e.what() + ".";
-        return false;
     } catch (const std::bad_alloc&) {
         *error = name + ": is too large to load.";
-        return false;
     }
+    if (sweep_only) asset->scene = std::move(out.scene);
+    return false;
+}
+
+}  // namespace
+
+size_t vertex_count(const Scene& scene) {
+    size_t n = 0;
+    for (const MeshInstance& inst : scene.instances)
+        for (const Primitive& p : scene.meshes[inst.mesh].primitives) n += p.positions.size();
+    return n;
+}
+
+std::vector<uint8_t> serialize_asset(const SweepAsset& asset) {
+    return write_sections(asset, 0, 0);
+}
+
+std::vector<uint8_t> serialize_sweep(const SweepAsset& asset) {
+    return write_sections(asset, kFirstSweepSection, kSceneOmitted);
+}
+
+bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, SweepAsset* asset,
+                       std::string* error) {
+    return read_sections(bytes, name, 0, asset, error);
+}
+
+bool deserialize_sweep(Span<const uint8_t> bytes, const std::string& name, SweepAsset* asset,
+                       std::string* error) {
+    return read_sections(bytes, name, kFirstSweepSection, asset, error);
 }
 
 bool load_asset(const std::string& path, SweepAsset* asset, std::string* error) {

@@ -11,7 +11,8 @@ sweepskin_add_test(sweepskin_gltf_tests
   sparse_test.cpp
   errors_test.cpp
   compression_test.cpp
-  fixtures_test.cpp)
+  fixtures_test.cpp
+  sweep_extension_test.cpp)
 # Draco's and meshoptimizer's encoders make the compressed test files.
 target_link_libraries(sweepskin_gltf_tests PRIVATE sweepskin::gltf nlohmann_json::nlohmann_json
   draco::draco meshoptimizer::meshoptimizer)

@@ -1,6 +1,8 @@
 // `sweepskin bake`: a character to a `.sweep` asset, with a report of the fit.
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include "sweepskin/baker/retarget.h"
 #include "sweepskin/file_output.h"
 #include "sweepskin/gltf/load.h"
+#include "sweepskin/gltf/sweep_extension.h"
 
 namespace sweepskin::cli {
 namespace {
@@ -20,6 +23,40 @@ struct BakeArgs {
     bool exact = false, lattice_only = false, scan = false;
     baker::BakeOptions options;
 };
+
+bool ends_with(const std::string& s, const std::string& end) {
+    return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+// A .glb output is the input character's own file plus the sweep (gltf/sweep_extension.h): only
+// a skinned .glb has the scene and the binary chunk it binds to.
+void check_glb_output(const BakeArgs& args, bool scan) {
+    if (ends_with(args.input, ".gltf"))
+        throw CommandError(args.input +
+                           ": a .glb output carries the sweep in the input's binary "
+                           "chunk, which a .gltf has not; convert it to .glb first (e.g. "
+                           "gltf-pipeline -b) or write a .sweep.");
+    if (scan)
+        throw CommandError(args.output +
+                           ": a .glb output carries the sweep inside the input's "
+                           "own skinned glTF character, and " +
+                           args.input + " is baked as a scan; write a .sweep.");
+    if (!args.clips_from.empty())
+        throw CommandError(args.output +
+                           ": a .glb output keeps the input's own clips, so "
+                           "--clips-from needs a .sweep output.");
+}
+
+std::vector<uint8_t> glb_with_sweep(const std::string& input, const SweepAsset& asset) {
+    std::ifstream in(input, std::ios::binary);
+    const std::vector<uint8_t> glb((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw CommandError(input + ": cannot read the file.");
+    std::vector<uint8_t> out;
+    std::string error;
+    if (!gltf::add_sweep_extension(glb, input, asset, &out, &error)) throw CommandError(error);
+    return out;
+}
 
 void run_bake(const BakeArgs& args) {
     const bool terminal = isatty(fileno(stderr));
@@ -39,9 +76,12 @@ void run_bake(const BakeArgs& args) {
         args.input.size() > 4 && (args.input.substr(args.input.size() - 4) == ".glb" ||
                                   args.input.substr(args.input.size() - 5) == ".gltf");
     bool scan = args.scan || !args.rig.empty() || !gltf_file;
+    const bool glb_output = ends_with(args.output, ".glb");
+    if (glb_output) check_glb_output(args, scan);
     if (!scan) {
         if (!gltf::load(args.input, &scene, &error, &warnings)) throw CommandError(error);
         scan = scene.skins.empty() && scene.clips.empty();  // a static model
+        if (glb_output) check_glb_output(args, scan);
     }
     const auto rig_start = std::chrono::steady_clock::now();
     if (scan) {
@@ -73,8 +113,9 @@ void run_bake(const BakeArgs& args) {
     // A scan's reading, feature points, joints and skin come first.
     if (scan) report.stage_seconds.insert(report.stage_seconds.begin(), {"scan_rig", rig_seconds});
     progress("writing");
-    const std::vector<uint8_t> bytes = serialize_asset(asset);
-    report.section_bytes = asset_section_sizes(bytes);
+    const std::vector<uint8_t> bytes =
+        glb_output ? glb_with_sweep(args.input, asset) : serialize_asset(asset);
+    report.section_bytes = asset_section_sizes(glb_output ? serialize_sweep(asset) : bytes);
     if (terminal) std::fprintf(stderr, "\r\033[K");
     for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     // The table prints the report's numbers too, so a non-finite one stops the bake before
@@ -102,7 +143,10 @@ void add_bake_command(CLI::App& app) {
     cmd->add_option("input", a->input,
                     "skinned character (.glb/.gltf) or scan (.obj, .ply, .off, unskinned glTF)")
         ->required();
-    cmd->add_option("-o,--out", a->output, "output .sweep file")->required();
+    cmd->add_option("-o,--out", a->output,
+                    "output .sweep file, or .glb: the input .glb with the sweep in its "
+                    "SWEEPSKIN_ellipsoidal_sweep extension")
+        ->required();
     cmd->add_option("--rig", a->rig, "rig file (sweepskin rig) overriding the detection on a scan");
     cmd->add_flag("--scan", a->scan, "treat a skinned glTF character as a scan (skin ignored)");
     cmd->add_option("--clips-from", a->clips_from,

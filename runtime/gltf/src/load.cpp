@@ -17,6 +17,7 @@
 #include "animation.h"
 #include "compression.h"
 #include "glb.h"
+#include "sweep_extension_reader.h"
 
 namespace sweepskin::gltf {
 namespace {
@@ -447,9 +448,13 @@ bool load(const std::string& path, Scene* scene, std::string* error,
     return load_from_memory(bytes, path, folder_of(path), scene, error, warnings);
 }
 
-bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name,
-                      const std::string& base_dir, Scene* scene, std::string* error,
-                      std::vector<std::string>* warnings) {
+namespace {
+
+// load_from_memory into asset->scene, and where `baked` is given the sweep the file carries
+// (sweep_extension.h) too, `*baked` saying whether it carries one.
+bool load_gltf(const std::vector<uint8_t>& bytes, const std::string& name,
+               const std::string& base_dir, SweepAsset* asset, bool* baked, std::string* error,
+               std::vector<std::string>* warnings) {
     const std::string shown = display_name(name);
     // Name the file in this load's warnings only; the caller may collect several files' worth.
     const size_t earlier_warnings = warnings ? warnings->size() : 0;
@@ -492,14 +497,28 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
         out.skins = read_skins(model, to_skeleton);
         read_instances(model, to_skeleton, &out);
         out.clips = read_clips(model, to_skeleton, out, warnings);
-        *scene = std::move(out);
+        SweepAsset loaded;
+        loaded.scene = std::move(out);
+        const bool read = !baked || read_sweep_extension(input, model, shown, &loaded, baked, error);
+        if (read) *asset = std::move(loaded);
         name_new_warnings();
-        return true;
+        return read;
     } catch (const std::exception& e) {
         *error = shown + ": " + e.what() + ".";
         name_new_warnings();
         return false;
     }
+}
+
+}  // namespace
+
+bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name,
+                      const std::string& base_dir, Scene* scene, std::string* error,
+                      std::vector<std::string>* warnings) {
+    SweepAsset asset;
+    if (!load_gltf(bytes, name, base_dir, &asset, nullptr, error, warnings)) return false;
+    *scene = std::move(asset.scene);
+    return true;
 }
 
 bool load_character(const std::string& path, SweepAsset* asset, bool* baked, std::string* error,
@@ -515,8 +534,8 @@ bool load_character_from_memory(Span<const uint8_t> bytes, const std::string& na
     *baked = bytes.size >= 8 && std::memcmp(bytes.data, "SWEEPSK", 8) == 0;
     *asset = SweepAsset();
     if (*baked) return deserialize_asset(bytes, name, asset, error);
-    return load_from_memory(std::vector<uint8_t>(bytes.begin(), bytes.end()), name, folder_of(name),
-                            &asset->scene, error, warnings);
+    return load_gltf(std::vector<uint8_t>(bytes.begin(), bytes.end()), name, folder_of(name), asset,
+                     baked, error, warnings);
 }
 
 }  // namespace sweepskin::gltf

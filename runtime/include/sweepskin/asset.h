@@ -39,6 +39,15 @@ bool deserialize_asset(Span<const uint8_t> bytes, const std::string& name, Sweep
                        std::string* error);
 bool load_asset(const std::string& path, SweepAsset* asset, std::string* error);
 
+// The sweep alone (limbs, lattices, bindings, metadata; no scene), as a glTF file that holds the
+// scene carries it (docs/gltf_extension.md): the same container and version, flag bit 0 set.
+std::vector<uint8_t> serialize_sweep(const SweepAsset& asset);
+// Reads serialize_sweep's bytes into `asset`, whose scene must be the one the sweep was baked
+// for: every index is checked against it, and it is kept (also on failure). Errors as
+// deserialize_asset's.
+bool deserialize_sweep(Span<const uint8_t> bytes, const std::string& name, SweepAsset* asset,
+                       std::string* error);
+
 // Size in bytes of each section of serialize_asset(asset), by tag, for reports.
 std::vector<std::pair<std::string, size_t>> asset_section_sizes(const std::vector<uint8_t>& bytes);
 

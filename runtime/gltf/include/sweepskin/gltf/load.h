@@ -30,7 +30,9 @@ bool load_from_memory(const std::vector<uint8_t>& bytes, const std::string& name
                       std::vector<std::string>* warnings = nullptr);
 
 // A character from either kind of file a tool or a viewer opens, told apart by the first bytes:
-// a baked .sweep asset (`*baked` true) or a glTF character (the asset's scene only, no limbs).
+// a baked .sweep asset (`*baked` true), a glTF character carrying the sweep in its
+// SWEEPSKIN_ellipsoidal_sweep extension (`*baked` true; sweep_extension.h), or any other glTF
+// character (the asset's scene only, no limbs).
 // Errors and warnings as load's.
 bool load_character(const std::string& path, SweepAsset* asset, bool* baked, std::string* error,
                     std::vector<std::string>* warnings = nullptr);
