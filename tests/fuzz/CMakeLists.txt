@@ -41,6 +41,9 @@ sweepskin_add_fuzz_target(asset SOURCES fuzz_asset.cpp LIBRARIES sweepskin::runt
                           SEEDS "${data}/RiggedFigure.v3.sweep")
 sweepskin_add_fuzz_target(gltf SOURCES fuzz_gltf.cpp LIBRARIES sweepskin::gltf
                           SEEDS "${data}/RiggedSimple.glb" "${data}/SimpleSkin.gltf")
+# The C API's load from memory, either kind of file.
+sweepskin_add_fuzz_target(c_load SOURCES fuzz_c_load.cpp LIBRARIES sweepskin::c
+                          SEEDS "${data}/RiggedFigure.v3.sweep" "${data}/RiggedSimple.glb")
 foreach(format obj ply off)
   sweepskin_add_fuzz_target(${format} SOURCES fuzz_scan.cpp LIBRARIES sweepskin::baker
                             DEFINITIONS SWEEPSKIN_FUZZ_EXTENSION=".${format}")
