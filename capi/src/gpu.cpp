@@ -107,23 +107,29 @@ sweepskin_status sweepskin_gpu_deformer_update(sweepskin_gpu_deformer* gpu,
 
 #else
 
-sweepskin_status sweepskin_gpu_deformer_create(const sweepskin_asset*, const sweepskin_gpu_desc*,
-                                               sweepskin_gpu_deformer**) {
+namespace {
+sweepskin_status no_gpu() {
     return fail(SWEEPSKIN_UNSUPPORTED, "sweepskin: this build has no GPU backend.");
 }
-sweepskin_status sweepskin_gpu_deformer_destroy(sweepskin_gpu_deformer*) {
-    return fail(SWEEPSKIN_UNSUPPORTED, "sweepskin: this build has no GPU backend.");
+}  // namespace
+
+sweepskin_status sweepskin_gpu_deformer_create(const sweepskin_asset*, const sweepskin_gpu_desc*,
+                                               sweepskin_gpu_deformer**) {
+    return no_gpu();
+}
+sweepskin_status sweepskin_gpu_deformer_destroy(sweepskin_gpu_deformer* gpu) {
+    return gpu ? no_gpu() : SWEEPSKIN_OK;
 }
 sweepskin_status sweepskin_gpu_deformer_bind_output(sweepskin_gpu_deformer*, uint32_t, size_t,
                                                     size_t) {
-    return fail(SWEEPSKIN_UNSUPPORTED, "sweepskin: this build has no GPU backend.");
+    return no_gpu();
 }
 sweepskin_status sweepskin_gpu_deformer_output(const sweepskin_gpu_deformer*, uint32_t*, size_t*) {
-    return fail(SWEEPSKIN_UNSUPPORTED, "sweepskin: this build has no GPU backend.");
+    return no_gpu();
 }
 sweepskin_status sweepskin_gpu_deformer_update(sweepskin_gpu_deformer*, const sweepskin_instance*,
                                                const sweepskin_scratch*) {
-    return fail(SWEEPSKIN_UNSUPPORTED, "sweepskin: this build has no GPU backend.");
+    return no_gpu();
 }
 
 #endif

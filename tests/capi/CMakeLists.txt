@@ -1,7 +1,8 @@
 # The C API from C++ (against the C++ API), from a C99 program (the docs' frame snippet), from
 # Python's ctypes (against `sweepskin pose`), and on the GPU in a context the test makes.
 sweepskin_add_test(capi_tests THREADS capi_test.cpp)
-target_link_libraries(capi_tests PRIVATE sweepskin::c sweepskin::runtime Threads::Threads)
+target_link_libraries(capi_tests PRIVATE sweepskin::c sweepskin::runtime sweepskin_test_support
+                      Threads::Threads)
 target_compile_definitions(capi_tests PRIVATE SWEEPSKIN_EXPECTED_VERSION="${PROJECT_VERSION}")
 if(SWEEPSKIN_TSAN)
   return()

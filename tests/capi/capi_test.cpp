@@ -11,6 +11,9 @@
 #include <thread>
 #include <vector>
 
+#include <glm/geometric.hpp>
+#include "cpu_frame.h"
+
 #include "sweepskin/asset.h"
 #include "sweepskin/character.h"
 #include "sweepskin/transform.h"
@@ -281,6 +284,61 @@ TEST(CApi, PlanarStreamsHoldWhatInterleavedRecordsHold) {
         EXPECT_EQ(std::memcmp(&streams[3 * v], &records[v * kStride], 12), 0);
         EXPECT_EQ(std::memcmp(&streams[3 * (n + v)], &records[v * kStride + 12], 12), 0);
     }
+}
+
+TEST(CApi, TangentsGoWhereTheFormatPutsThem) {
+    using namespace sweepskin;
+    SweepAsset cpp;
+    std::string error;
+    ASSERT_TRUE(load_asset(kSweep, &cpp, &error)) << error;
+    // The fixture has no UVs, so its tangents are made here: any unit ones across the normals.
+    for (Mesh& mesh : cpp.scene.meshes)
+        for (Primitive& p : mesh.primitives)
+            for (const glm::vec3& n : p.normals) {
+                const glm::vec3 axis =
+                    std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+                p.tangents.push_back(glm::vec4(glm::normalize(glm::cross(n, axis)), 1.0f));
+            }
+    const std::vector<uint8_t> bytes = serialize_asset(cpp);
+    sweepskin_asset* raw = nullptr;
+    ASSERT_EQ(sweepskin_asset_load_memory(bytes.data(), bytes.size(), "tangents.sweep", &raw),
+              SWEEPSKIN_OK);
+    const Owned<sweepskin_asset> asset(raw);
+    sweepskin_asset_info info;
+    sweepskin_asset_info_init(&info);
+    ASSERT_EQ(sweepskin_asset_get_info(asset.get(), &info), SWEEPSKIN_OK);
+    EXPECT_EQ(info.has_tangents, 1);
+    sweepskin_instance_desc desc;
+    sweepskin_instance_desc_init(&desc);
+    desc.format.stride = 40;
+    desc.format.tangent = 24;
+    sweepskin_instance* instance = nullptr;
+    ASSERT_EQ(sweepskin_instance_create(asset.get(), &desc, &instance), SWEEPSKIN_OK);
+    const Owned<sweepskin_instance> owned(instance);
+    const Owned<sweepskin_scratch> scratch = scratch_of(asset.get());
+    ASSERT_EQ(sweepskin_instance_pose_clip(instance, 0, kTime), SWEEPSKIN_OK);
+    ASSERT_EQ(sweepskin_instance_update(instance, scratch.get()), SWEEPSKIN_OK);
+    std::vector<float> records(10 * info.vertex_count, 0.0f);
+    ASSERT_EQ(sweepskin_instance_deform(instance, scratch.get(), records.data(), records.size() * 4,
+                                        0, info.vertex_count),
+              SWEEPSKIN_OK);
+
+    const std::shared_ptr<SweepRig> rig = make_sweep_rig(cpp, &error);
+    Character character;
+    ASSERT_TRUE(make_character(cpp, rig, Deformer::sweep, &character, &error));
+    const SweepStatePtr frame = make_sweep_state(cpp);
+    pose_clip(character, 0, kTime);
+    ASSERT_TRUE(update_character(character, frame.get()));
+    const sweepskin::testing::Vertices expected =
+        sweepskin::testing::deform_with_tangents(character, frame.get());
+    size_t tangents = 0;
+    for (size_t v = 0; v < info.vertex_count; ++v) {
+        const glm::vec4 t(records[10 * v + 6], records[10 * v + 7], records[10 * v + 8],
+                          records[10 * v + 9]);
+        ASSERT_EQ(t, expected.tangents[v]) << v;
+        tangents += t != glm::vec4(0.0f);
+    }
+    EXPECT_GT(tangents, info.vertex_count / 2);
 }
 
 TEST(CApi, AGltfCharacterSkinsAndRefusesTheSweep) {
