@@ -18,11 +18,12 @@
  *
  * Memory: everything this layer allocates (handles, the layout tables, a file's bytes while it
  * loads) goes through the allocator set by sweepskin_set_allocator (malloc and free by default);
- * an instance may instead live in caller memory of sweepskin_instance_size bytes. The C++
- * objects inside a handle allocate their arrays with C++'s operator new when the handle is made
- * and free them when it is destroyed: the asset's meshes, clips and rig, an instance's joint
- * pose and limb shape (sweepskin_instance_size reports those bytes too), a scratch's frame, the
- * GPU deformer's tables. Per frame (pose, update, deform, GPU update) nothing allocates.
+ * an instance may instead live in caller memory of sweepskin_instance_size bytes. The C++ code
+ * underneath uses C++'s operator new: for temporaries while a handle is made or a vertex format
+ * set (a glTF file's bytes are copied for its parser), and for the arrays a handle keeps until
+ * it is destroyed: the asset's meshes, clips and rig, an instance's joint pose and limb shape
+ * (sweepskin_instance_size reports those bytes too), a scratch's frame, the GPU deformer's
+ * tables. Per frame (pose, controls, update, deform, GPU update) nothing allocates.
  *
  * Destroying a null handle does nothing and returns SWEEPSKIN_OK, as free(NULL) does.
  *
