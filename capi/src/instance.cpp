@@ -6,7 +6,6 @@
 #include <string>
 
 #include "handles.h"
-#include "sweepskin/clip.h"
 #include "sweepskin/transform.h"
 
 namespace sweepskin::c {
