@@ -21,6 +21,8 @@ import {
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
+import { GLB_MAGIC, joinGlb, splitGlb } from './glb.mjs';
+
 function usage(message) {
     console.error(`pose_reference: ${message}`);
     console.error('usage: node pose_reference.mjs INPUT [--clip NAME|INDEX] [--time T] --out OUT');
@@ -47,51 +49,6 @@ function parseArgs(argv) {
     return args;
 }
 
-const GLB_MAGIC = 0x46546c67;
-const CHUNK_JSON = 0x4e4f534a;
-const CHUNK_BIN = 0x004e4942;
-
-function splitGlb(bytes) {
-    const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-    let json = null;
-    let bin = null;
-    for (let at = 12; at + 8 <= bytes.byteLength;) {
-        const length = view.getUint32(at, true);
-        const type = view.getUint32(at + 4, true);
-        const data = bytes.subarray(at + 8, at + 8 + length);
-        if (type === CHUNK_JSON) json = JSON.parse(new TextDecoder().decode(data));
-        else if (type === CHUNK_BIN && bin === null) bin = data;
-        at += 8 + length;
-    }
-    if (json === null) throw new Error('the GLB has no JSON chunk');
-    return { json, bin };
-}
-
-function padded(bytes, fill) {
-    const out = new Uint8Array((bytes.byteLength + 3) & ~3).fill(fill);
-    out.set(bytes);
-    return out;
-}
-
-function joinGlb(json, bin) {
-    const chunks = [[CHUNK_JSON, padded(new TextEncoder().encode(JSON.stringify(json)), 0x20)]];
-    if (bin !== null) chunks.push([CHUNK_BIN, padded(bin, 0)]);
-    const total = 12 + chunks.reduce((n, [, data]) => n + 8 + data.byteLength, 0);
-    const out = new Uint8Array(total);
-    const view = new DataView(out.buffer);
-    view.setUint32(0, GLB_MAGIC, true);
-    view.setUint32(4, 2, true);
-    view.setUint32(8, total, true);
-    let at = 12;
-    for (const [type, data] of chunks) {
-        view.setUint32(at, data.byteLength, true);
-        view.setUint32(at + 4, type, true);
-        out.set(data, at + 8);
-        at += 8 + data.byteLength;
-    }
-    return out.buffer;
-}
-
 // GLTFLoader decodes images through the DOM, which Node lacks, and shading is irrelevant to
 // positions: drop images, textures and materials (every mesh then gets the default material).
 function stripShading(json) {
@@ -104,10 +61,13 @@ function stripShading(json) {
             delete primitive.material;
             delete primitive.extensions?.KHR_materials_variants;
         }
+    // SWEEPSKIN_ellipsoidal_sweep stays: three must play a file carrying it as it plays the file
+    // without (docs/gltf_extension.md).
     const geometryExtensions = [
         'KHR_mesh_quantization',
         'KHR_draco_mesh_compression',
         'EXT_meshopt_compression',
+        'SWEEPSKIN_ellipsoidal_sweep',
     ];
     for (const key of ['extensionsUsed', 'extensionsRequired'])
         if (json[key]) json[key] = json[key].filter((e) => geometryExtensions.includes(e));

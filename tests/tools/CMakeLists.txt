@@ -61,3 +61,11 @@ target_link_libraries(twist_test PRIVATE sweepskin_test_support sweepskin::baker
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(twist_test PRIVATE SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>")
 add_dependencies(twist_test sweepskin)
+
+# sweepskin bake IN.glb -o OUT.glb: OUT against the .sweep, three.js, the validator and gltfpack.
+sweepskin_add_test(gltf_sweep_test gltf_sweep_test.cpp)
+target_link_libraries(gltf_sweep_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(gltf_sweep_test PRIVATE
+  SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
+  SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")
+add_dependencies(gltf_sweep_test sweepskin)
