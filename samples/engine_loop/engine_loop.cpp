@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 #include <random>
 
 #include <epoxy/gl.h>
@@ -67,16 +68,22 @@ std::unique_ptr<Crowd> Crowd::create(const std::vector<const CrowdAsset*>& asset
         c.layouts_.push_back(interleaved_layout(a->asset.scene, kStride, 0, kNormalOffset));
 
     // A grid of rows before the camera, one character height apart, the nearest row two away.
+    // Character i stands at cell i * stride mod N, which spreads the near (swept, dearer)
+    // characters evenly over the vertex buffer and so over the threads' ranges.
     std::mt19937 random(options.seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    const size_t columns = size_t(std::ceil(std::sqrt(double(options.characters))));
-    c.members_.resize(options.characters);
-    for (size_t i = 0; i < options.characters; ++i) {
+    const size_t count = options.characters;
+    const size_t columns = size_t(std::ceil(std::sqrt(double(count))));
+    size_t stride = std::max<size_t>(1, size_t(std::lround(0.618 * double(count))));
+    while (std::gcd(stride, count) != 1) ++stride;
+    c.members_.resize(count);
+    for (size_t i = 0; i < count; ++i) {
         Member& m = c.members_[i];
         m.asset = i % assets.size();
         const SweepAsset& asset = assets[m.asset]->asset;
-        const float x = float(i % columns) - 0.5f * float(columns - 1),
-                    z = 2.0f + float(i / columns);
+        const size_t cell = i * stride % count;
+        const float x = float(cell % columns) - 0.5f * float(columns - 1),
+                    z = 2.0f + float(cell / columns);
         m.distance = std::sqrt(x * x + z * z);
         const Deformer deformer = deformer_for(options.mode, m.distance, options.near);
         if (!make_character(asset, assets[m.asset]->rig, deformer, &m.character, error))
