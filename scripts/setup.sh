@@ -10,6 +10,7 @@ packages=(
   libosd-dev libglfw3-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
   python3  # the C API from ctypes (tests/capi/test_capi.py)
+  python3-jsonschema  # the glTF extension against docs/gltf_extension.schema.json
   xvfb xauth
 )
 missing=()

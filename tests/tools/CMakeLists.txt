@@ -67,5 +67,6 @@ sweepskin_add_test(gltf_sweep_test gltf_sweep_test.cpp)
 target_link_libraries(gltf_sweep_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(gltf_sweep_test PRIVATE
   SWEEPSKIN_BINARY="$<TARGET_FILE:sweepskin>"
-  SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference")
+  SWEEPSKIN_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/reference"
+  SWEEPSKIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gltf_sweep_test sweepskin)

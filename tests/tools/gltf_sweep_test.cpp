@@ -1,7 +1,8 @@
 // `sweepskin bake IN.glb -o OUT.glb` (the sweep inside the character's glTF,
 // docs/gltf_extension.md) on the fixtures: the tools deform OUT as the .sweep baked from IN,
 // three.js plays OUT as IN, the Khronos validator finds nothing in OUT that IN lacks, and a copy
-// rewritten by gltfpack is refused once the extension is carried over into it.
+// rewritten by gltfpack is refused once the extension is carried over into it; the extension
+// follows its schema (docs/gltf_extension.schema.json).
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -145,6 +146,22 @@ TEST_P(GltfSweep, ValidatorFindsNothingTheInputLacks) {
         0)
         << log;
     std::printf("%s", log.c_str());
+}
+
+TEST_P(GltfSweep, ExtensionFollowsItsSchema) {
+    const std::string check =
+        "python3 " +
+        shell_word(std::string(SWEEPSKIN_SOURCE_DIR) + "/tests/tools/check_extension_schema.py") +
+        " %s " + shell_word(std::string(SWEEPSKIN_SOURCE_DIR) + "/docs/gltf_extension.schema.json");
+    auto run_check = [&](const std::string& file, std::string* log) {
+        std::string command = check;
+        command.replace(command.find("%s"), 2, shell_word(file));
+        return run(command, log);
+    };
+    std::string log;
+    EXPECT_EQ(run_check(glb_, &log), 0) << log;
+    EXPECT_EQ(run_check(in_, &log), 1) << log;
+    EXPECT_THAT(log, HasSubstr("carries no SWEEPSKIN_ellipsoidal_sweep"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, GltfSweep,
