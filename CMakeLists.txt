@@ -1,12 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
-project(sweepskin VERSION 0.1.0 LANGUAGES CXX)
+project(sweepskin VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 # The static libraries also link into shared ones (the C API's libsweepskin_c.so).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -28,13 +28,24 @@ endif()
 if(SWEEPSKIN_FUZZ AND (SWEEPSKIN_SANITIZE OR SWEEPSKIN_TSAN))
   message(FATAL_ERROR "SWEEPSKIN_FUZZ sanitizes by itself: configure it in a folder of its own.")
 endif()
-option(SWEEPSKIN_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SWEEPSKIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(SWEEPSKIN_BUILD_GPU "Build the GL 4.3 compute backend (libepoxy, EGL)" ON)
+# The libraries follow BUILD_SHARED_LIBS (static by default). As a subproject (add_subdirectory,
+# FetchContent) only they build unless asked: the rest defaults on at top level only.
+option(SWEEPSKIN_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(SWEEPSKIN_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(SWEEPSKIN_BUILD_TOOLS "Build the sweepskin command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(SWEEPSKIN_BUILD_SAMPLES "Build the samples (the GLFW viewer, the engine loop)"
+       ${PROJECT_IS_TOP_LEVEL})
+option(SWEEPSKIN_BUILD_GPU "Build the GL 4.3 compute backend and the renderer (libepoxy, EGL)" ON)
+option(SWEEPSKIN_INSTALL "Install the libraries, their headers and the CMake package"
+       ${PROJECT_IS_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(cmake/warnings.cmake)
+include(cmake/library.cmake)
 include(cmake/embed_shaders.cmake)
+if(SWEEPSKIN_INSTALL)
+  include(cmake/install.cmake)
+endif()
 
 # Every dependency is a Debian 12 package; nothing is downloaded at configure time.
 find_package(glm REQUIRED)
@@ -43,7 +54,6 @@ find_package(draco REQUIRED)          # KHR_draco_mesh_compression
 find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenSubdiv 3.5 REQUIRED MODULE)  # cmake/FindOpenSubdiv.cmake
@@ -57,7 +67,6 @@ if(SWEEPSKIN_BUILD_GPU)
   if(NOT TARGET OpenSubdiv::osdGPU)
     message(FATAL_ERROR "SWEEPSKIN_BUILD_GPU needs OpenSubdiv's osdGPU library (libosd-dev).")
   endif()
-  find_package(glfw3 3.3 REQUIRED)  # the viewer's window
   # stb_image_write (PNG pictures) and stb_easy_font (text) from libstb-dev, header-only.
   find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 endif()
@@ -68,10 +77,17 @@ if(SWEEPSKIN_BUILD_GPU)
 endif()
 add_subdirectory(baker)
 add_subdirectory(capi)
+# The command-line options of the tool and the viewer, and of the pose file's fuzz target.
+if(SWEEPSKIN_BUILD_TOOLS OR SWEEPSKIN_BUILD_SAMPLES OR SWEEPSKIN_BUILD_TESTS OR SWEEPSKIN_FUZZ)
+  find_package(CLI11 REQUIRED)
+endif()
 # No threads of ours in the tool or the viewer, so the ThreadSanitizer build leaves them out.
 if(NOT SWEEPSKIN_TSAN AND NOT SWEEPSKIN_FUZZ)
-  add_subdirectory(tools/sweepskin)
-  if(SWEEPSKIN_BUILD_GPU)
+  if(SWEEPSKIN_BUILD_TOOLS)
+    add_subdirectory(tools/sweepskin)
+  endif()
+  if(SWEEPSKIN_BUILD_SAMPLES AND SWEEPSKIN_BUILD_GPU)
+    find_package(glfw3 3.3 REQUIRED)  # the viewer's window
     add_subdirectory(samples/viewer)
     add_subdirectory(samples/engine_loop)
   endif()

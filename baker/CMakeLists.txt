@@ -1,5 +1,5 @@
 # sweepskin::baker — offline: characters to `.sweep` assets. One source file per paper stage.
-add_library(sweepskin_baker STATIC
+add_library(sweepskin_baker
   src/bake.cpp
   src/bind_mesh.cpp
   src/cross_section.cpp
@@ -17,10 +17,9 @@ add_library(sweepskin_baker STATIC
   src/segment.cpp
   src/skeleton.cpp
   src/twist_profile.cpp)
-add_library(sweepskin::baker ALIAS sweepskin_baker)
-target_include_directories(sweepskin_baker PUBLIC include PRIVATE src)
+sweepskin_library(sweepskin_baker baker HEADERS include)
+target_include_directories(sweepskin_baker PRIVATE src)
 # Eigen's sparse solvers fit the lattices (lattice_fit.cpp).
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(sweepskin_baker PUBLIC sweepskin::runtime PRIVATE sweepskin::gltf
                       nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader Eigen3::Eigen)
-sweepskin_target_defaults(sweepskin_baker)

@@ -5,7 +5,9 @@ function(sweepskin_target_defaults target)
   if(SWEEPSKIN_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # PUBLIC: whatever links a sanitized library (an application, from an installed prefix
+    # too) links the sanitizers' runtimes.
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
   if(SWEEPSKIN_FUZZ)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined

@@ -5,7 +5,7 @@
 add_library(sweepskin_runtime_internal INTERFACE)
 target_include_directories(sweepskin_runtime_internal INTERFACE internal)
 
-add_library(sweepskin_runtime STATIC
+add_library(sweepskin_runtime
   src/asset.cpp
   src/character.cpp
   src/clip.cpp
@@ -30,21 +30,19 @@ add_library(sweepskin_runtime STATIC
   src/sweep_volume.cpp
   src/tessellate.cpp
   src/transform.cpp)
-add_library(sweepskin::runtime ALIAS sweepskin_runtime)
+sweepskin_library(sweepskin_runtime runtime HEADERS include)
 # The sweep's kernels eight lanes wide, chosen at run time where the CPU has AVX.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(sweepskin_runtime PRIVATE src/section_blend_avx.cpp)
   set_source_files_properties(src/section_blend_avx.cpp PROPERTIES COMPILE_OPTIONS -mavx)
   target_compile_definitions(sweepskin_runtime PRIVATE SWEEPSKIN_AVX_KERNELS)
 endif()
-target_include_directories(sweepskin_runtime PUBLIC include)
 target_link_libraries(sweepskin_runtime PUBLIC glm::glm
-                      PRIVATE sweepskin_runtime_internal ZLIB::ZLIB OpenSubdiv::osdCPU)
-sweepskin_target_defaults(sweepskin_runtime)
+  PRIVATE $<BUILD_INTERFACE:sweepskin_runtime_internal> ZLIB::ZLIB OpenSubdiv::osdCPU)
 
 # sweepskin::gltf — characters and clips from glTF 2.0 files, usable without the baker; Draco and
 # meshoptimizer decode compressed files.
-add_library(sweepskin_gltf STATIC
+add_library(sweepskin_gltf
   gltf/src/accessor.cpp
   gltf/src/animation.cpp
   gltf/src/compression.cpp
@@ -53,15 +51,14 @@ add_library(sweepskin_gltf STATIC
   gltf/src/save.cpp
   gltf/src/sweep_extension.cpp
   gltf/src/tiny_gltf.cpp)
-add_library(sweepskin::gltf ALIAS sweepskin_gltf)
+sweepskin_library(sweepskin_gltf gltf HEADERS gltf/include)
 # tinygltf's header only (see tiny_gltf.cpp for why not its library); images are neither decoded
 # nor written, so without stb_image.
-target_include_directories(sweepskin_gltf PUBLIC gltf/include PRIVATE gltf/src
+target_include_directories(sweepskin_gltf PRIVATE gltf/src
   $<TARGET_PROPERTY:TinyGLTF::TinyGLTF,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(sweepskin_gltf PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 target_link_libraries(sweepskin_gltf PUBLIC sweepskin::runtime
   PRIVATE draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
-sweepskin_target_defaults(sweepskin_gltf)
 
 if(SWEEPSKIN_BUILD_GPU)
   add_subdirectory(gpu)

@@ -89,10 +89,17 @@ add_subdirectory(runtime)
 add_subdirectory(baker)
 add_subdirectory(gltf)
 add_subdirectory(capi)
-add_subdirectory(tools)
+if(TARGET sweepskin)  # SWEEPSKIN_BUILD_TOOLS
+  add_subdirectory(tools)
+endif()
 add_subdirectory(fuzz)  # the fuzz targets' replays of their corpus and regression inputs
 if(SWEEPSKIN_BUILD_GPU)
   add_subdirectory(gpu)
   add_subdirectory(render)
-  add_subdirectory(samples)
+  if(TARGET sweepskin-viewer AND TARGET sweepskin)  # SWEEPSKIN_BUILD_SAMPLES, _TOOLS
+    add_subdirectory(samples)
+  endif()
 endif()
+# Applications built on the libraries three ways: from the installed package, add_subdirectory
+# and FetchContent.
+add_subdirectory(consumer)

@@ -11,6 +11,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::baker {
@@ -48,6 +49,6 @@ enum class BindSkeleton {
 };
 
 // Vertices are numbered instance by instance, primitive by primitive, as Scene stores them.
-BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton = BindSkeleton::shared);
+SWEEPSKIN_BAKER_API BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton = BindSkeleton::shared);
 
 }  // namespace sweepskin::baker

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bind_mesh.h"
+#include "sweepskin/export.h"
 #include "sweepskin/limb.h"
 #include "sweepskin/skeleton.h"
 
@@ -31,7 +32,7 @@ struct LimbSearch {
 };
 
 // `is_joint[node]` marks nodes that some vertex depends on (skin joints, or rigid-mesh nodes).
-LimbSearch find_limbs(const Skeleton& skeleton, const BindMesh& mesh,
+SWEEPSKIN_BAKER_API LimbSearch find_limbs(const Skeleton& skeleton, const BindMesh& mesh,
                       const std::vector<char>& is_joint);
 
 std::string limb_name(LimbKind kind, Side side);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bind_mesh.h"
+#include "sweepskin/export.h"
 #include "sweepskin/limb.h"
 
 namespace sweepskin::baker {
@@ -23,6 +24,6 @@ struct TwistProfile {
 // point cloud). Where the lower bone has too few rings for it (one edge would turn more than
 // kFewRingsShare of the twist), the twist reaches back over the upper bone's last span of rings
 // too, if that lowers the most any edge turns.
-TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton);
+SWEEPSKIN_BAKER_API TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton);
 
 }  // namespace sweepskin::baker

@@ -3,22 +3,22 @@
 # compute evaluator. GL entry points come from libepoxy, headless contexts from EGL. Its compute
 # kernels (shaders/*.comp) are compiled into the library as strings. Drawing that buffer is
 # sweepskin::render's (render/), which shares the shader compile helpers of program.h.
-add_library(sweepskin_gpu STATIC
+add_library(sweepskin_gpu
   src/context.cpp
   src/deformer.cpp
   src/lattice_evaluator.cpp
   src/program.cpp)
-add_library(sweepskin::gpu ALIAS sweepskin_gpu)
+sweepskin_library(sweepskin_gpu gpu HEADERS include)
 # Each shader file and the name of its string in sweepskin::gpu::shaders (program.h); sweep.comp
 # is compiled after the sweep's per-vertex formulas, which the CPU runtime shares.
 sweepskin_embed_shaders(sweepskin_gpu NAMESPACE sweepskin::gpu::shaders SHADERS
   skin.comp kSkinKernel
   sweep.comp kSweepKernel
   ${PROJECT_SOURCE_DIR}/runtime/internal/sweepskin/internal/sweep_math.h kSweepMath)
-target_include_directories(sweepskin_gpu PUBLIC include PRIVATE src)
-target_link_libraries(sweepskin_gpu PUBLIC sweepskin::runtime PRIVATE sweepskin_runtime_internal PkgConfig::EPOXY PkgConfig::EGL
-                                                                OpenSubdiv::osdGPU)
-sweepskin_target_defaults(sweepskin_gpu)
+target_include_directories(sweepskin_gpu PRIVATE src)
+target_link_libraries(sweepskin_gpu PUBLIC sweepskin::runtime
+  PRIVATE $<BUILD_INTERFACE:sweepskin_runtime_internal> PkgConfig::EPOXY PkgConfig::EGL
+          OpenSubdiv::osdGPU)
 
 # program.h for the libraries built on this one (sweepskin::render) rather than a copy: its
 # helpers are defined in sweepskin_gpu. Not for applications, so not a sweepskin:: name.

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "simd.h"
+#include "sweepskin/export.h"
 #include "sweepskin/limb.h"
 
 namespace sweepskin::detail {
@@ -39,7 +40,7 @@ struct PlaneBasis {
     glm::vec3 lower_x, lower_y;                    // the lower bone's untwisted plane axes
 };
 
-PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose);
+SWEEPSKIN_RUNTIME_API PlaneBasis plane_basis(const Limb& limb, const LimbPose& pose);
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec4.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/mesh.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/skinning.h"
@@ -113,7 +114,7 @@ struct Window {
 // joint palette is built once for all its parts, and the SIMD steps of four vertices run on
 // across them (only the window's last step is partial). Each vertex gets the bits SkinningJob
 // gives it. False, writing nothing, if the job does not validate.
-bool skin_window(const SkinningJob& job, const Window& window);
+SWEEPSKIN_RUNTIME_API bool skin_window(const SkinningJob& job, const Window& window);
 
 // The streams of a range of vertices, in and out: positions, and optionally (data null) normals
 // and tangents (four floats each: xyz and the bitangent's sign w).

@@ -7,6 +7,8 @@
 
 #include <epoxy/gl.h>
 
+#include "sweepskin/export.h"
+
 namespace sweepskin::gpu {
 
 namespace shaders {
@@ -25,7 +27,7 @@ GLuint compile_compute(const char* name, const char* source, const std::string& 
 
 // Compiles and links a vertex and a fragment shader into one draw program. Returns 0 with the
 // driver's log in `error`.
-GLuint compile_draw(const char* name, const char* vertex_source, const char* fragment_source,
-                    std::string* error);
+SWEEPSKIN_GPU_API GLuint compile_draw(const char* name, const char* vertex_source,
+                                      const char* fragment_source, std::string* error);
 
 }  // namespace sweepskin::gpu

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/span.h"
 #include "sweepskin/sweep_deformer.h"
@@ -44,20 +45,21 @@ struct Character {
 // A character of `asset` at its stored pose. `rig` is make_sweep_rig(asset), or null for a
 // character that only skins (a glTF scene wrapped in an asset, say). False with one sentence in
 // `error` for Deformer::sweep without a rig. Allocates.
-bool make_character(const SweepAsset& asset, std::shared_ptr<const SweepRig> rig, Deformer deformer,
-                    Character* out, std::string* error);
+SWEEPSKIN_RUNTIME_API bool make_character(const SweepAsset& asset,
+                                          std::shared_ptr<const SweepRig> rig, Deformer deformer,
+                                          Character* out, std::string* error);
 // Switches how the character deforms from the next update_character on; false (unchanged) for
 // the sweep without a rig.
-bool set_deformer(Character& character, Deformer deformer);
+SWEEPSKIN_RUNTIME_API bool set_deformer(Character& character, Deformer deformer);
 
 // The stored pose (locals and default morph weights) with clip `clip` of the scene sampled at
 // `time` seconds over it (clamped to the clip's range); a clip out of range leaves the stored
 // pose. No allocation.
-void pose_clip(Character& character, int32_t clip, float time);
+SWEEPSKIN_RUNTIME_API void pose_clip(Character& character, int32_t clip, float time);
 // The joint matrices from the character's locals (and for Deformer::dqs their dual quaternions),
 // then for the sweep its posed limbs into `frame` (make_sweep_state(*asset); null for skinning).
 // False for the sweep without a frame or rig. No allocation.
-bool update_character(Character& character, SweepState* frame);
+SWEEPSKIN_RUNTIME_API bool update_character(Character& character, SweepState* frame);
 
 // Where one primitive's deformed vertices go in the caller's buffer: vertex v's position (three
 // floats) at byte offset + v * stride + position, its normal (three floats, unit length) at
@@ -78,26 +80,26 @@ struct OutputPrimitive {
 // One OutputPrimitive per (instance, primitive) in the asset's vertex order (instance by instance,
 // primitive by primitive, as vertex_count counts them), packed one after another into one buffer
 // of vertex_count(scene) * stride bytes: an interleaved vertex buffer. Allocates.
-std::vector<OutputPrimitive> interleaved_layout(const Scene& scene, size_t stride = 24,
-                                                size_t position = 0, size_t normal = 12,
-                                                size_t tangent = kNoAttribute);
+SWEEPSKIN_RUNTIME_API std::vector<OutputPrimitive> interleaved_layout(
+    const Scene& scene, size_t stride = 24, size_t position = 0, size_t normal = 12,
+    size_t tangent = kNoAttribute);
 
 // The same with every position first, then every normal: one buffer of 2 vertex_count(scene)
 // three-float entries, as two planar streams. Allocates.
-std::vector<OutputPrimitive> planar_layout(const Scene& scene);
+SWEEPSKIN_RUNTIME_API std::vector<OutputPrimitive> planar_layout(const Scene& scene);
 
 // World-space positions, normals and tangents of the character's vertices [first, first + count) in
 // the asset's vertex order (across primitives, so that threads split a character or a crowd evenly)
 // into `output` as `layout` places them. The sweep moves its limb vertices, skinning (with morph
 // targets) the rest; Deformer::lbs and dqs skin every vertex. Jobs over ranges on threads write
 // exactly what one job over every vertex writes.
-struct CharacterJob {
+struct SWEEPSKIN_RUNTIME_API CharacterJob {
     const Character* character = nullptr;  // after update_character
     const SweepState* frame = nullptr;     // the sweep's, after update_character; else unused
     size_t first = 0, count = 0;
     Span<const OutputPrimitive> layout;  // one per (instance, primitive) of the scene
-    void* output = nullptr;  // may be null for an empty range
-    size_t output_size = 0;  // bytes
+    void* output = nullptr;              // may be null for an empty range
+    size_t output_size = 0;              // bytes
 
     // Checks the character (and for the sweep its frame) against its asset, the range against
     // its vertices, and that every float the range writes lies aligned inside the output.
@@ -107,7 +109,8 @@ struct CharacterJob {
 };
 
 // One CharacterJob over all the character's vertices.
-bool deform_character(const Character& character, const SweepState* frame,
-                      Span<const OutputPrimitive> layout, void* output, size_t output_size);
+SWEEPSKIN_RUNTIME_API bool deform_character(const Character& character, const SweepState* frame,
+                                            Span<const OutputPrimitive> layout, void* output,
+                                            size_t output_size);
 
 }  // namespace sweepskin

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sweepskin/export.h"
 #include "sweepskin/span.h"
 #include "sweepskin/transform.h"
 
@@ -39,6 +40,7 @@ struct Clip {
 // and morph weights it animates; entries it does not animate are left as they are.
 // Contract: every channel's node < locals.size and its weights fit in `weights`; channels that
 // do not are skipped. No allocation, thread-safe on distinct outputs.
-void sample(const Clip& clip, float time, Span<Transform> locals, Span<float> weights);
+SWEEPSKIN_RUNTIME_API void sample(const Clip& clip, float time, Span<Transform> locals,
+                                  Span<float> weights);
 
 }  // namespace sweepskin

@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/span.h"
 
 namespace sweepskin {
@@ -18,8 +19,9 @@ using Triangle = std::array<uint32_t, 3>;
 
 // For every vertex, the lowest index of a vertex at exactly the same position. glTF splits
 // vertices along UV seams and hard edges; mapping triangles through this restores the surface's
-// connectivity, so such splits are neither open boundaries nor gaps between triangles.
-std::vector<uint32_t> weld_positions(Span<const glm::vec3> positions);  // finite positions
+// connectivity, so such splits are neither open boundaries nor gaps between triangles. The
+// positions must be finite.
+SWEEPSKIN_RUNTIME_API std::vector<uint32_t> weld_positions(Span<const glm::vec3> positions);
 
 // Triangles (sharing indices where they share vertices) and the loops of directed boundary
 // edges that close them, each capped by a fan to its vertices' centroid oriented against it.
@@ -30,21 +32,24 @@ struct ClosedSurface {
     std::vector<std::vector<uint32_t>> caps;
 };
 
-ClosedSurface close_surface(std::vector<Triangle> triangles);
+SWEEPSKIN_RUNTIME_API ClosedSurface close_surface(std::vector<Triangle> triangles);
 
 // Signed volume enclosed by `surface` over positions + g * motions as the cubic
 // c[0] + c[1] g + c[2] g^2 + c[3] g^3 (motions may be empty: then only c[0] is non-zero), by the
 // divergence theorem: the tetrahedra the triangles and caps span with `reference`, positive for
 // outward-facing triangles. `reference` changes the result only by rounding; a point inside (on
 // the limb's axis) keeps the terms small. No allocation; sums in double precision.
-std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
-                                      Span<const glm::vec3> motions, const ClosedSurface& surface,
-                                      const glm::vec3& reference);
+SWEEPSKIN_RUNTIME_API std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
+                                                            Span<const glm::vec3> motions,
+                                                            const ClosedSurface& surface,
+                                                            const glm::vec3& reference);
 
 // The same over the caps and the triangles t with counted[t] zero (the others' share of the
 // volume found elsewhere, as the sweep finds that of the parts of a limb that move affinely).
-std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
-                                      Span<const glm::vec3> motions, const ClosedSurface& surface,
-                                      const glm::vec3& reference, Span<const uint8_t> counted);
+SWEEPSKIN_RUNTIME_API std::array<double, 4> enclosed_volume(Span<const glm::vec3> positions,
+                                                            Span<const glm::vec3> motions,
+                                                            const ClosedSurface& surface,
+                                                            const glm::vec3& reference,
+                                                            Span<const uint8_t> counted);
 
 }  // namespace sweepskin

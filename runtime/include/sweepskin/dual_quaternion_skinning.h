@@ -10,6 +10,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/skinning.h"
 #include "sweepskin/span.h"
 
@@ -31,7 +32,8 @@ struct DualQuaternion {
 // matrix puts its reflection into S (det S < 0), and a singular one (a joint scaled to nothing)
 // keeps R = identity and S = M3. Returns false, writing nothing, if out holds fewer entries than
 // matrices. Never allocates or throws.
-bool to_dual_quaternions(Span<const glm::mat4> matrices, Span<DualQuaternion> out);
+SWEEPSKIN_RUNTIME_API bool to_dual_quaternions(Span<const glm::mat4> matrices,
+                                               Span<DualQuaternion> out);
 
 // Per vertex: S_b = sum_k w_k S[j_k] and the dual quaternion blend b = sum_k +-w_k q[j_k],
 // normalized, then out = b(S_b * in). Each q[j_k] whose rotation lies in the other hemisphere
@@ -44,7 +46,7 @@ bool to_dual_quaternions(Span<const glm::mat4> matrices, Span<DualQuaternion> ou
 // matrices: validate once, then run per frame; run() never allocates or throws, and many jobs
 // may run concurrently on one shared mesh. Split a mesh across threads by offsetting the vertex
 // streams and weight spans by the first vertex of each range.
-struct DualQuaternionSkinningJob {
+struct SWEEPSKIN_RUNTIME_API DualQuaternionSkinningJob {
     Span<const DualQuaternion> joint_dual_quaternions;  // to_dual_quaternions of the joint matrices
     // Influences per vertex (1..8), or 0: every vertex follows joint_dual_quaternions[0] rigidly.
     uint32_t influences = 4;

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "sweepskin/export.h"
+
 namespace sweepskin {
 
 // Writes `contents` to `path` through the temporary `.NAME.sweepskin-tmp.PID.N` in the target's
@@ -13,7 +15,7 @@ namespace sweepskin {
 // processes that no longer exist (those of live ones, and of other targets, are left alone).
 // Returns false and sets `error` (one sentence naming the file) if creating, writing, syncing or
 // renaming fails; the target is then untouched and the temporary removed.
-bool write_file_atomically(const std::string& path, const std::string& contents,
-                           std::string* error);
+SWEEPSKIN_RUNTIME_API bool write_file_atomically(const std::string& path,
+                                                 const std::string& contents, std::string* error);
 
 }  // namespace sweepskin

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sweepskin/export.h"
+
 namespace sweepskin {
 
 struct Lattice {
@@ -25,25 +27,25 @@ struct Lattice {
 };
 
 // The uniform cubic B-spline basis at t in [0, 1]: B0 = (1-t)^3/6 ... B3 = t^3/6.
-void bspline_basis(float t, float out[4]);
+SWEEPSKIN_RUNTIME_API void bspline_basis(float t, float out[4]);
 
 // The lattice's function at (u, v): u wraps (any real), v is clamped to [0, 1].
-float evaluate(const Lattice& lattice, float u, float v);
+SWEEPSKIN_RUNTIME_API float evaluate(const Lattice& lattice, float u, float v);
 
 // Cell and local coordinates of (u, v): column i, row j, and s, t in [0, 1).
 struct LatticeCoordinate {
     uint32_t column, row;
     float s, t;
 };
-LatticeCoordinate locate(const Lattice& lattice, float u, float v);
+SWEEPSKIN_RUNTIME_API LatticeCoordinate locate(const Lattice& lattice, float u, float v);
 
 // The lattice with each control value rounded to the nearest whole multiple of
 // step = max |control| / 32767 (16 bits with a per-lattice scale): no value moves by more than
 // step / 2, and quantizing again changes nothing.
-Lattice quantize(Lattice lattice);
+SWEEPSKIN_RUNTIME_API Lattice quantize(Lattice lattice);
 
 // The same function on a lattice with twice the cells in each direction (exact B-spline
 // refinement: masks (1, 6, 1)/8 at old knots and (1, 1)/2 at midpoints).
-Lattice refine(const Lattice& lattice);
+SWEEPSKIN_RUNTIME_API Lattice refine(const Lattice& lattice);
 
 }  // namespace sweepskin

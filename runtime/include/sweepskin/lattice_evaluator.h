@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sweepskin/export.h"
 #include "sweepskin/lattice.h"
 #include "sweepskin/span.h"
 
@@ -20,7 +21,7 @@ struct LatticePoints {
     std::vector<float> u, v;
 };
 
-class LatticeEvaluator {
+class SWEEPSKIN_RUNTIME_API LatticeEvaluator {
   public:
     // Builds the patch table for lattices of this size and locates `points` on it. Returns null
     // and sets `error` if OpenSubdiv does not give one regular patch per cell.
@@ -44,6 +45,7 @@ class LatticeEvaluator {
 // A layer's lattice with each level's detail scaled: the sum over levels of weights[l] times
 // level l, refined to the finest level (the paper's multi-resolution editing). Weights of 1
 // give the collapsed lattice. Allocates; call it when the weights change, not per frame.
-Lattice scale_detail(const std::vector<Lattice>& levels, Span<const float> weights);
+SWEEPSKIN_RUNTIME_API Lattice scale_detail(const std::vector<Lattice>& levels,
+                                           Span<const float> weights);
 
 }  // namespace sweepskin

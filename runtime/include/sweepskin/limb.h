@@ -18,6 +18,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/lattice.h"
 #include "sweepskin/span.h"
 #include "sweepskin/spline.h"
@@ -50,7 +51,7 @@ struct LimbVertex {
 // The displacement map D(u, v) of one source surface (mesh primitive) over the limb. Surfaces
 // are kept apart because layered clothing puts two of them on one ray, which a single-valued
 // map cannot hold (docs/design.md §5).
-struct DisplacementLayer {
+struct SWEEPSKIN_RUNTIME_API DisplacementLayer {
     uint32_t instance = 0, primitive = 0;  // the source surface
     float s_begin = 0, s_end = 0;          // rest arc-length range of its vertices (v = 0..1)
     // v at evenly spaced s from s_begin to s_end: increasing from 0 to 1, denser where the
@@ -126,30 +127,32 @@ struct LimbPose {
 };
 
 // `models` are the joints' current model matrices; `bind_models` their bind model matrices.
-LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3], const glm::mat4 bind_models[3]);
+SWEEPSKIN_RUNTIME_API LimbPose pose_limb(const Limb& limb, const glm::mat4 models[3],
+                                         const glm::mat4 bind_models[3]);
 
 // How much of the lower bone's twist the plane at rest arc length s turns by, with no bend.
-float twist_share(const Limb& limb, float s);
+SWEEPSKIN_RUNTIME_API float twist_share(const Limb& limb, float s);
 
 // What a bend of `bend_angle` (radians) takes back of the share the upper bone has (twist_reach):
 // none while straight, all of the middle joint's share from kTwistBend on, eased between, so that
 // the crease at a bent joint stays; a plane then turns by (share - taken) / (1 - taken) of the
 // twist, no less than none.
 constexpr float kTwistBend = 0.7853982f;  // 45 degrees
-float twist_share_taken_back(const Limb& limb, float bend_angle);
+SWEEPSKIN_RUNTIME_API float twist_share_taken_back(const Limb& limb, float bend_angle);
 
 // The cross-section plane of rest arc length s under `pose`.
-SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s);
+SWEEPSKIN_RUNTIME_API SectionFrame section_at(const Limb& limb, const LimbPose& pose, float s);
 
 // Radius of the axis-aligned ellipse (a, b) in direction phi: ab / sqrt((b cos)^2 + (a sin)^2).
-float ellipse_radius(float a, float b, float phi);
+SWEEPSKIN_RUNTIME_API float ellipse_radius(float a, float b, float phi);
 
 // A point of the detailed surface: section(s) origin + ellipse center + (r(phi) + d) along the
 // ray at polar angle phi = 2 pi u.
-glm::vec3 sweep_point(const Limb& limb, const SectionFrame& frame, float s, float u, float d);
+SWEEPSKIN_RUNTIME_API glm::vec3 sweep_point(const Limb& limb, const SectionFrame& frame, float s,
+                                            float u, float d);
 
 // The rest arc length s whose plane holds `p` in `pose`, or NaN if none does (a point behind
 // the hinge line).
-float section_of(const Limb& limb, const LimbPose& pose, const glm::vec3& p);
+SWEEPSKIN_RUNTIME_API float section_of(const Limb& limb, const LimbPose& pose, const glm::vec3& p);
 
 }  // namespace sweepskin

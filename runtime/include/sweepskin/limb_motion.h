@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin {
@@ -23,7 +24,7 @@ enum class LimbMotion {
 // stale. False, changing nothing, for a limb the asset lacks or a non-finite angle; false for a
 // flex that bending cannot bring to its angle (the pose then bent as near as it came). No
 // allocation.
-bool apply_limb_motion(const SweepAsset& asset, size_t limb, LimbMotion motion, float degrees,
-                       ScenePose& pose);
+SWEEPSKIN_RUNTIME_API bool apply_limb_motion(const SweepAsset& asset, size_t limb,
+                                             LimbMotion motion, float degrees, ScenePose& pose);
 
 }  // namespace sweepskin

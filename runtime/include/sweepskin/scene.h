@@ -9,6 +9,7 @@
 
 #include "sweepskin/clip.h"
 #include "sweepskin/dual_quaternion_skinning.h"
+#include "sweepskin/export.h"
 #include "sweepskin/mesh.h"
 #include "sweepskin/skeleton.h"
 #include "sweepskin/skinning.h"
@@ -23,7 +24,7 @@ struct MeshInstance {
     uint32_t weights_count = 0;
 };
 
-struct Scene {
+struct SWEEPSKIN_RUNTIME_API Scene {
     std::string source;  // file it came from, for messages
     Skeleton skeleton;
     std::vector<Mesh> meshes;
@@ -55,30 +56,30 @@ struct ScenePose {
     std::vector<glm::mat4> skin_bind_corrections, skin_models;
 };
 
-ScenePose make_pose(const Scene& scene);
+SWEEPSKIN_RUNTIME_API ScenePose make_pose(const Scene& scene);
 
 // The stored node pose and default morph weights; one skeleton for every skin.
-void set_rest_pose(const Scene& scene, ScenePose& pose);
+SWEEPSKIN_RUNTIME_API void set_rest_pose(const Scene& scene, ScenePose& pose);
 // Locals that put every joint at its bind transform (the inverse of its inverse bind matrix) in
 // one skin: skins may disagree, and may carry any matrix for a joint their meshes never weight,
 // so the principal skin (whose meshes weight the most) places the joints its meshes weight, and
 // the skin weighting it the most any other joint. Other nodes keep their rest locals relative to
 // their parent, so rigid parts follow the bones. One skeleton for every skin.
-void set_bind_pose(const Scene& scene, ScenePose& pose);
+SWEEPSKIN_RUNTIME_API void set_bind_pose(const Scene& scene, ScenePose& pose);
 // set_bind_pose, and where a scene has several skins, each skin skinned by its own bind
 // skeleton: every skinned mesh exactly as modelled (its skinning matrices the identity), and a
 // later edit of the locals (a rotation of a joint) acting on each skin's own skeleton as on the
 // shared one. Allocates.
-void set_bind_pose_per_skin(const Scene& scene, ScenePose& pose);
+SWEEPSKIN_RUNTIME_API void set_bind_pose_per_skin(const Scene& scene, ScenePose& pose);
 // The skin whose bind matrix places `node` in set_bind_pose's skeleton, or -1 for none.
-int32_t bind_skin(const Scene& scene, int32_t node);
+SWEEPSKIN_RUNTIME_API int32_t bind_skin(const Scene& scene, int32_t node);
 // How far the skins' bind poses are apart: the largest distance between a joint's bind position
 // in a skin whose meshes weight it and in set_bind_pose's skeleton (0 with one skin, and where
 // they differ by float rounding only).
-float skin_bind_disagreement(const Scene& scene);
+SWEEPSKIN_RUNTIME_API float skin_bind_disagreement(const Scene& scene);
 // Computes models, skin matrices and their dual quaternions from locals (call after sampling or
 // editing locals).
-void update_matrices(const Scene& scene, ScenePose& pose);
+SWEEPSKIN_RUNTIME_API void update_matrices(const Scene& scene, ScenePose& pose);
 
 // How a character's vertices move: by one of the two skinning baselines, or with its limbs on the
 // ellipsoidal sweep, which needs a baked asset's rig (character.h). Rigid instances follow their
@@ -89,8 +90,8 @@ enum class Deformer : uint8_t {
     sweep,  // the sweep of the limbs, linear blend skinning elsewhere
 };
 // "lbs", "dqs" or "sweep"; and back, false for any other name.
-const char* deformer_name(Deformer deformer);
-bool parse_deformer(const std::string& name, Deformer* out);
+SWEEPSKIN_RUNTIME_API const char* deformer_name(Deformer deformer);
+SWEEPSKIN_RUNTIME_API bool parse_deformer(const std::string& name, Deformer* out);
 
 // World-space positions and normals (out_normals.data may be null) of one instance's primitive
 // under `pose` by linear blend or dual quaternion skinning, written to caller-owned streams with
@@ -98,8 +99,9 @@ bool parse_deformer(const std::string& name, Deformer* out);
 // skinning then reads in place (as CharacterJob does). Dual quaternion skinning needs
 // pose.dual_quaternions set before update_matrices; false for it without them, for morph weights
 // that do not match the targets, and for Deformer::sweep (CharacterJob draws it). No allocation.
-bool deform_primitive(const Scene& scene, const ScenePose& pose, size_t instance, size_t primitive,
-                      VertexOutput out_positions, VertexOutput out_normals,
-                      Deformer deformer = Deformer::lbs);
+SWEEPSKIN_RUNTIME_API bool deform_primitive(const Scene& scene, const ScenePose& pose,
+                                            size_t instance, size_t primitive,
+                                            VertexOutput out_positions, VertexOutput out_normals,
+                                            Deformer deformer = Deformer::lbs);
 
 }  // namespace sweepskin

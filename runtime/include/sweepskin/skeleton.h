@@ -9,12 +9,13 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/span.h"
 #include "sweepskin/transform.h"
 
 namespace sweepskin {
 
-struct Skeleton {
+struct SWEEPSKIN_RUNTIME_API Skeleton {
     std::vector<int32_t> parents;    // parents[i] < i, or -1 for a root
     std::vector<std::string> names;  // may be empty strings; not necessarily unique
     std::vector<Transform> rest;     // the stored local pose of each node (not the bind pose)
@@ -29,7 +30,8 @@ struct Skeleton {
 // models[i] = models[parents[i]] * to_matrix(locals[i]) (roots: root * locals[i]).
 // Contract: locals.size == models.size == skeleton.size(). Returns false otherwise.
 // No allocation; safe to call concurrently on distinct outputs.
-bool local_to_model(const Skeleton& skeleton, Span<const Transform> locals, Span<glm::mat4> models,
-                    const glm::mat4& root = glm::mat4(1.0f));
+SWEEPSKIN_RUNTIME_API bool local_to_model(const Skeleton& skeleton, Span<const Transform> locals,
+                                          Span<glm::mat4> models,
+                                          const glm::mat4& root = glm::mat4(1.0f));
 
 }  // namespace sweepskin

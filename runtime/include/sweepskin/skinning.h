@@ -6,6 +6,7 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/span.h"
 
 namespace sweepskin {
@@ -37,7 +38,7 @@ struct VertexRange {
 // concurrently on one shared mesh. Split a mesh across threads by offsetting the vertex streams and
 // weight spans by the first vertex of each range; the results are bit-identical to one job over the
 // whole mesh.
-struct SkinningJob {
+struct SWEEPSKIN_RUNTIME_API SkinningJob {
     Span<const glm::mat4> joint_matrices;  // world(joint) * inverse bind, per skin joint
     // Influences per vertex (1..8), or 0: every vertex follows joint_matrices[0] rigidly.
     uint32_t influences = 4;

@@ -3,9 +3,11 @@
 
 #include <vector>
 
+#include "sweepskin/export.h"
+
 namespace sweepskin {
 
-struct CubicSpline {
+struct SWEEPSKIN_RUNTIME_API CubicSpline {
     std::vector<float> knots;   // strictly increasing
     std::vector<float> values;  // one per knot
     std::vector<float> second;  // second derivative at each knot (natural: zero at both ends)
@@ -16,6 +18,7 @@ struct CubicSpline {
 };
 
 // Interpolates (knots[i], values[i]) with a natural C2 cubic; one knot gives a constant.
-CubicSpline make_natural_spline(std::vector<float> knots, std::vector<float> values);
+SWEEPSKIN_RUNTIME_API CubicSpline make_natural_spline(std::vector<float> knots,
+                                                      std::vector<float> values);
 
 }  // namespace sweepskin

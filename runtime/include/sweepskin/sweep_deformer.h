@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/export.h"
 #include "sweepskin/limb.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/span.h"
@@ -43,7 +44,7 @@ struct SweepRig;
 // character; the exact size grows with its limbs and triangles). Opaque. update_sweep writes it,
 // the deforming jobs read it: one per thread, reused by character after character, stays in cache.
 struct SweepState;
-struct SweepStateDelete {
+struct SWEEPSKIN_RUNTIME_API SweepStateDelete {
     void operator()(SweepState* state) const noexcept;
 };
 using SweepStatePtr = std::unique_ptr<SweepState, SweepStateDelete>;
@@ -51,15 +52,17 @@ using SweepStatePtr = std::unique_ptr<SweepState, SweepStateDelete>;
 // Binds every limb vertex to its sweep from the asset's representation (ellipse, displacement
 // lattices through OpenSubdiv, residuals), every detail weight 1. Null with one sentence in
 // `error` where OpenSubdiv cannot evaluate a lattice; the asset is then not drawable. Allocates.
-std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset, std::string* error);
+SWEEPSKIN_RUNTIME_API std::shared_ptr<SweepRig> make_sweep_rig(const SweepAsset& asset,
+                                                               std::string* error);
 
 // Multi-resolution editing (the paper's §4.5 hierarchy): redraws one limb with each lattice
 // level's detail scaled by level_weights[l] (missing weights are 1) and its residuals by
 // residual_weight, re-evaluating only that limb's lattices through OpenSubdiv (the patch tables
 // stay); all weights 0 draw the base sweep. An edit, not a per-frame call: it allocates, and no
 // frame may be deformed with `rig` while it runs. False with `error` on failure.
-bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
-                Span<const float> level_weights, float residual_weight, std::string* error);
+SWEEPSKIN_RUNTIME_API bool set_detail(const SweepAsset& asset, SweepRig& rig, size_t limb,
+                                      Span<const float> level_weights, float residual_weight,
+                                      std::string* error);
 
 // A character's shape: its limbs' controls and the volume option, which update_sweep reads, and
 // the bind-pose volume of each limb under the controls it was last computed for, which
@@ -82,10 +85,10 @@ struct SweepShape {
     std::vector<uint32_t> target_edits;
 };
 
-SweepShape make_sweep_shape(const SweepAsset& asset);
+SWEEPSKIN_RUNTIME_API SweepShape make_sweep_shape(const SweepAsset& asset);
 
 // A frame's scratch for `asset`'s characters. Allocates.
-SweepStatePtr make_sweep_state(const SweepAsset& asset);
+SWEEPSKIN_RUNTIME_API SweepStatePtr make_sweep_state(const SweepAsset& asset);
 
 // How many section tables a frame has: the shared skeleton's, and where the scene has several
 // skins one more per skin, by which that skin's limb vertices are swept. Each skin's table is
@@ -93,15 +96,16 @@ SweepStatePtr make_sweep_state(const SweepAsset& asset);
 // shared skeleton to the skin's own, so that every mesh keeps its own bind as skinning does.
 // (A limb vertex is bound at its position skinned into the shared bind pose, which is where its
 // own skin puts it for skins that differ by a rigid move, as exports' do.)
-size_t section_tables(const Scene& scene);
+SWEEPSKIN_RUNTIME_API size_t section_tables(const Scene& scene);
 
 // Poses every limb from the joints' model matrices in `pose` (after update_matrices), shaped by
 // `shape`, into `state`; nothing where either was made for another asset. No allocation.
-void update_sweep(const SweepAsset& asset, const SweepRig& rig, const ScenePose& pose,
-                  SweepShape& shape, SweepState& state);
+SWEEPSKIN_RUNTIME_API void update_sweep(const SweepAsset& asset, const SweepRig& rig,
+                                        const ScenePose& pose, SweepShape& shape,
+                                        SweepState& state);
 
 // Each limb as the last update_sweep into `state` posed it (limb.h), one per limb of the asset.
-Span<const LimbPose> posed_limbs(const SweepState& state);
+SWEEPSKIN_RUNTIME_API Span<const LimbPose> posed_limbs(const SweepState& state);
 
 // Limb `limb`'s base surface (the ellipse sweep without its displacements) as the current
 // table `state` poses it: tessellate_surface's rows x columns grid at the bind pose, each point
@@ -109,7 +113,9 @@ Span<const LimbPose> posed_limbs(const SweepState& state);
 // sweep does under the detail (the contact plane of an acute bend included). For inspection,
 // not per frame: it allocates. Appends nothing for a limb the asset, rig or state lacks, or with
 // rows < 1 or columns < 3.
-void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig, const SweepState& state,
-                           size_t limb, uint32_t rows, uint32_t columns, TriangleMesh& out);
+SWEEPSKIN_RUNTIME_API void tessellate_posed_base(const SweepAsset& asset, const SweepRig& rig,
+                                                 const SweepState& state, size_t limb,
+                                                 uint32_t rows, uint32_t columns,
+                                                 TriangleMesh& out);
 
 }  // namespace sweepskin

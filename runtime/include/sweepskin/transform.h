@@ -5,6 +5,8 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "sweepskin/export.h"
+
 namespace sweepskin {
 
 struct Transform {
@@ -14,11 +16,11 @@ struct Transform {
 };
 
 // T * R * S as a column-major matrix.
-glm::mat4 to_matrix(const Transform& t);
+SWEEPSKIN_RUNTIME_API glm::mat4 to_matrix(const Transform& t);
 
 // Splits an affine matrix into T * R * S. Shear is dropped; a negative determinant is put into
 // the scale's x. Returns false (and the closest TRS it found) when the matrix is not affine or
 // is singular.
-bool decompose(const glm::mat4& m, Transform* out);
+SWEEPSKIN_RUNTIME_API bool decompose(const glm::mat4& m, Transform* out);
 
 }  // namespace sweepskin

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::baker {
@@ -23,7 +24,8 @@ namespace sweepskin::baker {
 // (deep hierarchies for multi-resolution editing). `automatic` takes least squares for adaptive
 // levels and MBA for a level count.
 enum class LatticeFit { automatic, least_squares, mba };
-const char* lattice_fit_name(LatticeFit fit);  // "automatic", "least_squares", "mba"
+// "automatic", "least_squares", "mba"
+SWEEPSKIN_BAKER_API const char* lattice_fit_name(LatticeFit fit);
 
 struct BakeOptions {
     uint32_t keys_per_bone = 4;  // key ellipsoids per bone; one more sits on the elbow or knee
@@ -92,11 +94,11 @@ struct BakeReport {
 
 // Bakes every limb it can find. Returns false with one sentence in `error` when nothing can be
 // baked (no limbs) or, with options.strict, when any limb cannot be modelled.
-bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset, BakeReport* report,
-          std::string* error);
+SWEEPSKIN_BAKER_API bool bake(const Scene& scene, const BakeOptions& options, SweepAsset* asset,
+                              BakeReport* report, std::string* error);
 
 // The report as JSON (stable key order), and as a short table for a terminal.
-std::string report_json(const BakeReport& report);
-std::string report_table(const BakeReport& report);
+SWEEPSKIN_BAKER_API std::string report_json(const BakeReport& report);
+SWEEPSKIN_BAKER_API std::string report_table(const BakeReport& report);
 
 }  // namespace sweepskin::baker

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::baker {
@@ -14,6 +15,7 @@ namespace sweepskin::baker {
 // Appends every clip of `source`, resampled at `fps` keys per second (linear), to `target`
 // (both need four limbs found by joint names or topology, as bake() finds them). False with one
 // sentence naming the file whose limbs are missing, or `source` when it has no clips.
-bool retarget_clips(const Scene& source, Scene* target, float fps, std::string* error);
+SWEEPSKIN_BAKER_API bool retarget_clips(const Scene& source, Scene* target, float fps,
+                                        std::string* error);
 
 }  // namespace sweepskin::baker

@@ -13,6 +13,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 
 namespace sweepskin::baker {
@@ -27,7 +28,7 @@ struct ScanGeometry {
 // at its bind pose, any skin ignored), told apart by the first bytes. Polygons are fanned into
 // triangles. False with one sentence naming the file for unreadable, corrupt, truncated or
 // empty input, non-finite coordinates or out-of-range indices.
-bool load_scan(const std::string& path, ScanGeometry* scan, std::string* error);
+SWEEPSKIN_BAKER_API bool load_scan(const std::string& path, ScanGeometry* scan, std::string* error);
 
 // The rig file (docs: `sweepskin rig`), in the scan's own coordinates. Joint names of the limbs:
 // shoulder_, elbow_, wrist_, hip_, knee_, ankle_ + left/right (the character's left).
@@ -46,7 +47,7 @@ struct RigDisagreement {
     float apart = 0.0f;  // distance between the two, as a fraction of the body's height
     std::string why;     // why `kept` won, or what the check found
 };
-struct Rig {
+struct SWEEPSKIN_BAKER_API Rig {
     std::string units = "file";
     std::optional<glm::vec3> up;                                    // unit
     std::vector<std::pair<std::string, glm::vec3>> feature_points;  // crotch, armpit_left, ...
@@ -59,22 +60,24 @@ struct Rig {
     const RigJoint* joint(const std::string& name) const;     // null when absent
 };
 
-std::string rig_json(const Rig& rig);
+SWEEPSKIN_BAKER_API std::string rig_json(const Rig& rig);
 // Any key may be left out (the detection fills it in). False with one sentence naming `name`.
-bool parse_rig(const std::string& text, const std::string& name, Rig* rig, std::string* error);
+SWEEPSKIN_BAKER_API bool parse_rig(const std::string& text, const std::string& name, Rig* rig,
+                                   std::string* error);
 
 // Detects the up axis (unless given), the §4.1 feature points and the limb joints, saying which
 // rule placed each and where rules disagree. Whatever `given` holds wins over detection and
 // steers it (a given up axis or crotch changes what is found after it). False with one sentence
 // when no two legs and two arms are found.
-bool detect_rig(const ScanGeometry& scan, const Rig& given, Rig* rig,
-                std::vector<std::string>* notes, std::string* error);
+SWEEPSKIN_BAKER_API bool detect_rig(const ScanGeometry& scan, const Rig& given, Rig* rig,
+                                    std::vector<std::string>* notes, std::string* error);
 
 // A Scene holding the scan as one skinned mesh (a point cloud: a mesh of points, no triangles)
 // on a skeleton built from the rig: pelvis, spine, chest, neck, head, the limb chains with their
 // ends (hand and toe tips), joint frames with local +Y along the bone and local +X the bend axis
 // of elbows and knees (a positive rotation bends them the natural way). Skin weights fall off
 // with the distance to each bone, so torso, head, hands and feet follow the skeleton smoothly.
-bool make_scan_scene(const ScanGeometry& scan, const Rig& rig, Scene* scene, std::string* error);
+SWEEPSKIN_BAKER_API bool make_scan_scene(const ScanGeometry& scan, const Rig& rig, Scene* scene,
+                                         std::string* error);
 
 }  // namespace sweepskin::baker

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sweepskin/export.h"
 #include "sweepskin/render/deformed_character.h"
 #include "sweepskin/render/renderer.h"
 #include "sweepskin/tessellate.h"
@@ -22,9 +23,10 @@ struct Overlays {
 
 // "skeleton,ellipsoids" lists (each entry may hold several, comma-separated) into `out`; false
 // with the first unknown name in `unknown`.
-bool parse_overlays(const std::vector<std::string>& lists, Overlays* out, std::string* unknown);
+SWEEPSKIN_RENDER_API bool parse_overlays(const std::vector<std::string>& lists, Overlays* out,
+                                         std::string* unknown);
 
-class CharacterDrawing {
+class SWEEPSKIN_RENDER_API CharacterDrawing {
   public:
     // The renderer must be made for the character's scene; sets its heat values when the
     // character is baked.

@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "sweepskin/character.h"
+#include "sweepskin/export.h"
 #include "sweepskin/gpu/deformer.h"
 #include "sweepskin/render/renderer.h"
 #include "sweepskin/span.h"
@@ -21,7 +22,7 @@ namespace sweepskin::render {
 
 enum class Backend : uint8_t { cpu, gpu };
 
-class DeformedCharacter {
+class SWEEPSKIN_RENDER_API DeformedCharacter {
   public:
     // A character of `asset` (which must outlive it) drawn by `deformer` on `backend`; `rig` is
     // make_sweep_rig(asset), or null for skinning only. The GPU backend needs a GL 4.3 context

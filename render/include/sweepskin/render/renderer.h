@@ -20,6 +20,7 @@
 #include <glm/vec3.hpp>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/export.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/span.h"
 #include "sweepskin/tessellate.h"
@@ -41,17 +42,18 @@ struct View {
 // `yaw_degrees` about the vertical (0: from +z, where glTF characters face) and `pitch_degrees`
 // above the horizon, for a viewport of `aspect` (width / height); the ground fades out
 // `ground_radius` around the point below the target.
-View orbit_view(const glm::vec3& target, float distance, float yaw_degrees, float pitch_degrees,
-                float aspect, float ground_height, float ground_radius);
+SWEEPSKIN_RENDER_API View orbit_view(const glm::vec3& target, float distance, float yaw_degrees,
+                                     float pitch_degrees, float aspect, float ground_height,
+                                     float ground_radius);
 
 // The rotation that turns `up` (a unit vector) onto the world's +y by the shortest way: for a
 // z-up scan, (x, y, z) -> (x, z, -y), so one facing -y (Blender's front) faces +z as glTF does.
-glm::mat4 up_rotation(const glm::vec3& up);
+SWEEPSKIN_RENDER_API glm::mat4 up_rotation(const glm::vec3& up);
 
 // The distance from the center of the box (lo, hi) at which orbit_view, aimed at that center
 // from yaw and pitch, shows the whole box with a small margin.
-float framing_distance(const glm::vec3& lo, const glm::vec3& hi, float yaw_degrees,
-                       float pitch_degrees, float aspect);
+SWEEPSKIN_RENDER_API float framing_distance(const glm::vec3& lo, const glm::vec3& hi,
+                                            float yaw_degrees, float pitch_degrees, float aspect);
 
 struct Material {
     glm::vec3 color{0.80f, 0.68f, 0.58f};
@@ -62,7 +64,7 @@ struct Material {
 // Per vertex of a baked character (asset order, as vertex_count counts): the magnitude of its
 // displacement from the base surface (lattice + residual) over the largest one, in [0, 1]; -1
 // where the vertex is not on a sweep limb. For Material::heat.
-std::vector<float> displacement_heat(const SweepAsset& asset);
+SWEEPSKIN_RENDER_API std::vector<float> displacement_heat(const SweepAsset& asset);
 
 // An RGBA8 image, rows from the top.
 struct Image {
@@ -71,15 +73,15 @@ struct Image {
 };
 
 // The image as a PNG file's bytes (stb_image_write).
-std::string encode_png(const Image& image);
+SWEEPSKIN_RENDER_API std::string encode_png(const Image& image);
 // Reads the bound read framebuffer's lower left width x height pixels (a window's, after it has
 // drawn; allocates and waits for the GPU).
-void read_framebuffer(uint32_t width, uint32_t height, Image* out);
+SWEEPSKIN_RENDER_API void read_framebuffer(uint32_t width, uint32_t height, Image* out);
 // Copies `tile` into `into` with its top left corner at (x, y), clipped to `into`.
-void paste(const Image& tile, uint32_t x, uint32_t y, Image& into);
+SWEEPSKIN_RENDER_API void paste(const Image& tile, uint32_t x, uint32_t y, Image& into);
 
 // An offscreen multisampled colour + depth/stencil framebuffer of a fixed size.
-class OffscreenTarget {
+class SWEEPSKIN_RENDER_API OffscreenTarget {
   public:
     OffscreenTarget() = default;
     OffscreenTarget(OffscreenTarget&& other) noexcept;
@@ -106,7 +108,7 @@ class OffscreenTarget {
     uint32_t resolve_framebuffer_ = 0, resolve_color_ = 0;
 };
 
-class Renderer {
+class SWEEPSKIN_RENDER_API Renderer {
   public:
     Renderer() = default;
     Renderer(Renderer&& other) noexcept;

@@ -18,6 +18,7 @@
 
 #include "sweepskin/asset.h"
 #include "sweepskin/closed_surface.h"
+#include "sweepskin/export.h"
 #include "sweepskin/lattice_evaluator.h"
 #include "sweepskin/limb.h"
 #include "sweepskin/scene.h"
@@ -256,12 +257,12 @@ struct SweepRig {
 
 // Vertex i < b.swept_count of a binding's swept list, and its index in the primitive; vertex
 // i < b.seam_count of its seam list.
-SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local);
-SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
+SWEEPSKIN_RUNTIME_API SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local);
+SWEEPSKIN_RUNTIME_API SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
 
 // A displacement layer's lattice under a limb's detail weights, as the rig draws it (CPU and
 // GPU): scale_detail of its levels (the collapsed lattice where it keeps none). Allocates.
-Lattice weighted_lattice(const DisplacementLayer& layer, const SweepRig::DetailWeights& weights);
+SWEEPSKIN_RUNTIME_API Lattice weighted_lattice(const DisplacementLayer& layer, const SweepRig::DetailWeights& weights);
 
 // One frame of posed limbs: update_sweep writes all of it, and the sweep's jobs read it. Nothing
 // in it outlives the frame, so a crowd can pose and deform its characters one after another
@@ -290,7 +291,7 @@ struct SweepState {
 // The output streams cover the whole primitive; a job writes only its range, and ranges on threads
 // give exactly what one job over the primitive gives. Morph targets are applied in the outputs (to
 // the skinned vertices: the sweep does not morph), so no scratch is needed.
-struct SweepJob {
+struct SWEEPSKIN_RUNTIME_API SweepJob {
     const SweepAsset* asset = nullptr;
     const SweepRig* rig = nullptr;
     const ScenePose* pose = nullptr;    // after update_matrices

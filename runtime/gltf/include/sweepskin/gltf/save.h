@@ -8,6 +8,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "sweepskin/export.h"
 #include "sweepskin/span.h"
 
 namespace sweepskin::gltf {
@@ -23,7 +24,7 @@ struct MeshView {
 // A scene of one node per mesh at the origin, each mesh a single triangle (or point) primitive with
 // one shared matte, double-sided material, POSITION bounds included. On a mesh that breaks the
 // contract above returns false and sets `error` to one sentence naming the mesh.
-bool save_glb(const std::vector<MeshView>& meshes, const std::string& generator,
-              std::vector<uint8_t>* bytes, std::string* error);
+SWEEPSKIN_GLTF_API bool save_glb(const std::vector<MeshView>& meshes, const std::string& generator,
+                                 std::vector<uint8_t>* bytes, std::string* error);
 
 }  // namespace sweepskin::gltf

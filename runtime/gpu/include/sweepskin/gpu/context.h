@@ -7,9 +7,11 @@
 
 #include <string>
 
+#include "sweepskin/export.h"
+
 namespace sweepskin::gpu {
 
-class Context {
+class SWEEPSKIN_GPU_API Context {
   public:
     Context() = default;
     Context(Context&& other) noexcept;

@@ -34,6 +34,7 @@
 
 #include "sweepskin/asset.h"
 #include "sweepskin/character.h"
+#include "sweepskin/export.h"
 #include "sweepskin/gpu/lattice_evaluator.h"
 #include "sweepskin/scene.h"
 #include "sweepskin/sweep_deformer.h"
@@ -65,7 +66,7 @@ struct DeformerOptions {
     bool tangents = false;  // write tangents too (the 40-byte record above)
 };
 
-class ComputeDeformer {
+class SWEEPSKIN_GPU_API ComputeDeformer {
   public:
     ComputeDeformer() = default;
     ComputeDeformer(ComputeDeformer&& other) noexcept;

@@ -16,12 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "sweepskin/export.h"
 #include "sweepskin/lattice.h"
 #include "sweepskin/lattice_evaluator.h"
 
 namespace sweepskin::gpu {
 
-class LatticeEvaluator {
+class SWEEPSKIN_GPU_API LatticeEvaluator {
   public:
     LatticeEvaluator();
     LatticeEvaluator(LatticeEvaluator&& other) noexcept;
