@@ -2,6 +2,7 @@
 // records in the crowd's shared vertex buffer are what deforming it alone gives (one
 // CharacterJob over all its vertices, at the time it was posed), its uvs are its mesh's, and the
 // executable runs and reports its frame times, or refuses a bad asset with one sentence.
+#include <cmath>
 #include <cstring>
 #include <regex>
 #include <string>
@@ -95,7 +96,14 @@ TEST(EngineLoopThreads, EachCharacterOnTheCpuIsItselfAlone) {
         EXPECT_EQ(m.character.deformer == Deformer::sweep, m.distance < options.near);
     }
     EXPECT_EQ(swept, 3u);
-    EXPECT_NE(crowd->members()[0].time, crowd->members()[1].time);  // each at its own phase
+    // Each at its own phase and speed of its clip, the last step 2/60 s in.
+    for (const Crowd::Member& m : crowd->members()) {
+        const Clip& clip = mannequiny().asset.scene.clips[size_t(m.clip)];
+        EXPECT_FLOAT_EQ(m.time,
+                        clip.start + std::fmod(m.phase + m.speed * 2.0f * kStep, clip.duration));
+    }
+    EXPECT_NE(crowd->members()[0].time, crowd->members()[1].time);
+    EXPECT_NE(crowd->members()[0].speed, crowd->members()[1].speed);
     const Difference d = compare(*crowd, crowd->vertices());
     EXPECT_EQ(d.position, 0.0f);
     EXPECT_EQ(d.normal, 0.0f);
