@@ -413,6 +413,7 @@ std::string report_json(const BakeReport& report) {
     nlohmann::ordered_json sections = nlohmann::ordered_json::object();
     for (const auto& [tag, bytes] : report.section_bytes) sections[tag] = bytes;
     j["section_bytes"] = sections;
+    j["peak_memory_bytes"] = report.peak_memory_bytes;
     j["warnings"] = report.warnings;
     return j.dump(2) + "\n";
 }

@@ -156,6 +156,9 @@ TEST_F(ScanCommand, CorrectedRigBakesAndPoses) {
     for (const auto& l : report["limbs"]) EXPECT_TRUE(l["modelled"].get<bool>()) << l["name"];
     EXPECT_EQ(report["limbs"][0]["joints"][1], "elbow_left");
     EXPECT_TRUE(report["stage_seconds"].contains("scan_rig"));
+    // The bake held at least the scan's mesh and the asset it wrote.
+    EXPECT_GT(report["peak_memory_bytes"].get<size_t>(),
+              std::filesystem::file_size(path("q.sweep")));
     ok("inspect " + shell_word(path("q.sweep")));
     ok("pose " + shell_word(path("q.sweep")) +
        " --mode sweep --rotate elbow_left=1,0,0,80 --rotate knee_right=1,0,0,60 --out " +

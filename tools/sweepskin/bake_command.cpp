@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "commands.h"
@@ -56,6 +57,12 @@ std::vector<uint8_t> glb_with_sweep(const std::string& input, const SweepAsset& 
     std::string error;
     if (!gltf::add_sweep_extension(glb, input, asset, &out, &error)) throw CommandError(error);
     return out;
+}
+
+// This process's peak resident set so far (Linux reports ru_maxrss in KiB).
+size_t peak_resident_bytes() {
+    rusage usage{};
+    return getrusage(RUSAGE_SELF, &usage) == 0 ? size_t(usage.ru_maxrss) * 1024 : 0;
 }
 
 void run_bake(const BakeArgs& args) {
@@ -116,6 +123,7 @@ void run_bake(const BakeArgs& args) {
     const std::vector<uint8_t> bytes =
         glb_output ? glb_with_sweep(args.input, asset) : serialize_asset(asset);
     report.section_bytes = asset_section_sizes(glb_output ? serialize_sweep(asset) : bytes);
+    report.peak_memory_bytes = peak_resident_bytes();
     if (terminal) std::fprintf(stderr, "\r\033[K");
     for (const std::string& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     // The table prints the report's numbers too, so a non-finite one stops the bake before
@@ -129,9 +137,11 @@ void run_bake(const BakeArgs& args) {
     std::printf("%s", baker::report_table(report).c_str());
     double total = 0;
     for (const auto& stage : report.stage_seconds) total += stage.second;
-    std::printf("wrote %s (%zu bytes, %zu limbs, %zu of %zu vertices on limbs) in %.2f s\n",
-                args.output.c_str(), bytes.size(), asset.limbs.size(), report.limb_vertices,
-                report.vertices, total);
+    std::printf(
+        "wrote %s (%zu bytes, %zu limbs, %zu of %zu vertices on limbs) in %.2f s, peak "
+        "memory %.0f MiB\n",
+        args.output.c_str(), bytes.size(), asset.limbs.size(), report.limb_vertices,
+        report.vertices, total, double(report.peak_memory_bytes) / (1 << 20));
 }
 
 }  // namespace

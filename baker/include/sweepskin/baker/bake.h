@@ -89,6 +89,9 @@ struct BakeReport {
     float skin_disagreement = 0;
     std::vector<std::pair<std::string, double>> stage_seconds;
     std::vector<std::pair<std::string, size_t>> section_bytes;
+    // The baking process's peak resident memory (loading, rig, bake, serializing), filled in by
+    // whoever runs the bake as a process (the tool); 0: not measured.
+    size_t peak_memory_bytes = 0;
     std::vector<std::string> warnings;
 };
 
