@@ -23,13 +23,14 @@ struct PoseArgs {
     std::string out;
 };
 
-// `values` as a JSON array; CommandError naming `output` and the element if one is not finite,
-// which JSON has no number for.
-void append_floats(std::string& out, const float* values, size_t count, const std::string& output,
-                   const std::string& field) {
+// `points`' coordinates as one flat JSON array; CommandError naming `output` and the element if
+// one is not finite, which JSON has no number for.
+void append_floats(std::string& out, const std::vector<glm::vec3>& points,
+                   const std::string& output, const std::string& field) {
     char buf[32];
     out += '[';
-    for (size_t i = 0; i < count; ++i) {
+    const float* values = points.empty() ? nullptr : &points[0].x;
+    for (size_t i = 0; i < 3 * points.size(); ++i) {
         if (!std::isfinite(values[i]))
             throw CommandError(output + ": " + field + "[" + std::to_string(i) +
                                "] is not a finite number, so nothing is written.");
@@ -80,11 +81,9 @@ std::string posed_json(const Scene& scene, const std::vector<PosedPrimitive>& po
         out += ",\"primitive\":" + std::to_string(posed[k].primitive);
         const std::string field = "meshes[" + std::to_string(k) + "].";
         out += ",\"positions\":";
-        append_floats(out, &posed[k].positions[0].x, 3 * posed[k].positions.size(), output,
-                      field + "positions");
+        append_floats(out, posed[k].positions, output, field + "positions");
         out += ",\"normals\":";
-        append_floats(out, &posed[k].normals[0].x, 3 * posed[k].normals.size(), output,
-                      field + "normals");
+        append_floats(out, posed[k].normals, output, field + "normals");
         out += '}';
     }
     out += "]}\n";
