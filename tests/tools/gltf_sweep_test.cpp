@@ -73,9 +73,9 @@ class GltfSweep : public TempDirTest, public ::testing::WithParamInterface<Fixtu
         in_ = data(std::string(GetParam().name) + ".glb");
         glb_ = (dir_ / "out.glb").string(), sweep_ = (dir_ / "out.sweep").string();
         std::string log;
-        ASSERT_EQ(sweepskin("bake " + shell_word(in_) + " -o " + shell_word(glb_), &log), 0) << log;
-        ASSERT_EQ(sweepskin("bake " + shell_word(in_) + " -o " + shell_word(sweep_), &log), 0)
-            << log;
+        const std::string fixture = std::string(GetParam().name) + ".glb";
+        ASSERT_EQ(bake_fixture(fixture, glb_, &log), 0) << log;
+        ASSERT_EQ(bake_fixture(fixture, sweep_, &log), 0) << log;
     }
     std::vector<double> pose(const std::string& file, const std::string& args) {
         const fs::path out = dir_ / "pose.json";
