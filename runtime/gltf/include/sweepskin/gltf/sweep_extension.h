@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sweepskin/asset.h"
+#include "sweepskin/export.h"
 
 namespace sweepskin::gltf {
 
@@ -23,7 +24,8 @@ constexpr int kSweepExtensionVersion = 1;
 // replaced when its buffer view is the binary chunk's last. `asset` must have been baked from
 // the scene gltf::load reads from `glb`. On failure returns false with one sentence naming
 // `name`.
-bool add_sweep_extension(const std::vector<uint8_t>& glb, const std::string& name,
-                         const SweepAsset& asset, std::vector<uint8_t>* out, std::string* error);
+SWEEPSKIN_GLTF_API bool add_sweep_extension(const std::vector<uint8_t>& glb,
+                                            const std::string& name, const SweepAsset& asset,
+                                            std::vector<uint8_t>* out, std::string* error);
 
 }  // namespace sweepskin::gltf
