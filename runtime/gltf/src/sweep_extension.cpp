@@ -245,15 +245,10 @@ Fingerprint parse_fingerprint(const nlohmann::json& ext) {
 
 const char* const kBakeAgain = "; bake the sweep again from the file as it is now";
 
-// Names the first thing the file no longer has as the sweep was bound to it.
+// Names the first thing the file no longer has as the sweep was bound to it: a primitive
+// first, which says the most.
 void check_bound(const Scene& scene, const Fingerprint& bound) {
     const Fingerprint now = fingerprint_of(scene);
-    if (now.nodes.size() != bound.nodes.size())
-        throw ReadError("has " + std::to_string(now.nodes.size()) + " nodes where " + kWhat +
-                        " was bound to " + std::to_string(bound.nodes.size()) + kBakeAgain);
-    if (now.nodes != bound.nodes)
-        throw ReadError("has its " + std::to_string(now.nodes.size()) +
-                        " nodes in another order than " + kWhat + " was bound to" + kBakeAgain);
     const size_t n = std::min(now.primitives.size(), bound.primitives.size());
     for (size_t i = 0; i < n; ++i) {
         const BoundPrimitive &a = now.primitives[i], &b = bound.primitives[i];
@@ -277,6 +272,12 @@ void check_bound(const Scene& scene, const Fingerprint& bound) {
         throw ReadError("draws " + std::to_string(now.primitives.size()) +
                         " mesh primitives where " + kWhat + " was bound to " +
                         std::to_string(bound.primitives.size()) + kBakeAgain);
+    if (now.nodes.size() != bound.nodes.size())
+        throw ReadError("has " + std::to_string(now.nodes.size()) + " nodes where " + kWhat +
+                        " was bound to " + std::to_string(bound.nodes.size()) + kBakeAgain);
+    if (now.nodes != bound.nodes)
+        throw ReadError("has its " + std::to_string(now.nodes.size()) +
+                        " nodes in another order than " + kWhat + " was bound to" + kBakeAgain);
 }
 
 Span<const uint8_t> payload_of(const tinygltf::Model& model, const nlohmann::json& ext) {
