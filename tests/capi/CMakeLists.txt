@@ -1,9 +1,11 @@
 # The C API from C++ (against the C++ API), from a C99 program (the docs' frame snippet), from
 # Python's ctypes (against `sweepskin pose`), and on the GPU in a context the test makes.
 sweepskin_add_test(capi_tests THREADS capi_test.cpp)
-target_link_libraries(capi_tests PRIVATE sweepskin::c sweepskin::runtime sweepskin_test_support
-                      Threads::Threads)
-target_compile_definitions(capi_tests PRIVATE SWEEPSKIN_EXPECTED_VERSION="${PROJECT_VERSION}")
+target_link_libraries(capi_tests PRIVATE sweepskin::c sweepskin::runtime sweepskin::gltf
+                      sweepskin_test_support Threads::Threads)
+# A .glb carrying the baked sweep (RiggedFigure, baked with -o .glb; the gltf_sweep fuzz corpus).
+target_compile_definitions(capi_tests PRIVATE SWEEPSKIN_EXPECTED_VERSION="${PROJECT_VERSION}"
+  SWEEPSKIN_SWEEP_GLB="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/gltf_sweep/RiggedFigure.sweep.glb")
 if(SWEEPSKIN_TSAN)
   return()
 endif()

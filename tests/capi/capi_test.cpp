@@ -16,6 +16,7 @@
 
 #include "sweepskin/asset.h"
 #include "sweepskin/character.h"
+#include "sweepskin/gltf/load.h"
 #include "sweepskin/transform.h"
 
 namespace {
@@ -339,6 +340,37 @@ TEST(CApi, TangentsGoWhereTheFormatPutsThem) {
         tangents += t != glm::vec4(0.0f);
     }
     EXPECT_GT(tangents, info.vertex_count / 2);
+}
+
+TEST(CApi, AGlbCarryingTheSweepDeformsAsTheCppLoaderReadsIt) {
+    using namespace sweepskin;
+    SweepAsset cpp;
+    bool baked = false;
+    std::string error;
+    ASSERT_TRUE(gltf::load_character(SWEEPSKIN_SWEEP_GLB, &cpp, &baked, &error)) << error;
+    ASSERT_TRUE(baked);
+    const Owned<sweepskin_asset> asset = load(SWEEPSKIN_SWEEP_GLB);
+    sweepskin_asset_info info;
+    sweepskin_asset_info_init(&info);
+    ASSERT_EQ(sweepskin_asset_get_info(asset.get(), &info), SWEEPSKIN_OK);
+    EXPECT_EQ(info.limb_count, cpp.limbs.size());
+    ASSERT_GT(info.limb_count, 0u);
+    const Owned<sweepskin_scratch> scratch = scratch_of(asset.get());
+    const Owned<sweepskin_instance> instance = instance_of(asset.get(), SWEEPSKIN_DEFORMER_SWEEP);
+    ASSERT_EQ(sweepskin_instance_pose_clip(instance.get(), 0, kTime), SWEEPSKIN_OK);
+    const std::vector<uint8_t> ours = deformed(asset.get(), instance.get(), scratch.get());
+
+    Character character;
+    ASSERT_TRUE(
+        make_character(cpp, make_sweep_rig(cpp, &error), Deformer::sweep, &character, &error));
+    const SweepStatePtr frame = make_sweep_state(cpp);
+    pose_clip(character, 0, kTime);
+    ASSERT_TRUE(update_character(character, frame.get()));
+    std::vector<uint8_t> theirs(ours.size(), kEngineByte);
+    ASSERT_TRUE(deform_character(character, frame.get(),
+                                 interleaved_layout(cpp.scene, kStride, 0, 12), theirs.data(),
+                                 theirs.size()));
+    EXPECT_EQ(ours, theirs);
 }
 
 TEST(CApi, AGltfCharacterSkinsAndRefusesTheSweep) {

@@ -43,7 +43,8 @@ sweepskin_add_fuzz_target(gltf SOURCES fuzz_gltf.cpp LIBRARIES sweepskin::gltf
                           SEEDS "${data}/RiggedSimple.glb" "${data}/SimpleSkin.gltf")
 # The C API's load from memory, either kind of file.
 sweepskin_add_fuzz_target(c_load SOURCES fuzz_c_load.cpp LIBRARIES sweepskin::c
-                          SEEDS "${data}/RiggedFigure.v3.sweep" "${data}/RiggedSimple.glb")
+                          SEEDS "${data}/RiggedFigure.v3.sweep" "${data}/RiggedSimple.glb"
+                                "${corpus}/gltf_sweep/RiggedFigure.sweep.glb")
 # The glTF carrying the sweep; its corpus is RiggedFigure.glb baked with -o .glb.
 sweepskin_add_fuzz_target(gltf_sweep SOURCES fuzz_gltf_sweep.cpp LIBRARIES sweepskin::gltf)
 foreach(format obj ply off)
