@@ -1,5 +1,6 @@
 # One test program per source folder; tests/data holds the real fixtures (see LICENSES.md).
 include(GoogleTest)
+include(readme_snippet.cmake)
 set(SWEEPSKIN_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # sweepskin_add_test(NAME SOURCE... [THREADS] [FIXTURES_REQUIRED FIXTURE...] [ENVIRONMENT VAR=VALUE...]):

@@ -14,24 +14,12 @@ endif()
 sweepskin_add_test(capi_allocation_tests allocation_test.cpp)
 target_link_libraries(capi_allocation_tests PRIVATE sweepskin::c)
 
-# The docs' C snippet of a whole frame (docs/c_api.md, the block after its c-api-example marker),
-# compiled as C99 with pedantic errors into a C program that runs it and checks its vertices.
+# The README's C snippet of a whole frame ("Integrating into an engine"), compiled as C99 with
+# pedantic errors into a C program that runs it and checks its vertices.
 enable_language(C)
-set(doc "${PROJECT_SOURCE_DIR}/docs/c_api.md")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${doc}")
-file(READ "${doc}" doc_text)
-string(FIND "${doc_text}" "<!-- c-api-example" marker)
-if(marker LESS 0)
-  message(FATAL_ERROR "docs/c_api.md has lost its c-api-example block (tests/capi).")
-endif()
-string(SUBSTRING "${doc_text}" ${marker} -1 doc_text)
-string(FIND "${doc_text}" "```c\n" open)
-math(EXPR open "${open} + 5")
-string(SUBSTRING "${doc_text}" ${open} -1 doc_text)
-string(FIND "${doc_text}" "\n```" close)
-string(SUBSTRING "${doc_text}" 0 ${close} example)
+sweepskin_readme_snippet(example c-api-example c)
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/c_api_example.h"
-     CONTENT "/* Extracted from docs/c_api.md by tests/capi/CMakeLists.txt. */\n@example@\n" @ONLY)
+     CONTENT "/* Extracted from README.md by tests/capi/CMakeLists.txt. */\n@example@\n" @ONLY)
 add_executable(capi_c99_test c99_test.c)
 target_include_directories(capi_c99_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(capi_c99_test PRIVATE sweepskin::c m)

@@ -1,18 +1,6 @@
 # The README's "Using the runtime" example as it is written there: the code block after its
 # readme-example marker, compiled into the runtime tests (readme_example_test.cpp runs it).
-set(readme "${PROJECT_SOURCE_DIR}/README.md")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${readme}")
-file(READ "${readme}" readme_text)
-string(FIND "${readme_text}" "<!-- readme-example" marker)
-if(marker LESS 0)
-  message(FATAL_ERROR "README.md has lost its readme-example block (tests/runtime).")
-endif()
-string(SUBSTRING "${readme_text}" ${marker} -1 readme_text)
-string(FIND "${readme_text}" "```cpp\n" open)
-math(EXPR open "${open} + 7")
-string(SUBSTRING "${readme_text}" ${open} -1 readme_text)
-string(FIND "${readme_text}" "\n```" close)
-string(SUBSTRING "${readme_text}" 0 ${close} example)
+sweepskin_readme_snippet(example readme-example cpp)
 file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp"
      CONTENT "// Extracted from README.md by tests/runtime/CMakeLists.txt.\n#include <string>\n#include <vector>\n\n#include \"sweepskin/character.h\"\n\n@example@\n"
      @ONLY)
