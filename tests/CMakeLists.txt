@@ -78,7 +78,8 @@ if(SWEEPSKIN_BUILD_GPU)
   # their ctest entries set so Mesa's driver is preloaded (above).
   add_library(sweepskin_gl_test_support STATIC support/gl_context.cpp)
   target_include_directories(sweepskin_gl_test_support PUBLIC support)
-  target_link_libraries(sweepskin_gl_test_support PUBLIC sweepskin::gpu GTest::gtest)
+  target_link_libraries(sweepskin_gl_test_support PUBLIC sweepskin::gpu GTest::gtest
+                        PRIVATE PkgConfig::EPOXY)
   sweepskin_target_defaults(sweepskin_gl_test_support)
   set(SWEEPSKIN_GL_TEST_ENVIRONMENT)
   if(SWEEPSKIN_MESA_DRIVER)

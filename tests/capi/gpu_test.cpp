@@ -19,14 +19,6 @@ using sweepskin_c::Owned;
 constexpr size_t kStride = 32, kOffset = 64;
 constexpr uint8_t kEngineByte = 0xA5;
 
-std::vector<uint8_t> read_buffer(GLuint buffer, size_t bytes) {
-    std::vector<uint8_t> out(bytes);
-    glBindBuffer(GL_COPY_READ_BUFFER, buffer);
-    glGetBufferSubData(GL_COPY_READ_BUFFER, 0, GLsizeiptr(bytes), out.data());
-    glBindBuffer(GL_COPY_READ_BUFFER, 0);
-    return out;
-}
-
 float largest_difference(const uint8_t* gpu, size_t gpu_stride, const std::vector<float>& cpu,
                          size_t count) {
     float largest = 0;
@@ -91,7 +83,7 @@ TEST(CApiGpu, EveryDeformerGivesTheCpusVerticesInEitherBuffer) {
         size_t stride = 0;
         ASSERT_EQ(sweepskin_gpu_deformer_output(gpu.get(), &own, &stride), SWEEPSKIN_OK);
         EXPECT_EQ(stride, 24u);
-        const std::vector<uint8_t> mine = read_buffer(own, n * stride);
+        const std::vector<uint8_t> mine = sweepskin::testing::read_buffer(own, n * stride);
         EXPECT_LT(largest_difference(mine.data(), stride, cpu, n), 1e-5f * info.height);
 
         ASSERT_EQ(sweepskin_gpu_deformer_bind_output(gpu.get(), engine, kOffset, kStride),
@@ -99,7 +91,7 @@ TEST(CApiGpu, EveryDeformerGivesTheCpusVerticesInEitherBuffer) {
             << sweepskin_last_error();
         ASSERT_EQ(sweepskin_gpu_deformer_update(gpu.get(), instance.get(), scratch.get()),
                   SWEEPSKIN_OK);
-        const std::vector<uint8_t> theirs = read_buffer(engine, filled.size());
+        const std::vector<uint8_t> theirs = sweepskin::testing::read_buffer(engine, filled.size());
         EXPECT_LT(largest_difference(theirs.data() + kOffset, kStride, cpu, n),
                   1e-5f * info.height);
         for (size_t b = 0; b < kOffset; ++b) ASSERT_EQ(theirs[b], kEngineByte);

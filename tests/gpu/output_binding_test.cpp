@@ -31,14 +31,6 @@ std::vector<uint8_t> pattern(size_t bytes) {
     return out;
 }
 
-std::vector<uint8_t> read_buffer(GLuint buffer, size_t bytes) {
-    std::vector<uint8_t> out(bytes);
-    glBindBuffer(GL_COPY_READ_BUFFER, buffer);
-    glGetBufferSubData(GL_COPY_READ_BUFFER, 0, GLsizeiptr(bytes), out.data());
-    glBindBuffer(GL_COPY_READ_BUFFER, 0);
-    return out;
-}
-
 // The interleaved layout of the character's vertices from byte `offset` of a shared buffer.
 std::vector<OutputPrimitive> layout_at(const Scene& scene, size_t offset) {
     std::vector<OutputPrimitive> layout = interleaved_layout(scene, kStride, 0, 12);
@@ -132,7 +124,7 @@ TEST_F(GpuOutputBinding, TwoCharactersShareOneBuffer) {
         ASSERT_TRUE(deformers_[c].bind_output(buffer, offsets[c], kStride, &error)) << error;
         deform(c, offsets[c], expected);
     }
-    expect_same(read_buffer(buffer, bytes), expected, {offsets[0], offsets[1]});
+    expect_same(testing::read_buffer(buffer, bytes), expected, {offsets[0], offsets[1]});
 
     // read_back reads where the output went, and buffer 0 returns to the deformer's own, which
     // the next frame fills while the shared buffer keeps what it holds.
@@ -141,12 +133,12 @@ TEST_F(GpuOutputBinding, TwoCharactersShareOneBuffer) {
     glm::vec3 first;
     std::memcpy(&first, &expected[offsets[1]], sizeof(first));
     EXPECT_LE(glm::distance(positions[0], first), kPositionTolerance * asset_.height);
-    const std::vector<uint8_t> shared = read_buffer(buffer, bytes);
+    const std::vector<uint8_t> shared = testing::read_buffer(buffer, bytes);
     ASSERT_TRUE(deformers_[1].bind_output(0, 0, 0, &error)) << error;
     pose_clip(characters_[1], 0, 0.9f);
     std::vector<uint8_t> own = pattern(vertices_ * kStride);
     deform(1, 0, own);
-    EXPECT_EQ(read_buffer(buffer, bytes), shared);
+    EXPECT_EQ(testing::read_buffer(buffer, bytes), shared);
     ASSERT_TRUE(deformers_[1].read_back(&positions, &normals));
     std::memcpy(&first, &own[0], sizeof(first));
     EXPECT_LE(glm::distance(positions[0], first), kPositionTolerance * asset_.height);
@@ -239,7 +231,7 @@ TEST_F(GpuOutputBinding, RefusesWhatCannotHoldTheRecords) {
     glBufferSubData(GL_COPY_WRITE_BUFFER, 0, GLsizeiptr(bytes), expected.data());
     glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
     deform(0, 100, expected);
-    expect_same(read_buffer(buffer, bytes), expected, {100});
+    expect_same(testing::read_buffer(buffer, bytes), expected, {100});
     glDeleteBuffers(1, &buffer);
 }
 

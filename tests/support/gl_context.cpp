@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include <epoxy/gl.h>
+
 namespace sweepskin::testing {
 
 const gpu::Context* gl_context(std::string* reason) {
@@ -18,6 +20,14 @@ const gpu::Context* gl_context(std::string* reason) {
     }();
     if (!made.ok) *reason = made.error;
     return made.ok ? &made.context : nullptr;
+}
+
+std::vector<uint8_t> read_buffer(unsigned buffer, size_t bytes) {
+    std::vector<uint8_t> out(bytes);
+    glBindBuffer(GL_COPY_READ_BUFFER, buffer);
+    glGetBufferSubData(GL_COPY_READ_BUFFER, 0, GLsizeiptr(bytes), out.data());
+    glBindBuffer(GL_COPY_READ_BUFFER, 0);
+    return out;
 }
 
 }  // namespace sweepskin::testing

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sweepskin/gpu/context.h"
 
@@ -12,6 +15,10 @@ namespace sweepskin::testing {
 
 // The context, or null with the reason none could be created.
 const gpu::Context* gl_context(std::string* reason);
+
+// The first `bytes` bytes of GL buffer `buffer` (the current context's), through
+// GL_COPY_READ_BUFFER, which is left unbound.
+std::vector<uint8_t> read_buffer(unsigned buffer, size_t bytes);
 
 }  // namespace sweepskin::testing
 
