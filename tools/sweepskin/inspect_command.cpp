@@ -110,7 +110,7 @@ void print_limbs(const SweepAsset& asset) {
 
 void run_inspect(const std::string& input) {
     const CharacterFile c = load_character(input);
-    std::printf("%s%s\n", input.c_str(), c.baked ? " (.sweep asset)" : "");
+    std::printf("%s%s\n", input.c_str(), c.baked ? " (baked: the sweep of its limbs)" : "");
     print_scene(c.asset.scene);
     if (c.baked) print_limbs(c.asset);
 }
