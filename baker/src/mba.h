@@ -9,6 +9,7 @@
 
 #include "lattice_fit.h"
 #include "sweepskin/baker/bake.h"
+#include "sweepskin/export.h"
 #include "sweepskin/lattice.h"
 
 namespace sweepskin::baker {
@@ -37,7 +38,7 @@ struct MbaLimits {
 // mean is subtracted first (MBA is not affine invariant) and folded back into level 0. Each level
 // is quantized (quantize) before the next fits what it leaves, so the levels reproduce the samples
 // as the asset stores them.
-MbaResult fit_multilevel(const LatticeSamples& samples, uint32_t columns0, uint32_t cells0,
-                         const MbaLimits& limits);
+SWEEPSKIN_BAKER_API MbaResult fit_multilevel(const LatticeSamples& samples, uint32_t columns0,
+                                             uint32_t cells0, const MbaLimits& limits);
 
 }  // namespace sweepskin::baker
