@@ -25,8 +25,8 @@
 namespace {
 
 using Asset = sweepskin::bench::BakedCharacter;
-using sweepskin::engine_loop::FramePool;
 using sweepskin::bench::mannequiny;
+using sweepskin::engine_loop::FramePool;
 
 // How a crowd is deformed: by one of the deformers, the sweep also without its volume pass,
 // which shows what the pass costs.

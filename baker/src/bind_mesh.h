@@ -49,6 +49,7 @@ enum class BindSkeleton {
 };
 
 // Vertices are numbered instance by instance, primitive by primitive, as Scene stores them.
-SWEEPSKIN_BAKER_API BindMesh make_bind_mesh(const Scene& scene, BindSkeleton skeleton = BindSkeleton::shared);
+SWEEPSKIN_BAKER_API BindMesh make_bind_mesh(const Scene& scene,
+                                            BindSkeleton skeleton = BindSkeleton::shared);
 
 }  // namespace sweepskin::baker

@@ -33,7 +33,7 @@ struct LimbSearch {
 
 // `is_joint[node]` marks nodes that some vertex depends on (skin joints, or rigid-mesh nodes).
 SWEEPSKIN_BAKER_API LimbSearch find_limbs(const Skeleton& skeleton, const BindMesh& mesh,
-                      const std::vector<char>& is_joint);
+                                          const std::vector<char>& is_joint);
 
 std::string limb_name(LimbKind kind, Side side);
 

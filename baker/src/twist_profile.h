@@ -24,6 +24,7 @@ struct TwistProfile {
 // point cloud). Where the lower bone has too few rings for it (one edge would turn more than
 // kFewRingsShare of the twist), the twist reaches back over the upper bone's last span of rings
 // too, if that lowers the most any edge turns.
-SWEEPSKIN_BAKER_API TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh, const Skeleton& skeleton);
+SWEEPSKIN_BAKER_API TwistProfile fit_twist_profile(const Limb& limb, const BindMesh& mesh,
+                                                   const Skeleton& skeleton);
 
 }  // namespace sweepskin::baker

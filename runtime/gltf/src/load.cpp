@@ -499,7 +499,8 @@ bool load_gltf(const std::vector<uint8_t>& bytes, const std::string& name,
         out.clips = read_clips(model, to_skeleton, out, warnings);
         SweepAsset loaded;
         loaded.scene = std::move(out);
-        const bool read = !baked || read_sweep_extension(input, model, shown, &loaded, baked, error);
+        const bool read =
+            !baked || read_sweep_extension(input, model, shown, &loaded, baked, error);
         if (read) *asset = std::move(loaded);
         name_new_warnings();
         return read;

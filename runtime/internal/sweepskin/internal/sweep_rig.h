@@ -257,12 +257,14 @@ struct SweepRig {
 
 // Vertex i < b.swept_count of a binding's swept list, and its index in the primitive; vertex
 // i < b.seam_count of its seam list.
-SWEEPSKIN_RUNTIME_API SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i, uint32_t* local);
+SWEEPSKIN_RUNTIME_API SweepRig::BoundVertex swept_vertex(const SweepRig::Binding& b, uint32_t i,
+                                                         uint32_t* local);
 SWEEPSKIN_RUNTIME_API SweepRig::SeamVertex seam_vertex(const SweepRig::Binding& b, uint32_t i);
 
 // A displacement layer's lattice under a limb's detail weights, as the rig draws it (CPU and
 // GPU): scale_detail of its levels (the collapsed lattice where it keeps none). Allocates.
-SWEEPSKIN_RUNTIME_API Lattice weighted_lattice(const DisplacementLayer& layer, const SweepRig::DetailWeights& weights);
+SWEEPSKIN_RUNTIME_API Lattice weighted_lattice(const DisplacementLayer& layer,
+                                               const SweepRig::DetailWeights& weights);
 
 // One frame of posed limbs: update_sweep writes all of it, and the sweep's jobs read it. Nothing
 // in it outlives the frame, so a crowd can pose and deform its characters one after another
