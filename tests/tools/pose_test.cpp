@@ -313,24 +313,33 @@ TEST_F(Pose, GlbOutputIsValidGltf) {
 
 // A lattice-only asset draws its lattices: at --bind each limb is off the skinned source by the
 // bake report's lattice-only error (RMS and max within 1 %), which is most of the lattices' own
-// fit error at the vertices (drawing the source instead would give none), and three levels draw
-// closer than one.
+// fit error at the vertices (drawing the source instead would give none), for either fit that
+// --lattice-fit names (the report says which was used: least squares at --levels 3, where the
+// automatic choice is MBA); three MBA levels draw closer than one.
 class LatticeOnly : public sweepskin::testing::TempDirTest,
                     public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(LatticeOnly, BindPoseShowsTheReportedError) {
     const std::string source = std::string(SWEEPSKIN_TEST_DATA) + "/" + GetParam();
     std::map<std::string, double> rms_by_levels[2];
-    for (int levels : {1, 3}) {
-        SCOPED_TRACE("levels " + std::to_string(levels));
+    struct Bake {
+        const char* options;
+        const char* fit;  // as the report names it
+        int levels;
+    };
+    for (const Bake& bake : {Bake{"--lattice-fit mba --levels 1", "mba", 1},
+                             Bake{"--lattice-fit mba --levels 3", "mba", 3},
+                             Bake{"--lattice-fit least_squares --levels 3", "least_squares", 0}}) {
+        SCOPED_TRACE(bake.options);
+        const int levels = bake.levels;
         const fs::path asset = dir_ / "a.sweep", report = dir_ / "report.json";
         const fs::path lbs = dir_ / "lbs.json", sweep = dir_ / "sweep.json";
         std::string log;
-        ASSERT_EQ(sweepskin("bake " + shell_word(source) + " --lattice-only --levels " +
-                                std::to_string(levels) + " -o " + shell_word(asset.string()) +
-                                " --report " + shell_word(report.string()),
-                            &log),
-                  0)
+        ASSERT_EQ(
+            sweepskin("bake " + shell_word(source) + " --lattice-only " + bake.options + " -o " +
+                          shell_word(asset.string()) + " --report " + shell_word(report.string()),
+                      &log),
+            0)
             << log;
         for (const auto& [mode, out] : {std::pair{"lbs", lbs}, std::pair{"sweep", sweep}})
             ASSERT_EQ(sweepskin("pose " + shell_word(asset.string()) + " --bind --mode " + mode +
@@ -340,6 +349,7 @@ TEST_P(LatticeOnly, BindPoseShowsTheReportedError) {
                 << log;
         nlohmann::json j;
         std::ifstream(report) >> j;
+        EXPECT_EQ(j["lattice_fit"], bake.fit);
         std::ifstream lbs_in(lbs), sweep_in(sweep);
         nlohmann::json lbs_json, sweep_json;
         lbs_in >> lbs_json, sweep_in >> sweep_json;
@@ -367,14 +377,20 @@ TEST_P(LatticeOnly, BindPoseShowsTheReportedError) {
                 "%.4g)\n",
                 GetParam(), limb.name.c_str(), levels, rms, worst, as_drawn["rms"].get<double>(),
                 as_drawn["max"].get<double>(), fit["rms"].get<double>(), fit["max"].get<double>());
-            EXPECT_NEAR(rms, as_drawn["rms"].get<double>(), 0.01 * rms) << limb.name;
-            EXPECT_NEAR(worst, as_drawn["max"].get<double>(), 0.01 * worst) << limb.name;
+            // Within 1 %, or float rounding (the JSON's nine digits, the runtime's float
+            // arithmetic) where least squares fits a limb to 1e-7 of the height.
+            const double rounding = 1e-6 * j["height"].get<double>();
+            EXPECT_NEAR(rms, as_drawn["rms"].get<double>(), std::max(0.01 * rms, rounding))
+                << limb.name;
+            EXPECT_NEAR(worst, as_drawn["max"].get<double>(), std::max(0.01 * worst, rounding))
+                << limb.name;
             // Not the source drawn again (which would be ~0): the seam band, blended into the
-            // skinning, is drawn closer than the fit, so the drawn RMS may be below it (CesiumMan's
-            // arm at 3 levels: 0.46 of it).
-            EXPECT_GT(rms, 0.3 * fit["rms"].get<double>()) << limb.name;
-            EXPECT_LE(worst, 1.01 * fit["max"].get<double>()) << limb.name;
-            rms_by_levels[levels == 3][limb.name] = rms;
+            // skinning, is drawn closer than the fit, so the drawn RMS may be well below it
+            // (CesiumMan's arm with 3 MBA levels: 0.46 of it; mannequiny's short legs by least
+            // squares: 0.17).
+            EXPECT_GT(rms, 0.1 * fit["rms"].get<double>()) << limb.name;
+            EXPECT_LE(worst, 1.01 * fit["max"].get<double>() + rounding) << limb.name;
+            if (levels > 0) rms_by_levels[levels == 3][limb.name] = rms;
         }
     }
     for (const auto& [name, coarse] : rms_by_levels[0])

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -22,8 +23,12 @@ namespace {
 struct BakeArgs {
     std::string input, output, report, rig, clips_from;
     bool exact = false, lattice_only = false, scan = false;
+    std::string lattice_fit = "automatic";  // a lattice_fit_name
     baker::BakeOptions options;
 };
+
+constexpr baker::LatticeFit kLatticeFits[] = {
+    baker::LatticeFit::automatic, baker::LatticeFit::least_squares, baker::LatticeFit::mba};
 
 bool ends_with(const std::string& s, const std::string& end) {
     return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
@@ -110,6 +115,8 @@ void run_bake(const BakeArgs& args) {
 
     baker::BakeOptions options = args.options;
     options.residuals = !args.lattice_only;
+    for (const baker::LatticeFit fit : kLatticeFits)
+        if (args.lattice_fit == lattice_fit_name(fit)) options.lattice_fit = fit;
     options.progress = progress;
     SweepAsset asset;
     baker::BakeReport report;
@@ -171,8 +178,17 @@ void add_bake_command(CLI::App& app) {
                     "key ellipsoids per bone (plus one at the elbow/knee)")
         ->check(CLI::Range(1, 32));
     cmd->add_option("--levels", a->options.levels,
-                    "fit exactly this many lattice levels (default: adaptive)")
+                    "fit this many lattice levels (default: adaptive); MBA fits exactly N, least "
+                    "squares at most N, each paying for itself")
         ->check(CLI::Range(0, 10));
+    std::vector<std::string> fit_names;
+    for (const baker::LatticeFit fit : kLatticeFits) fit_names.push_back(lattice_fit_name(fit));
+    cmd->add_option("--lattice-fit", a->lattice_fit,
+                    "how each lattice level is fitted: least_squares (penalized, no denser than "
+                    "the data), mba (multilevel B-spline approximation), or automatic: least "
+                    "squares for adaptive levels, MBA for --levels N")
+        ->check(CLI::IsMember(fit_names))
+        ->capture_default_str();
     cmd->add_option(
            "--tolerance", a->options.tolerance,
            "adaptive levels stop once every vertex is within this fraction of the limb length")
